@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.25)
+project(gransph VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release with native tuning unless told otherwise; -DGRANSPH_NATIVE=OFF for portable binaries.
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+option(GRANSPH_NATIVE "Compile with -march=native" ON)
+option(GRANSPH_TESTS "Build the test suite" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+add_compile_options(-Wall -Wextra)
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  add_compile_options(-O3)
+  if(GRANSPH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
+
+find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "gransph needs a parallel (MPI) build of HDF5, e.g. Debian's libhdf5-openmpi-dev")
+endif()
+find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
+find_library(METIS_LIBRARY metis REQUIRED)
+
+execute_process(COMMAND git describe --always --dirty
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GRANSPH_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GRANSPH_GIT)
+  set(GRANSPH_GIT "unknown")
+endif()
+
+add_library(gransph_lib
+  src/core/settings.cpp
+  src/core/log_events.cpp
+  src/scene/column.cpp
+  src/parallel/decomposition.cpp
+  src/parallel/halo.cpp
+  src/io/time_series.cpp
+  src/io/particle_output.cpp
+  src/time/simulation.cpp
+  src/time/run.cpp
+)
+target_include_directories(gransph_lib PUBLIC include ${METIS_INCLUDE_DIR} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(gransph_lib PUBLIC GRANSPH_VERSION="${PROJECT_VERSION}" GRANSPH_GIT="${GRANSPH_GIT}")
+target_link_libraries(gransph_lib PUBLIC MPI::MPI_CXX PkgConfig::PETSC ${METIS_LIBRARY} ${HDF5_C_LIBRARIES})
+set_target_properties(gransph_lib PROPERTIES OUTPUT_NAME gransph)
+
+add_executable(gransph src/app/main.cpp)
+target_link_libraries(gransph PRIVATE gransph_lib)
+
+if(GRANSPH_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,84 @@
+#pragma once
+// Typed, validated run settings. One place (settings.cpp) reads them from the PETSc options
+// database; everything else takes a Settings. Units are SI unless a name says otherwise.
+#include <string>
+
+namespace gransph {
+
+enum class KernelType { WendlandC2, CubicSpline, Quintic };
+enum class DensityMethod { Continuity, Summation };
+enum class WallCondition { NoSlip, FreeSlip, Coulomb };
+enum class DruckerPragerFit { Compression, PlaneStrain };
+
+struct MaterialSettings {
+  double density = 2260.0;        // kg/m^3, bulk density rho0
+  double shear_modulus = 2.0e6;   // Pa, G
+  double poisson_ratio = 0.4;     // nu
+  double dp_c1 = 1.05;            // q = c1 p + c2 (q: von Mises stress, p: pressure)
+  double dp_c2 = 0.0;             // Pa
+
+  double young_modulus() const { return 2.0 * shear_modulus * (1.0 + poisson_ratio); }
+  double bulk_modulus() const { return young_modulus() / (3.0 * (1.0 - 2.0 * poisson_ratio)); }
+  /// P-wave speed sqrt((K + 4G/3)/rho): the fastest elastic signal, sets the time step.
+  double wave_speed() const;
+};
+
+struct ColumnSettings {
+  double length = 0.2;          // m, column base (x)
+  double height = 0.1;          // m, column height (vertical)
+  double width = 0.05;          // m, 3D only: channel width between the side walls
+  double domain_length = 0.8;   // m, extent of the floor from the back wall
+  bool right_wall = false;      // confine the column on both sides (column at rest)
+};
+
+struct Settings {
+  int dim = 2;                            // 2: plane strain, 3: three-dimensional
+  std::string scene = "column";
+  bool geostatic = false;                 // start from the elastic at-rest stress (K0 = nu/(1-nu))
+  double spacing = 0.005;                 // m, initial particle spacing dx
+  KernelType kernel = KernelType::WendlandC2;
+  double h_ratio = 1.3;                   // smoothing length h = h_ratio * dx
+  bool gradient_correction = true;        // corrected velocity gradient (exact for linear fields)
+  DensityMethod density = DensityMethod::Continuity;
+  MaterialSettings material;
+  double viscosity_alpha = 0.1;           // Monaghan artificial viscosity, linear term
+  double viscosity_beta = 0.0;            // quadratic term
+  double gravity = 9.81;                  // m/s^2, acts along -(last axis)
+  WallCondition wall = WallCondition::FreeSlip;
+  double wall_friction = 0.0;             // Coulomb coefficient mu_w
+  int wall_layers = 0;                    // 0: as deep as the kernel support
+  double time_end = 1.0;                  // s
+  double cfl = 0.3;
+  long max_steps = 1000000000L;
+  double damping = 0.0;                   // 1/s, viscous damping a -= damping * v
+  double damping_end = 1e30;              // s, damping switched off after this time
+  bool stop_at_rest = false;              // end the run once kinetic energy has decayed
+  double rest_ratio = 1e-4;               // at rest: KE < rest_ratio * peak KE
+  double rest_min_time = 0.0;             // s, never stop at rest before this
+  std::string output_dir = "out";
+  long series_every = 10;                 // steps between time-series rows
+  long progress_every = 200;              // steps between progress lines
+  bool write_output = true;
+  double rebalance_threshold = 1.2;       // repartition when max/mean rank work exceeds this
+  long rebalance_check_every = 50;        // steps
+  ColumnSettings column;
+
+  double smoothing_length() const { return h_ratio * spacing; }
+  int effective_wall_layers() const;
+};
+
+/// Read settings from the PETSc options database (after PetscInitialize). Throws InputError
+/// naming the offending option for malformed, out-of-range or unknown options.
+Settings read_settings();
+
+/// Check ranges and consistency; throws InputError naming the option.
+void validate(const Settings& s);
+
+const char* to_string(KernelType k);
+double kernel_support_factor(KernelType k);  // support radius / h
+
+/// Drucker-Prager (c1, c2) matched to Mohr-Coulomb (friction angle in degrees, cohesion in Pa).
+void drucker_prager_from_mohr_coulomb(double friction_angle_deg, double cohesion, DruckerPragerFit fit,
+                                      double& c1, double& c2);
+
+}  // namespace gransph

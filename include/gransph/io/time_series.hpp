@@ -1,0 +1,25 @@
+#pragma once
+// Per-step time series (CSV), written by rank 0.
+#include <cstdio>
+#include <string>
+
+#include "gransph/time/simulation.hpp"
+
+namespace gransph {
+
+class TimeSeries {
+ public:
+  /// Opens `path` on rank 0 (other ranks hold no file).
+  TimeSeries(const std::string& path, int rank);
+  ~TimeSeries();
+  TimeSeries(const TimeSeries&) = delete;
+  TimeSeries& operator=(const TimeSeries&) = delete;
+
+  void write(const Diagnostics& d, double wall_seconds);
+
+ private:
+  std::FILE* file_ = nullptr;
+  std::string tmp_, path_;
+};
+
+}  // namespace gransph

@@ -1,0 +1,73 @@
+#pragma once
+// The global background grid of cells (edge >= kernel support). It is fixed for the whole run
+// and the same on every rank, so a cell's key does not depend on the decomposition: the
+// decomposition assigns cells to ranks, and the neighbour search visits cells in key order.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+
+namespace gransph {
+
+template <int D>
+struct CellGrid {
+  std::array<double, D> origin{};
+  std::array<int, D> dims{};
+  double cell_size = 0.0;
+  double inv_cell = 0.0;
+
+  CellGrid() = default;
+  CellGrid(const std::array<double, D>& lo, const std::array<double, D>& hi, double min_cell) {
+    cell_size = min_cell;
+    inv_cell = 1.0 / min_cell;
+    for (int d = 0; d < D; ++d) {
+      origin[d] = lo[d];
+      dims[d] = std::max(1, static_cast<int>(std::ceil((hi[d] - lo[d]) * inv_cell)));
+    }
+  }
+
+  std::int64_t num_cells() const {
+    std::int64_t n = 1;
+    for (int d = 0; d < D; ++d) n *= dims[d];
+    return n;
+  }
+  bool contains(const std::array<double, D>& p) const {
+    for (int d = 0; d < D; ++d) {
+      const double c = (p[d] - origin[d]) * inv_cell;
+      if (!(c >= 0.0 && c < dims[d])) return false;
+    }
+    return true;
+  }
+  /// Cell coordinate along axis d, clamped into the grid.
+  int coord(int d, double p) const {
+    const int c = static_cast<int>(std::floor((p - origin[d]) * inv_cell));
+    return std::clamp(c, 0, dims[d] - 1);
+  }
+  std::int64_t key(const std::array<int, D>& c) const {
+    std::int64_t k = c[D - 1];
+    for (int d = D - 2; d >= 0; --d) k = k * dims[d] + c[d];
+    return k;
+  }
+  std::array<int, D> coords(std::int64_t k) const {
+    std::array<int, D> c{};
+    for (int d = 0; d < D; ++d) {
+      c[d] = static_cast<int>(k % dims[d]);
+      k /= dims[d];
+    }
+    return c;
+  }
+};
+
+/// Morton (Z-order) code of cell coordinates: sorting particles by it keeps spatial
+/// neighbours close in memory.
+template <int D>
+std::uint64_t morton(const std::array<int, D>& c) {
+  std::uint64_t code = 0;
+  constexpr int bits = D == 2 ? 32 : 21;
+  for (int b = 0; b < bits; ++b)
+    for (int d = 0; d < D; ++d)
+      code |= static_cast<std::uint64_t>((c[d] >> b) & 1) << (b * D + d);
+  return code;
+}
+
+}  // namespace gransph

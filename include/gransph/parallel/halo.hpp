@@ -1,0 +1,50 @@
+#pragma once
+// Moving particles between ranks: migration of owned particles to the owner of their cell, and
+// ghost copies of every particle within one cell of another rank's cells. Ghosts are rebuilt
+// each step (positions change); update_ghosts refreshes chosen fields of the current ghosts
+// between the phases of a step without rebuilding them.
+#include <mpi.h>
+
+#include <cstdint>
+#include <vector>
+
+#include "gransph/neighbours/cell_grid.hpp"
+#include "gransph/parallel/decomposition.hpp"
+#include "gransph/particles/particle_set.hpp"
+
+namespace gransph {
+
+template <int D>
+class Halo {
+ public:
+  /// Drop ghosts, send owned particles whose cell belongs to another rank there, and append
+  /// the particles received. Returns the number of particles this rank sent.
+  std::size_t migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp);
+
+  /// Build ghosts: owned particles must be sorted (the send lists index them). Received
+  /// ghosts are appended and sorted by cell and global id.
+  void exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp);
+
+  /// Refresh the given per-particle fields of the ghosts from their owners.
+  void update_ghosts(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields,
+                     const Decomposition& decomp);
+
+  std::size_t ghosts_sent() const { return send_index_.size(); }
+
+ private:
+  std::vector<int> send_count_;             // particles to each rank
+  std::vector<std::size_t> send_index_;     // owned indices, grouped by destination rank
+  std::vector<int> recv_count_;             // ghosts from each rank
+  std::vector<std::size_t> ghost_slot_;     // k-th received ghost -> its index after sorting
+  std::vector<char> sendbuf_, recvbuf_;
+};
+
+/// Global number of owned particles (all ranks).
+template <int D>
+std::int64_t global_count(const ParticleSet<D>& ps, MPI_Comm comm) {
+  std::int64_t n = static_cast<std::int64_t>(ps.n_owned);
+  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT64_T, MPI_SUM, comm);
+  return n;
+}
+
+}  // namespace gransph

@@ -1,0 +1,79 @@
+#pragma once
+// The particles of one rank: a structure of arrays. Indices [0, n_owned) are particles this rank
+// owns and integrates; [n_owned, size()) are ghost copies received from other ranks, read-only.
+// Every particle carries a global id that never changes, so results can be ordered independently
+// of which rank holds a particle.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace gransph {
+
+enum class Kind : std::uint8_t { Material = 0, Wall = 1 };
+
+template <int D>
+struct ParticleSet {
+  std::size_t n_owned = 0;
+
+  std::vector<std::int64_t> gid;
+  std::vector<Kind> kind;
+  std::array<std::vector<double>, D> x;  // position (m)
+  std::array<std::vector<double>, D> v;  // velocity (m/s); for walls: the extrapolated ghost velocity
+  std::array<std::vector<double>, D> n;  // wall normal into the material (walls only)
+  std::vector<double> mass;              // kg (per unit depth in plane strain)
+  std::vector<double> rho;               // kg/m^3
+  std::array<std::vector<double>, 6> s;  // Cauchy stress [xx yy zz xy yz zx], tension positive (Pa)
+  std::vector<double> plastic_strain;    // accumulated equivalent plastic shear strain (-)
+  std::vector<double> marker;            // initial height, for level-marker colouring (m)
+
+  std::size_t size() const { return gid.size(); }
+  std::size_t n_ghost() const { return size() - n_owned; }
+  bool is_wall(std::size_t i) const { return kind[i] == Kind::Wall; }
+
+  /// Visit every per-particle array (the complete state: what migration, ghost exchange,
+  /// reordering and checkpoints must carry).
+  template <class F>
+  void for_each_field(F&& f) {
+    f(gid);
+    f(kind);
+    for (auto& c : x) f(c);
+    for (auto& c : v) f(c);
+    for (auto& c : n) f(c);
+    f(mass);
+    f(rho);
+    for (auto& c : s) f(c);
+    f(plastic_strain);
+    f(marker);
+  }
+
+  void resize(std::size_t count) {
+    for_each_field([count](auto& field) { field.resize(count); });
+  }
+
+  /// Append one particle with zero stress and velocity.
+  void push_back(std::int64_t id, Kind k, const std::array<double, D>& pos, double m, double density,
+                 double mark) {
+    const std::size_t i = size();
+    resize(i + 1);
+    gid[i] = id;
+    kind[i] = k;
+    for (int d = 0; d < D; ++d) x[d][i] = pos[d];
+    mass[i] = m;
+    rho[i] = density;
+    marker[i] = mark;
+  }
+
+  /// Reorder particles [first, first + order.size()) so that new slot k holds old particle
+  /// first + order[k].
+  void permute(std::size_t first, const std::vector<std::size_t>& order) {
+    for_each_field([&](auto& field) {
+      using T = typename std::decay_t<decltype(field)>::value_type;
+      std::vector<T> tmp(order.size());
+      for (std::size_t k = 0; k < order.size(); ++k) tmp[k] = field[first + order[k]];
+      for (std::size_t k = 0; k < order.size(); ++k) field[first + k] = tmp[k];
+    });
+  }
+};
+
+}  // namespace gransph

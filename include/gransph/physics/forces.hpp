@@ -1,0 +1,88 @@
+#pragma once
+// Pass 2 over neighbour pairs: acceleration from the divergence of the full stress tensor
+// (thesis eq. 3.2.28, symmetric form) plus Monaghan artificial viscosity. The part contributed
+// by wall particles is also returned separately: the wall's normal force sets the Coulomb
+// friction limit.
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "gransph/geometry/dimension.hpp"
+#include "gransph/neighbours/cell_list.hpp"
+#include "gransph/particles/particle_set.hpp"
+
+namespace gransph {
+
+struct ViscosityParams {
+  double alpha, beta, sound_speed;
+};
+
+template <int D>
+struct Forces {
+  std::array<std::vector<double>, D> a;       // total pair acceleration
+  std::array<std::vector<double>, D> a_wall;  // contribution of wall particles
+  std::array<std::vector<double>, D> n_wall;  // kernel-weighted wall normal seen by a particle
+};
+
+template <int D, class Kernel>
+void compute_forces(const ParticleSet<D>& ps, const CellList<D>& cells, const Kernel& kernel,
+                    const ViscosityParams& visc, Forces<D>& out) {
+  const std::size_t n = ps.n_owned;
+  for (int d = 0; d < D; ++d) {
+    out.a[d].assign(n, 0.0);
+    out.a_wall[d].assign(n, 0.0);
+    out.n_wall[d].assign(n, 0.0);
+  }
+  const double h = kernel.h;
+  const double r2max = Kernel::support * h * Kernel::support * h;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    std::array<double, D> xi, vi;
+    for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
+    const double inv_rho_i2 = 1.0 / (ps.rho[i] * ps.rho[i]);
+    double si[D][D];
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b < D; ++b) si[a][b] = ps.s[sym_index(a, b)][i] * inv_rho_i2;
+    std::array<double, D> acc{}, accw{}, nw{};
+    cells.for_each_candidate(i, [&](std::size_t j) {
+      if (j == i) return;
+      std::array<double, D> xij, vij;
+      double r2 = 0.0, vdotx = 0.0;
+      for (int d = 0; d < D; ++d) {
+        xij[d] = xi[d] - ps.x[d][j];
+        vij[d] = vi[d] - ps.v[d][j];
+        r2 += xij[d] * xij[d];
+        vdotx += vij[d] * xij[d];
+      }
+      if (r2 >= r2max) return;
+      const double r = std::sqrt(r2);
+      const double F = kernel.F(r);
+      const double rho_j = ps.rho[j];
+      const double inv_rho_j2 = 1.0 / (rho_j * rho_j);
+      double pi_ij = 0.0;
+      if (vdotx < 0.0) {
+        const double mu = h * vdotx / (r2 + 0.01 * h * h);
+        pi_ij = (-visc.alpha * visc.sound_speed * mu + visc.beta * mu * mu) / (0.5 * (ps.rho[i] + rho_j));
+      }
+      const double mF = ps.mass[j] * F;
+      const bool wall = ps.kind[j] == Kind::Wall;
+      for (int a = 0; a < D; ++a) {
+        double t = -pi_ij * xij[a];
+        for (int b = 0; b < D; ++b) t += (si[a][b] + ps.s[sym_index(a, b)][j] * inv_rho_j2) * xij[b];
+        acc[a] += mF * t;
+        if (wall) accw[a] += mF * t;
+      }
+      if (wall) {
+        const double w = kernel.W(r);
+        for (int d = 0; d < D; ++d) nw[d] += ps.n[d][j] * w;
+      }
+    });
+    for (int d = 0; d < D; ++d) {
+      out.a[d][i] = acc[d];
+      out.a_wall[d][i] = accw[d];
+      out.n_wall[d][i] = nw[d];
+    }
+  }
+}
+
+}  // namespace gransph

@@ -1,0 +1,111 @@
+#pragma once
+// Walls as fixed dummy particles. Before each step a wall particle takes the stress and
+// velocity of the material around it (kernel-weighted, Shepard-normalised) with a hydrostatic
+// correction for gravity, so the material sees a continued stress field and no gap opens.
+//  - no-slip:  the wall particle's velocity is the mirror image -v, so v = 0 on the wall;
+//  - free-slip: the normal velocity is mirrored, the tangential kept, and the wall carries no
+//    shear traction on its plane;
+//  - Coulomb:  as free-slip, and then apply_wall_friction limits the tangential velocity of the
+//    material by mu_w times the wall's normal force.
+#include <array>
+#include <cmath>
+
+#include "gransph/core/settings.hpp"
+#include "gransph/geometry/dimension.hpp"
+#include "gransph/neighbours/cell_list.hpp"
+#include "gransph/particles/particle_set.hpp"
+#include "gransph/physics/forces.hpp"
+
+namespace gransph {
+
+template <int D, class Kernel>
+void extrapolate_to_walls(ParticleSet<D>& ps, const CellList<D>& cells, const Kernel& kernel,
+                          WallCondition condition, double gravity, double rho0, double bulk_modulus) {
+  const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
+  for (std::size_t w = 0; w < ps.n_owned; ++w) {
+    if (ps.kind[w] != Kind::Wall) continue;
+    double sum_w = 0.0, head = 0.0;
+    std::array<double, 6> sig{};
+    std::array<double, D> vel{};
+    cells.for_each_candidate(w, [&](std::size_t f) {
+      if (ps.kind[f] != Kind::Material) return;
+      double r2 = 0.0;
+      for (int d = 0; d < D; ++d) {
+        const double dx = ps.x[d][w] - ps.x[d][f];
+        r2 += dx * dx;
+      }
+      if (r2 >= r2max) return;
+      const double W = kernel.W(std::sqrt(r2));
+      sum_w += W;
+      for (int c = 0; c < 6; ++c) sig[c] += ps.s[c][f] * W;
+      for (int d = 0; d < D; ++d) vel[d] += ps.v[d][f] * W;
+      head += ps.rho[f] * gravity * (ps.x[D - 1][f] - ps.x[D - 1][w]) * W;
+    });
+    if (sum_w <= 0.0) {
+      for (int c = 0; c < 6; ++c) ps.s[c][w] = 0.0;
+      for (int d = 0; d < D; ++d) ps.v[d][w] = 0.0;
+      ps.rho[w] = rho0;
+      continue;
+    }
+    const double inv = 1.0 / sum_w;
+    for (int c = 0; c < 6; ++c) sig[c] *= inv;
+    for (int d = 0; d < D; ++d) vel[d] *= inv;
+    const double dp = head * inv;  // pressure grows with depth below the material
+    for (int c = 0; c < 3; ++c) sig[c] -= dp;
+    std::array<double, D> nrm;
+    for (int d = 0; d < D; ++d) nrm[d] = ps.n[d][w];
+    if (condition == WallCondition::NoSlip) {
+      for (int d = 0; d < D; ++d) vel[d] = -vel[d];
+    } else {
+      double vn = 0.0;
+      for (int d = 0; d < D; ++d) vn += vel[d] * nrm[d];
+      for (int d = 0; d < D; ++d) vel[d] -= 2.0 * vn * nrm[d];
+      // Remove the shear traction t_t on the wall plane: s' = s - (n t_t^T + t_t n^T).
+      std::array<double, D> t{};
+      for (int a = 0; a < D; ++a)
+        for (int b = 0; b < D; ++b) t[a] += sig[sym_index(a, b)] * nrm[b];
+      double tn = 0.0;
+      for (int d = 0; d < D; ++d) tn += t[d] * nrm[d];
+      for (int d = 0; d < D; ++d) t[d] -= tn * nrm[d];
+      for (int a = 0; a < D; ++a)
+        for (int b = a; b < D; ++b) sig[sym_index(a, b)] -= nrm[a] * t[b] + t[a] * nrm[b];
+    }
+    for (int c = 0; c < 6; ++c) ps.s[c][w] = sig[c];
+    for (int d = 0; d < D; ++d) ps.v[d][w] = vel[d];
+    const double p = -(sig[0] + sig[1] + sig[2]) / 3.0;
+    ps.rho[w] = rho0 * std::max(0.5, 1.0 + p / bulk_modulus);
+  }
+}
+
+/// Coulomb friction on material particles near a wall: the tangential velocity (walls are at
+/// rest) is reduced by at most mu_w * (normal wall acceleration) * dt and never reversed.
+template <int D>
+void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu, double dt) {
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    double nn = 0.0;
+    for (int d = 0; d < D; ++d) nn += f.n_wall[d][i] * f.n_wall[d][i];
+    if (nn <= 0.0) continue;
+    const double inv = 1.0 / std::sqrt(nn);
+    std::array<double, D> nrm;
+    double an = 0.0;
+    for (int d = 0; d < D; ++d) {
+      nrm[d] = f.n_wall[d][i] * inv;
+      an += f.a_wall[d][i] * nrm[d];
+    }
+    if (an <= 0.0) continue;  // wall not pressing on the particle
+    std::array<double, D> vt;
+    double vn = 0.0, vt2 = 0.0;
+    for (int d = 0; d < D; ++d) vn += (ps.v[d][i] + f.a[d][i] * dt) * nrm[d];
+    for (int d = 0; d < D; ++d) {
+      vt[d] = ps.v[d][i] + f.a[d][i] * dt - vn * nrm[d];
+      vt2 += vt[d] * vt[d];
+    }
+    if (vt2 <= 0.0) continue;
+    const double vtm = std::sqrt(vt2);
+    const double dv = std::min(mu * an * dt, vtm);
+    for (int d = 0; d < D; ++d) f.a[d][i] -= dv * vt[d] / (vtm * dt);
+  }
+}
+
+}  // namespace gransph

@@ -1,0 +1,14 @@
+#pragma once
+// Granular column scene: a rectangular block of material on a floor, against a back wall at
+// x = 0 (plane strain), or in a channel between two side walls (3D). With right_wall the
+// column is confined on both sides (a column at rest).
+#include "gransph/core/settings.hpp"
+#include "gransph/scene/scene.hpp"
+
+namespace gransph {
+
+/// Build the column on rank 0 (other ranks get an empty particle set and the same box).
+template <int D>
+Scene<D> build_column(const Settings& s, int rank);
+
+}  // namespace gransph

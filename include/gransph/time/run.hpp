@@ -1,0 +1,25 @@
+#pragma once
+// The run driver: builds the scene, advances the simulation to its end condition, writes the
+// time series, progress lines and final particle file, and returns a summary.
+#include <mpi.h>
+
+#include <string>
+
+#include "gransph/core/settings.hpp"
+#include "gransph/time/simulation.hpp"
+
+namespace gransph {
+
+struct RunSummary {
+  Diagnostics final_state;
+  std::string stop_reason;
+  double wall_seconds = 0.0;
+  double particle_steps_per_core_second = 0.0;  // material particles x steps / (wall x ranks)
+  double runout = 0.0;        // column: furthest material from the back wall (m)
+  double final_height = 0.0;  // column: highest material (m)
+  std::int64_t rebalances = 0;
+};
+
+RunSummary run_simulation(const Settings& settings, MPI_Comm comm);
+
+}  // namespace gransph

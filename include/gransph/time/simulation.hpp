@@ -1,0 +1,81 @@
+#pragma once
+// One simulation: the particles of this rank, the fixed cell grid, the decomposition, and the
+// explicit time step that advances them. Templated on the geometry policy and the kernel so
+// the pair loops are compiled for each combination.
+#include <mpi.h>
+
+#include <array>
+#include <cstdint>
+
+#include "gransph/core/settings.hpp"
+#include "gransph/neighbours/cell_grid.hpp"
+#include "gransph/neighbours/cell_list.hpp"
+#include "gransph/parallel/decomposition.hpp"
+#include "gransph/parallel/halo.hpp"
+#include "gransph/physics/constitutive.hpp"
+#include "gransph/physics/forces.hpp"
+#include "gransph/physics/rates.hpp"
+#include "gransph/scene/scene.hpp"
+
+namespace gransph {
+
+/// Global (all-rank) summary of the state, for time series and end conditions.
+struct Diagnostics {
+  double time = 0.0, dt = 0.0;
+  long step = 0;
+  double kinetic_energy = 0.0;
+  std::array<double, 3> momentum{};
+  double mass = 0.0;               // material mass (kg, per metre depth in plane strain)
+  std::int64_t n_material = 0, n_total = 0;
+  double max_speed = 0.0;
+};
+
+template <class Geo, class Kernel>
+class Simulation {
+ public:
+  static constexpr int D = Geo::dim;
+
+  /// Takes the scene's particles (they may all sit on one rank) and distributes them.
+  Simulation(const Settings& settings, Scene<D> scene, MPI_Comm comm);
+
+  /// Advance one time step. Throws RunError on blow-up (non-finite state, particle leaving
+  /// the domain), naming the step and the particle.
+  void step();
+
+  Diagnostics diagnostics() const;
+  const ParticleSet<D>& particles() const { return ps_; }
+  ParticleSet<D>& particles() { return ps_; }
+  const Decomposition& decomposition() const { return decomp_; }
+  const CellGrid<D>& grid() const { return grid_; }
+  double time() const { return time_; }
+  long step_count() const { return step_; }
+  double last_dt() const { return dt_; }
+  /// Measured load imbalance: max over ranks of work / mean work.
+  double imbalance() const;
+  /// Repartition if the imbalance exceeds the threshold; returns particles moved (0: none).
+  std::int64_t rebalance_if_needed();
+  std::int64_t rebalance_count() const { return rebalances_; }
+  const Scene<D>& scene_info() const { return scene_; }
+
+ private:
+  double stable_dt() const;
+  void check_state() const;
+
+  Settings settings_;
+  MPI_Comm comm_;
+  Scene<D> scene_;  // box and counts (its particle set is moved into ps_)
+  CellGrid<D> grid_;
+  Decomposition decomp_;
+  Halo<D> halo_;
+  ParticleSet<D> ps_;
+  CellList<D> cells_;
+  Kernel kernel_;
+  DruckerPragerMaterial material_;
+  Rates<D> rates_;
+  Forces<D> forces_;
+  double time_ = 0.0, dt_ = 0.0, max_accel_ = 0.0;
+  long step_ = 0;
+  std::int64_t rebalances_ = 0;
+};
+
+}  // namespace gransph

@@ -1,0 +1,47 @@
+#!/usr/bin/env bash
+# One-stop set-up on Debian 12: install what is missing, build, then either run the default job
+# on 2 MPI ranks (`setup.sh run`) or run the whole test suite (`setup.sh test`).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(build-essential cmake pkg-config libopenmpi-dev openmpi-bin petsc-dev libhdf5-openmpi-dev
+          libmetis-dev libgtest-dev python3-h5py python3-matplotlib python3-numpy)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return
+  echo "installing: ${missing[*]}"
+  local sudo=""
+  [ "$(id -u)" -ne 0 ] && sudo=sudo
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}"
+}
+
+build() {
+  cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+  cmake --build build -j "$(nproc)"
+}
+
+# Open MPI refuses root without these; 2 ranks may exceed the cores of a small machine.
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+
+case "${1:-}" in
+  run)
+    install_missing
+    build
+    mpiexec -n 2 build/gransph -options_file inputs/column-bui2008.opts
+    python3 scripts/plot_column.py out/column-bui2008 --initial 0.2 0.1
+    ;;
+  test)
+    install_missing
+    build
+    ctest --test-dir build --output-on-failure
+    ;;
+  *)
+    echo "usage: $0 run|test" >&2
+    exit 2
+    ;;
+esac

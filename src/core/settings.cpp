@@ -1,0 +1,297 @@
+#include "gransph/core/settings.hpp"
+
+#include <petscsys.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+#include <vector>
+
+#include "gransph/core/error.hpp"
+
+namespace gransph {
+
+double MaterialSettings::wave_speed() const {
+  return std::sqrt((bulk_modulus() + 4.0 * shear_modulus / 3.0) / density);
+}
+
+int Settings::effective_wall_layers() const {
+  if (wall_layers > 0) return wall_layers;
+  // Enough layers that a particle touching the wall sees a full kernel support of wall.
+  return static_cast<int>(std::ceil(kernel_support_factor(kernel) * h_ratio - 1e-9));
+}
+
+const char* to_string(KernelType k) {
+  switch (k) {
+    case KernelType::WendlandC2: return "wendland_c2";
+    case KernelType::CubicSpline: return "cubic";
+    case KernelType::Quintic: return "quintic";
+  }
+  return "?";
+}
+
+double kernel_support_factor(KernelType k) { return k == KernelType::Quintic ? 3.0 : 2.0; }
+
+void drucker_prager_from_mohr_coulomb(double phi_deg, double c, DruckerPragerFit fit, double& c1,
+                                      double& c2) {
+  const double phi = phi_deg * std::numbers::pi / 180.0;
+  if (fit == DruckerPragerFit::Compression) {
+    // Outer cone: the DP cone passes through the Mohr-Coulomb compression meridian.
+    const double d = 3.0 - std::sin(phi);
+    c1 = 6.0 * std::sin(phi) / d;
+    c2 = 6.0 * c * std::cos(phi) / d;
+  } else {
+    // Plane-strain match: same collapse load as Mohr-Coulomb in plane strain.
+    const double t = std::tan(phi);
+    const double d = std::sqrt(9.0 + 12.0 * t * t);
+    c1 = 3.0 * std::sqrt(3.0) * t / d;  // sqrt(J2) <= alpha I1 + k, I1 = 3p, q = sqrt(3 J2)
+    c2 = std::sqrt(3.0) * 3.0 * c / d;
+  }
+}
+
+namespace {
+
+std::string fmt(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
+[[noreturn]] void bad(const char* option, const std::string& why) {
+  throw InputError(std::string("option ") + option + ": " + why);
+}
+
+// Levenshtein distance, to suggest the intended option for a misspelt one.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] != b[j - 1])});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+// Options owned by PETSc itself that it may query after we check for leftovers.
+bool is_petsc_option(const std::string& name) {
+  static const char* prefixes[] = {"log", "options_", "malloc", "help", "info", "on_error",
+                                   "version", "no_signal_handler", "fp_trap", "petsc",
+                                   "check_pointer", "viewer", "objects_dump", "memory_view",
+                                   "saws", "skip_petscrc", "start_in_debugger", "debugger",
+                                   "stop_for_debugger", "nox", "display", "history"};
+  for (const char* p : prefixes)
+    if (name.rfind(p, 0) == 0) return true;
+  return false;
+}
+
+struct Reader {
+  PetscOptionItems* PetscOptionsObject;
+  std::vector<std::string>* known;
+
+  void real(const char* name, const char* text, double& value) {
+    known->push_back(name + 1);
+    PetscReal v = value;
+    PetscBool set = PETSC_FALSE;
+    if (PetscOptionsReal(name, text, "", value, &v, &set))
+      bad(name, "expects a real number");
+    if (set && !std::isfinite(v)) bad(name, "expects a finite number");
+    value = v;
+  }
+  void integer(const char* name, const char* text, long& value) {
+    known->push_back(name + 1);
+    PetscInt v = static_cast<PetscInt>(value);
+    PetscBool set = PETSC_FALSE;
+    if (PetscOptionsInt(name, text, "", v, &v, &set))
+      bad(name, "expects an integer");
+    value = v;
+  }
+  void flag(const char* name, const char* text, bool& value) {
+    known->push_back(name + 1);
+    PetscBool v = value ? PETSC_TRUE : PETSC_FALSE;
+    PetscBool set = PETSC_FALSE;
+    if (PetscOptionsBool(name, text, "", v, &v, &set)) bad(name, "expects true or false");
+    value = v;
+  }
+  void text(const char* name, const char* help, std::string& value) {
+    known->push_back(name + 1);
+    char buf[PETSC_MAX_PATH_LEN];
+    PetscBool set = PETSC_FALSE;
+    if (PetscOptionsString(name, help, "", value.c_str(), buf, sizeof buf, &set))
+      bad(name, "expects a string");
+    if (set) value = buf;
+  }
+  template <class E>
+  void choice(const char* name, const char* help, const std::vector<const char*>& names,
+              E& value) {
+    known->push_back(name + 1);
+    char buf[256];
+    PetscBool set = PETSC_FALSE;
+    const char* def = names[static_cast<int>(value)];
+    if (PetscOptionsString(name, help, "", def, buf, sizeof buf, &set))
+      bad(name, "expects one of its listed values");
+    if (!set) return;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (std::string(buf) == names[i]) {
+        value = static_cast<E>(i);
+        return;
+      }
+    std::string all;
+    for (const char* n : names) all += std::string(all.empty() ? "" : "|") + n;
+    bad(name, std::string("unknown value '") + buf + "' (expected " + all + ")");
+  }
+};
+
+PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& phi, double& cohesion,
+                        DruckerPragerFit& fit, bool& c1_set, bool& c2_set) {
+  PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "gransph: SPH granular flow (SI units)", nullptr);
+  Reader r{PetscOptionsObject, &known};
+  long dim = s.dim;
+  r.integer("-scene_dim", "Dimension: 2 (plane strain) or 3", dim);
+  s.dim = static_cast<int>(dim);
+  r.text("-scene_type", "Scene to build: column", s.scene);
+  r.flag("-scene_geostatic", "Start from the elastic at-rest stress sigma_h = nu/(1-nu) sigma_v",
+         s.geostatic);
+  r.real("-particle_spacing", "Initial particle spacing dx (m)", s.spacing);
+  r.choice("-kernel_type", "Smoothing kernel: wendland_c2|cubic|quintic",
+           {"wendland_c2", "cubic", "quintic"}, s.kernel);
+  r.real("-kernel_h_ratio", "Smoothing length over spacing h/dx (-)", s.h_ratio);
+  r.flag("-kernel_gradient_correction", "Correct the velocity gradient so linear fields are exact",
+         s.gradient_correction);
+  r.choice("-density_method", "Density: continuity|summation", {"continuity", "summation"},
+           s.density);
+  r.real("-material_density", "Bulk density rho0 (kg/m^3)", s.material.density);
+  r.real("-material_shear_modulus", "Shear modulus G (Pa)", s.material.shear_modulus);
+  r.real("-material_poisson_ratio", "Poisson's ratio nu (-)", s.material.poisson_ratio);
+  double c1 = s.material.dp_c1, c2 = s.material.dp_c2;
+  r.real("-material_dp_c1", "Drucker-Prager slope c1 in q = c1 p + c2 (-)", c1);
+  r.real("-material_dp_c2", "Drucker-Prager intercept c2 in q = c1 p + c2 (Pa)", c2);
+  c1_set = c1 != s.material.dp_c1;
+  c2_set = c2 != s.material.dp_c2;
+  s.material.dp_c1 = c1;
+  s.material.dp_c2 = c2;
+  r.real("-material_friction_angle", "Friction angle phi (degrees); sets c1, c2 from phi, c", phi);
+  r.real("-material_cohesion", "Cohesion c (Pa), used with -material_friction_angle", cohesion);
+  r.choice("-material_dp_fit", "Mohr-Coulomb match for phi, c: compression|plane_strain",
+           {"compression", "plane_strain"}, fit);
+  r.real("-viscosity_alpha", "Artificial viscosity linear coefficient (-)", s.viscosity_alpha);
+  r.real("-viscosity_beta", "Artificial viscosity quadratic coefficient (-)", s.viscosity_beta);
+  r.real("-gravity", "Gravitational acceleration, along -(vertical axis) (m/s^2)", s.gravity);
+  r.choice("-wall_condition", "Wall condition: no_slip|free_slip|coulomb",
+           {"no_slip", "free_slip", "coulomb"}, s.wall);
+  r.real("-wall_friction", "Coulomb wall friction coefficient mu_w (-)", s.wall_friction);
+  long layers = s.wall_layers;
+  r.integer("-wall_layers", "Wall particle layers (0: kernel support depth)", layers);
+  s.wall_layers = static_cast<int>(layers);
+  r.real("-time_end", "Simulated time to stop at (s)", s.time_end);
+  r.real("-time_cfl", "CFL number on the elastic wave speed (-)", s.cfl);
+  r.integer("-time_max_steps", "Maximum number of steps", s.max_steps);
+  r.real("-time_damping", "Viscous damping rate during settling (1/s)", s.damping);
+  r.real("-time_damping_end", "Simulated time at which damping stops (s)", s.damping_end);
+  r.flag("-stop_at_rest", "Stop once kinetic energy has decayed below -stop_rest_ratio * peak",
+         s.stop_at_rest);
+  r.real("-stop_rest_ratio", "Kinetic energy fraction of its peak that counts as rest (-)",
+         s.rest_ratio);
+  r.real("-stop_min_time", "Never stop at rest before this simulated time (s)", s.rest_min_time);
+  r.text("-output_dir", "Directory for output files", s.output_dir);
+  r.integer("-output_series_every", "Steps between time-series rows", s.series_every);
+  r.integer("-output_progress_every", "Steps between progress lines", s.progress_every);
+  r.flag("-output", "Write output files", s.write_output);
+  r.real("-decomp_rebalance_threshold", "Repartition when max/mean rank work exceeds this (-)",
+         s.rebalance_threshold);
+  r.integer("-decomp_rebalance_every", "Steps between load-imbalance checks",
+            s.rebalance_check_every);
+  r.real("-column_length", "Column base length (m)", s.column.length);
+  r.real("-column_height", "Column height (m)", s.column.height);
+  r.real("-column_width", "Channel width between side walls, 3D (m)", s.column.width);
+  r.real("-column_domain_length", "Floor length from the back wall (m)", s.column.domain_length);
+  r.flag("-column_right_wall", "Confine the column with a second wall (column at rest)",
+         s.column.right_wall);
+  PetscOptionsEnd();
+  return 0;
+}
+
+}  // namespace
+
+Settings read_settings() {
+  Settings s;
+  std::vector<std::string> known;
+  double phi = -1.0, cohesion = 0.0;
+  DruckerPragerFit fit = DruckerPragerFit::Compression;
+  bool c1_set = false, c2_set = false;
+  PetscPushErrorHandler(PetscIgnoreErrorHandler, nullptr);
+  PetscErrorCode ierr = read_all(s, known, phi, cohesion, fit, c1_set, c2_set);
+  PetscPopErrorHandler();
+  if (ierr) throw InputError("could not read the options");
+
+  if (phi != -1.0) {
+    if (c1_set || c2_set)
+      bad("-material_friction_angle", "give either phi and c or -material_dp_c1/c2, not both");
+    if (!(phi > 0.0 && phi < 90.0)) bad("-material_friction_angle", fmt(phi) + " is outside (0, 90) degrees");
+    if (cohesion < 0.0) bad("-material_cohesion", fmt(cohesion) + " must be >= 0");
+    drucker_prager_from_mohr_coulomb(phi, cohesion, fit, s.material.dp_c1, s.material.dp_c2);
+  }
+
+  // Anything given but never read is an error: a misspelt option must not be silently ignored.
+  PetscInt n = 0;
+  char** names = nullptr;
+  char** values = nullptr;
+  PetscOptionsLeftGet(nullptr, &n, &names, &values);
+  std::string unknown;
+  for (PetscInt i = 0; i < n && unknown.empty(); ++i)
+    if (!is_petsc_option(names[i])) unknown = names[i];
+  PetscOptionsLeftRestore(nullptr, &n, &names, &values);
+  if (!unknown.empty()) {
+    std::string best;
+    std::size_t best_d = 1000;
+    for (const auto& k : known) {
+      std::size_t d = edit_distance(unknown, k);
+      if (d < best_d) best_d = d, best = k;
+    }
+    std::string msg = "unknown option -" + unknown;
+    if (best_d <= 3) msg += " (did you mean -" + best + "?)";
+    throw InputError(msg + "; see -help");
+  }
+  validate(s);
+  return s;
+}
+
+void validate(const Settings& s) {
+  if (s.dim != 2 && s.dim != 3) bad("-scene_dim", std::to_string(s.dim) + " is not 2 or 3");
+  if (s.scene != "column") bad("-scene_type", "unknown scene '" + s.scene + "' (expected column)");
+  if (!(s.spacing > 0.0)) bad("-particle_spacing", fmt(s.spacing) + " must be > 0");
+  if (!(s.h_ratio >= 0.8 && s.h_ratio <= 3.0)) bad("-kernel_h_ratio", fmt(s.h_ratio) + " is outside [0.8, 3]");
+  const auto& m = s.material;
+  if (!(m.density > 0.0)) bad("-material_density", fmt(m.density) + " must be > 0");
+  if (!(m.shear_modulus > 0.0)) bad("-material_shear_modulus", fmt(m.shear_modulus) + " must be > 0");
+  if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
+    bad("-material_poisson_ratio", fmt(m.poisson_ratio) + " is outside (-1, 0.5)");
+  if (!(m.dp_c1 >= 0.0)) bad("-material_dp_c1", fmt(m.dp_c1) + " must be >= 0");
+  if (!(m.dp_c2 >= 0.0)) bad("-material_dp_c2", fmt(m.dp_c2) + " must be >= 0");
+  if (!(s.viscosity_alpha >= 0.0)) bad("-viscosity_alpha", fmt(s.viscosity_alpha) + " must be >= 0");
+  if (!(s.viscosity_beta >= 0.0)) bad("-viscosity_beta", fmt(s.viscosity_beta) + " must be >= 0");
+  if (!(s.gravity >= 0.0)) bad("-gravity", fmt(s.gravity) + " must be >= 0");
+  if (!(s.wall_friction >= 0.0)) bad("-wall_friction", fmt(s.wall_friction) + " must be >= 0");
+  if (s.wall_layers < 0) bad("-wall_layers", "must be >= 0");
+  if (!(s.time_end > 0.0)) bad("-time_end", fmt(s.time_end) + " must be > 0");
+  if (!(s.cfl > 0.0 && s.cfl <= 1.0)) bad("-time_cfl", fmt(s.cfl) + " is outside (0, 1]");
+  if (s.max_steps < 1) bad("-time_max_steps", "must be >= 1");
+  if (!(s.damping >= 0.0)) bad("-time_damping", fmt(s.damping) + " must be >= 0");
+  if (!(s.rest_ratio > 0.0 && s.rest_ratio < 1.0)) bad("-stop_rest_ratio", fmt(s.rest_ratio) + " is outside (0, 1)");
+  if (s.series_every < 1) bad("-output_series_every", "must be >= 1");
+  if (s.progress_every < 1) bad("-output_progress_every", "must be >= 1");
+  if (s.output_dir.empty()) bad("-output_dir", "must not be empty");
+  if (!(s.rebalance_threshold >= 1.0)) bad("-decomp_rebalance_threshold", fmt(s.rebalance_threshold) + " must be >= 1");
+  if (s.rebalance_check_every < 1) bad("-decomp_rebalance_every", "must be >= 1");
+  const auto& c = s.column;
+  if (!(c.length > 0.0)) bad("-column_length", fmt(c.length) + " must be > 0");
+  if (!(c.height > 0.0)) bad("-column_height", fmt(c.height) + " must be > 0");
+  if (s.dim == 3 && !(c.width > 0.0)) bad("-column_width", fmt(c.width) + " must be > 0");
+  if (c.length < 2.0 * s.spacing || c.height < 2.0 * s.spacing || (s.dim == 3 && c.width < 2.0 * s.spacing))
+    bad("-particle_spacing", fmt(s.spacing) + " leaves fewer than two particles across the column");
+  if (!(c.domain_length >= c.length)) bad("-column_domain_length", fmt(c.domain_length) + " is shorter than -column_length");
+}
+
+}  // namespace gransph

@@ -1,0 +1,48 @@
+#include "gransph/io/time_series.hpp"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+#include "gransph/core/error.hpp"
+#include "gransph/io/output_dir.hpp"
+
+namespace gransph {
+
+void ensure_directory(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError("option -output_dir: cannot create directory '" + dir + "': " + ec.message());
+}
+
+void commit_file(const std::string& tmp, const std::string& final_name) {
+  if (std::rename(tmp.c_str(), final_name.c_str()) != 0)
+    throw RunError("cannot rename " + tmp + " to " + final_name + ": " + std::strerror(errno));
+}
+
+TimeSeries::TimeSeries(const std::string& path, int rank) : tmp_(path + ".part"), path_(path) {
+  if (rank != 0) return;
+  file_ = std::fopen(tmp_.c_str(), "w");
+  if (!file_) throw InputError("cannot write " + tmp_ + ": " + std::strerror(errno));
+  std::fprintf(file_,
+               "time,step,dt,kinetic_energy,n_material,max_speed,mass,momentum_x,momentum_y,"
+               "momentum_z,wall_seconds\n");
+}
+
+TimeSeries::~TimeSeries() {
+  if (!file_) return;
+  std::fclose(file_);
+  std::rename(tmp_.c_str(), path_.c_str());
+}
+
+void TimeSeries::write(const Diagnostics& d, double wall) {
+  if (!file_) return;
+  std::fprintf(file_, "%.9e,%ld,%.6e,%.9e,%lld,%.6e,%.12e,%.9e,%.9e,%.9e,%.3f\n", d.time, d.step,
+               d.dt, d.kinetic_energy, static_cast<long long>(d.n_material), d.max_speed, d.mass,
+               d.momentum[0], d.momentum[1], d.momentum[2], wall);
+  std::fflush(file_);
+}
+
+}  // namespace gransph

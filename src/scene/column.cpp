@@ -1,0 +1,95 @@
+#include "gransph/scene/column.hpp"
+
+#include <cmath>
+
+namespace gransph {
+
+template <int D>
+Scene<D> build_column(const Settings& s, int rank) {
+  Scene<D> scene;
+  const double dx = s.spacing;
+  const int layers = s.effective_wall_layers();
+  const double depth = layers * dx;
+  const auto& c = s.column;
+  constexpr int up = D - 1;
+  // Container interior: x in [0, floor length], (3D) y in [0, width], vertical in [0, wall top].
+  std::array<double, D> in_lo{}, in_hi{}, mat_hi{};
+  std::array<bool, D> wall_lo{}, wall_hi{};
+  in_hi[0] = c.right_wall ? c.length : c.domain_length;
+  mat_hi[0] = c.length;
+  wall_lo[0] = true;
+  wall_hi[0] = c.right_wall;
+  if constexpr (D == 3) {
+    in_hi[1] = c.width;
+    mat_hi[1] = c.width;
+    wall_lo[1] = wall_hi[1] = true;
+  }
+  const double wall_top = c.height + 2.0 * depth;
+  in_hi[up] = wall_top;
+  mat_hi[up] = c.height;
+  wall_lo[up] = true;
+  wall_hi[up] = false;
+
+  std::array<int, D> nlo{}, nhi{};
+  for (int d = 0; d < D; ++d) {
+    nlo[d] = wall_lo[d] ? -layers : 0;
+    nhi[d] = static_cast<int>(std::floor(in_hi[d] / dx + 1e-9)) + (wall_hi[d] ? layers : 0);
+  }
+  const double rho0 = s.material.density;
+  const double mass = rho0 * std::pow(dx, D);
+  const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
+  std::int64_t id = 0;
+  std::array<int, D> k = nlo;
+  auto& ps = scene.particles;
+  if (rank == 0) {
+    while (true) {
+      std::array<double, D> p{};
+      bool material = true, interior = true, valid = true;
+      std::array<double, D> normal{};
+      for (int d = 0; d < D; ++d) {
+        p[d] = (k[d] + 0.5) * dx;
+        if (p[d] > mat_hi[d] || p[d] < 0.0) material = false;
+        if (p[d] < in_lo[d]) {
+          interior = false;
+          normal[d] += 1.0;
+        } else if (p[d] > in_hi[d]) {
+          interior = false;
+          normal[d] -= 1.0;
+        }
+        if (p[d] > in_hi[d] && !wall_hi[d]) valid = false;
+      }
+      if (valid && material) {
+        ps.push_back(id++, Kind::Material, p, mass, rho0, p[up]);
+        const std::size_t i = ps.size() - 1;
+        if (s.geostatic) {
+          // Elastic confined column at rest: sigma_v = -rho g depth, sigma_h = K0 sigma_v.
+          const double sv = -rho0 * s.gravity * (c.height - p[up]);
+          for (int d = 0; d < 3; ++d) ps.s[d][i] = k0 * sv;
+          ps.s[up][i] = sv;
+        }
+        ++scene.n_material;
+      } else if (valid && !interior) {
+        ps.push_back(id++, Kind::Wall, p, mass, rho0, 0.0);
+        double nn = 0.0;
+        for (int d = 0; d < D; ++d) nn += normal[d] * normal[d];
+        for (int d = 0; d < D; ++d) ps.n[d][ps.size() - 1] = normal[d] / std::sqrt(nn);
+        ++scene.n_wall;
+      }
+      int d = 0;
+      while (d < D && ++k[d] >= nhi[d]) k[d] = nlo[d], ++d;
+      if (d == D) break;
+    }
+  }
+  // The box: the container with its walls plus a margin of one wall depth.
+  for (int d = 0; d < D; ++d) {
+    scene.lo[d] = in_lo[d] - depth - depth;
+    scene.hi[d] = in_hi[d] + depth + depth;
+  }
+  scene.fill_height = c.height;
+  return scene;
+}
+
+template Scene<2> build_column<2>(const Settings&, int);
+template Scene<3> build_column<3>(const Settings&, int);
+
+}  // namespace gransph

@@ -1,0 +1,156 @@
+#include "gransph/time/run.hpp"
+
+#include <petscsys.h>
+#include <petscviewer.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "gransph/core/error.hpp"
+#include "gransph/core/log_events.hpp"
+#include "gransph/io/output_dir.hpp"
+#include "gransph/io/particle_output.hpp"
+#include "gransph/io/time_series.hpp"
+#include "gransph/physics/kernels.hpp"
+#include "gransph/scene/column.hpp"
+
+namespace gransph {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <class Geo, class Kernel>
+RunSummary run_with(const Settings& s, MPI_Comm comm) {
+  constexpr int D = Geo::dim;
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation<Geo, Kernel> sim(s, build_column<D>(s, rank), comm);
+  const auto& scene = sim.scene_info();
+  PetscPrintf(comm,
+              "gransph %s (%s): %s %s scene, %lld material + %lld wall particles, dx = %g m, "
+              "kernel %s with h = %g dx, %d rank(s)\n",
+              GRANSPH_VERSION, GRANSPH_GIT, Geo::name, s.scene.c_str(),
+              static_cast<long long>(scene.n_material), static_cast<long long>(scene.n_wall),
+              s.spacing, to_string(s.kernel), s.h_ratio, size);
+  PetscPrintf(comm, "  material: rho0 = %g kg/m^3, G = %g Pa, nu = %g, K = %g Pa, c1 = %g, c2 = %g Pa, "
+              "wave speed %g m/s\n",
+              s.material.density, s.material.shear_modulus, s.material.poisson_ratio,
+              s.material.bulk_modulus(), s.material.dp_c1, s.material.dp_c2, s.material.wave_speed());
+
+  std::unique_ptr<TimeSeries> series;
+  if (s.write_output) {
+    ensure_directory(s.output_dir);
+    PetscViewer viewer;
+    PetscViewerASCIIOpen(comm, (s.output_dir + "/options_used.txt").c_str(), &viewer);
+    PetscOptionsView(nullptr, viewer);
+    PetscViewerDestroy(&viewer);
+    series = std::make_unique<TimeSeries>(s.output_dir + "/series.csv", rank);
+  }
+
+  RunSummary out;
+  double peak_ke = 0.0;
+  Diagnostics diag = sim.diagnostics();
+  if (series) series->write(diag, 0.0);
+  const auto tstep = std::chrono::steady_clock::now();
+  while (true) {
+    if (sim.time() >= s.time_end) { out.stop_reason = "reached -time_end"; break; }
+    if (sim.step_count() >= s.max_steps) { out.stop_reason = "reached -time_max_steps"; break; }
+    sim.step();
+    const long n = sim.step_count();
+    if (n % s.rebalance_check_every == 0) {
+      const double imb = sim.imbalance();
+      const auto before = sim.rebalance_count();
+      const std::int64_t moved = sim.rebalance_if_needed();
+      if (sim.rebalance_count() != before)
+        PetscPrintf(comm, "  rebalance at step %ld: imbalance %.3f > %.3f, %lld particles moved\n", n,
+                    imb, s.rebalance_threshold, static_cast<long long>(moved));
+    }
+    if (n % s.series_every == 0 || n % s.progress_every == 0) {
+      diag = sim.diagnostics();
+      peak_ke = std::max(peak_ke, diag.kinetic_energy);
+      if (series && n % s.series_every == 0) {
+        LogScope ls(log_events().io);
+        series->write(diag, seconds_since(t0));
+      }
+      if (n % s.progress_every == 0) {
+        const double wall = seconds_since(tstep);
+        const double eta = sim.time() > 0.0 ? wall * (s.time_end - sim.time()) / sim.time() : 0.0;
+        PetscPrintf(comm, "step %7ld  t = %.5e s  dt = %.3e s  KE = %.4e J  vmax = %.3e m/s  "
+                    "wall %.1f s  eta %.0f s\n",
+                    n, sim.time(), sim.last_dt(), diag.kinetic_energy, diag.max_speed, wall, eta);
+      }
+      if (s.stop_at_rest && sim.time() >= s.rest_min_time && peak_ke > 0.0 &&
+          diag.kinetic_energy < s.rest_ratio * peak_ke) {
+        out.stop_reason = "at rest (kinetic energy below -stop_rest_ratio of its peak)";
+        break;
+      }
+    }
+  }
+  out.wall_seconds = seconds_since(tstep);
+  out.final_state = sim.diagnostics();
+  out.rebalances = sim.rebalance_count();
+  out.particle_steps_per_core_second =
+      out.wall_seconds > 0.0 ? static_cast<double>(out.final_state.n_material) * sim.step_count() /
+                                   (out.wall_seconds * size)
+                             : 0.0;
+
+  const auto rows = gather_particles(sim.particles(), comm);
+  if (rank == 0) {
+    for (const auto& r : rows) {
+      if (r[1] != 0.0) continue;
+      out.runout = std::max(out.runout, r[2] + 0.5 * s.spacing);
+      out.final_height = std::max(out.final_height, r[2 + D - 1] + 0.5 * s.spacing);
+    }
+  }
+  MPI_Bcast(&out.runout, 1, MPI_DOUBLE, 0, comm);
+  MPI_Bcast(&out.final_height, 1, MPI_DOUBLE, 0, comm);
+  if (s.write_output && rank == 0) {
+    LogScope ls(log_events().io);
+    write_particles_csv<D>(s.output_dir + "/particles_final.csv", rows);
+    const std::string tmp = s.output_dir + "/summary.txt.part";
+    if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+      std::fprintf(f, "geometry: %s\nscene: %s\nranks: %d\nsteps: %ld\nsimulated_time_s: %.6g\n"
+                   "stop_reason: %s\nwall_seconds: %.3f\nparticle_steps_per_core_second: %.4g\n"
+                   "n_material: %lld\nrunout_m: %.5g\nfinal_height_m: %.5g\ninitial_length_m: %.5g\n"
+                   "initial_height_m: %.5g\nkinetic_energy_J: %.6g\nrebalances: %lld\n",
+                   Geo::name, s.scene.c_str(), size, sim.step_count(), sim.time(), out.stop_reason.c_str(),
+                   out.wall_seconds, out.particle_steps_per_core_second,
+                   static_cast<long long>(out.final_state.n_material), out.runout, out.final_height,
+                   s.column.length, s.column.height, out.final_state.kinetic_energy,
+                   static_cast<long long>(out.rebalances));
+      std::fclose(f);
+      commit_file(tmp, s.output_dir + "/summary.txt");
+    }
+  }
+  PetscPrintf(comm, "done: %s after %ld steps, t = %.5g s, wall %.2f s, %.3g particle-steps/s/core; "
+              "run-out %.4g m, height %.4g m\n",
+              out.stop_reason.c_str(), sim.step_count(), sim.time(), out.wall_seconds,
+              out.particle_steps_per_core_second, out.runout, out.final_height);
+  return out;
+}
+
+template <class Geo>
+RunSummary dispatch_kernel(const Settings& s, MPI_Comm comm) {
+  constexpr int D = Geo::dim;
+  switch (s.kernel) {
+    case KernelType::WendlandC2: return run_with<Geo, WendlandC2<D>>(s, comm);
+    case KernelType::CubicSpline: return run_with<Geo, CubicSpline<D>>(s, comm);
+    case KernelType::Quintic: return run_with<Geo, QuinticSpline<D>>(s, comm);
+  }
+  throw InputError("option -kernel_type: unknown kernel");
+}
+
+}  // namespace
+
+RunSummary run_simulation(const Settings& s, MPI_Comm comm) {
+  return s.dim == 2 ? dispatch_kernel<PlaneStrain>(s, comm) : dispatch_kernel<ThreeD>(s, comm);
+}
+
+}  // namespace gransph

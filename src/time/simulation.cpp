@@ -1,0 +1,235 @@
+#include "gransph/time/simulation.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "gransph/core/error.hpp"
+#include "gransph/core/log_events.hpp"
+#include "gransph/geometry/dimension.hpp"
+#include "gransph/physics/kernels.hpp"
+#include "gransph/physics/walls.hpp"
+
+namespace gransph {
+
+template <class Geo, class Kernel>
+Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MPI_Comm comm)
+    : settings_(settings),
+      comm_(comm),
+      scene_(),
+      grid_(scene.lo, scene.hi, Kernel::support * settings.smoothing_length()),
+      decomp_(comm),
+      ps_(std::move(scene.particles)),
+      kernel_(settings.smoothing_length()),
+      material_(settings.material) {
+  scene_.lo = scene.lo;
+  scene_.hi = scene.hi;
+  scene_.n_material = scene.n_material;
+  scene_.n_wall = scene.n_wall;
+  scene_.fill_height = scene.fill_height;
+  ps_.n_owned = ps_.size();
+  check_state();
+  LogScope ls(log_events().rebalance);
+  decomp_.partition(grid_, ps_, false);
+  halo_.migrate(ps_, grid_, decomp_);
+}
+
+template <class Geo, class Kernel>
+double Simulation<Geo, Kernel>::stable_dt() const {
+  double vmax2 = 0.0;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    if (ps_.kind[i] != Kind::Material) continue;
+    double v2 = 0.0;
+    for (int d = 0; d < D; ++d) v2 += ps_.v[d][i] * ps_.v[d][i];
+    vmax2 = std::max(vmax2, v2);
+  }
+  const double h = kernel_.h;
+  double dt = settings_.cfl * h / (settings_.material.wave_speed() + std::sqrt(vmax2));
+  if (max_accel_ > 0.0) dt = std::min(dt, 0.25 * std::sqrt(h / max_accel_));
+  // Exact minimum over ranks: every rank takes the same step.
+  MPI_Allreduce(MPI_IN_PLACE, &dt, 1, MPI_DOUBLE, MPI_MIN, comm_);
+  return dt;
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::step() {
+  const auto& ev = log_events();
+  {
+    LogScope ls(ev.migrate);
+    halo_.migrate(ps_, grid_, decomp_);
+  }
+  {
+    LogScope ls(ev.neighbours);
+    sort_by_cell(grid_, ps_, 0, ps_.n_owned);
+  }
+  {
+    LogScope ls(ev.halo);
+    halo_.exchange_ghosts(ps_, grid_, decomp_);
+  }
+  {
+    LogScope ls(ev.neighbours);
+    cells_.build(grid_, ps_);
+  }
+  const double K = settings_.material.bulk_modulus();
+  {
+    LogScope ls(ev.walls);
+    extrapolate_to_walls(ps_, cells_, kernel_, settings_.wall, settings_.gravity,
+                         settings_.material.density, K);
+  }
+  {
+    LogScope ls(ev.halo);
+    std::vector<std::vector<double>*> f;
+    for (auto& c : ps_.v) f.push_back(&c);
+    for (auto& c : ps_.s) f.push_back(&c);
+    f.push_back(&ps_.rho);
+    halo_.update_ghosts(ps_, f, decomp_);
+  }
+  dt_ = stable_dt();
+  const bool summation = settings_.density == DensityMethod::Summation;
+  {
+    LogScope ls(ev.rates);
+    compute_rates(ps_, cells_, kernel_, settings_.gradient_correction, summation, rates_);
+  }
+  {
+    LogScope ls(ev.stress);
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (ps_.kind[i] != Kind::Material) continue;
+      const auto& g = rates_.grad_v[i];
+      double L[3][3] = {};
+      double div = 0.0;
+      for (int a = 0; a < D; ++a) {
+        div += g[a * D + a];
+        for (int b = 0; b < D; ++b) L[a][b] = g[a * D + b];
+      }
+      ps_.rho[i] = summation ? rates_.rho_sum[i] : ps_.rho[i] * (1.0 - div * dt_);
+      double s[6];
+      for (int c = 0; c < 6; ++c) s[c] = ps_.s[c][i];
+      ps_.plastic_strain[i] += material_.update(s, L, dt_);
+      for (int c = 0; c < 6; ++c) ps_.s[c][i] = s[c];
+    }
+  }
+  {
+    LogScope ls(ev.halo);
+    std::vector<std::vector<double>*> f;
+    for (auto& c : ps_.s) f.push_back(&c);
+    f.push_back(&ps_.rho);
+    halo_.update_ghosts(ps_, f, decomp_);
+  }
+  {
+    LogScope ls(ev.forces);
+    compute_forces(ps_, cells_, kernel_,
+                   ViscosityParams{settings_.viscosity_alpha, settings_.viscosity_beta,
+                                   settings_.material.wave_speed()},
+                   forces_);
+  }
+  {
+    LogScope ls(ev.integrate);
+    const double damping = time_ < settings_.damping_end ? settings_.damping : 0.0;
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (ps_.kind[i] != Kind::Material) continue;
+      forces_.a[D - 1][i] -= settings_.gravity;
+      for (int d = 0; d < D; ++d) forces_.a[d][i] -= damping * ps_.v[d][i];
+    }
+    if (settings_.wall == WallCondition::Coulomb) apply_wall_friction(ps_, forces_, settings_.wall_friction, dt_);
+    double amax2 = 0.0;
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (ps_.kind[i] != Kind::Material) continue;
+      double a2 = 0.0;
+      for (int d = 0; d < D; ++d) {
+        a2 += forces_.a[d][i] * forces_.a[d][i];
+        ps_.v[d][i] += forces_.a[d][i] * dt_;
+        ps_.x[d][i] += ps_.v[d][i] * dt_;
+      }
+      amax2 = std::max(amax2, a2);
+    }
+    max_accel_ = std::sqrt(amax2);
+    MPI_Allreduce(MPI_IN_PLACE, &max_accel_, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  }
+  time_ += dt_;
+  ++step_;
+  check_state();
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::check_state() const {
+  // Smallest global id of a particle that is non-finite or outside the box, on any rank.
+  std::int64_t bad = std::numeric_limits<std::int64_t>::max();
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    std::array<double, D> p;
+    bool finite = std::isfinite(ps_.rho[i]);
+    for (int d = 0; d < D; ++d) {
+      p[d] = ps_.x[d][i];
+      finite = finite && std::isfinite(p[d]) && std::isfinite(ps_.v[d][i]);
+    }
+    if (!finite || !grid_.contains(p)) bad = std::min(bad, ps_.gid[i]);
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_INT64_T, MPI_MIN, comm_);
+  if (bad != std::numeric_limits<std::int64_t>::max())
+    throw RunError("step " + std::to_string(step_) + " (t = " + std::to_string(time_) +
+                   " s): particle " + std::to_string(bad) +
+                   " became non-finite or left the domain; reduce -time_cfl or check the scene");
+}
+
+template <class Geo, class Kernel>
+Diagnostics Simulation<Geo, Kernel>::diagnostics() const {
+  Diagnostics g;
+  g.time = time_;
+  g.dt = dt_;
+  g.step = step_;
+  double sums[5] = {0, 0, 0, 0, 0};  // KE, momentum x3, mass
+  double vmax = 0.0;
+  std::int64_t counts[2] = {0, static_cast<std::int64_t>(ps_.n_owned)};
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    if (ps_.kind[i] != Kind::Material) continue;
+    ++counts[0];
+    double v2 = 0.0;
+    for (int d = 0; d < D; ++d) {
+      v2 += ps_.v[d][i] * ps_.v[d][i];
+      sums[1 + d] += ps_.mass[i] * ps_.v[d][i];
+    }
+    sums[0] += 0.5 * ps_.mass[i] * v2;
+    sums[4] += ps_.mass[i];
+    vmax = std::max(vmax, std::sqrt(v2));
+  }
+  MPI_Allreduce(MPI_IN_PLACE, sums, 5, MPI_DOUBLE, MPI_SUM, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_SUM, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, &vmax, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  g.kinetic_energy = sums[0];
+  g.momentum = {sums[1], sums[2], sums[3]};
+  g.mass = sums[4];
+  g.n_material = counts[0];
+  g.n_total = counts[1];
+  g.max_speed = vmax;
+  return g;
+}
+
+template <class Geo, class Kernel>
+double Simulation<Geo, Kernel>::imbalance() const {
+  double work = 0.0;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) work += particle_work(ps_.kind[i]);
+  double mx = work, sum = work;
+  MPI_Allreduce(MPI_IN_PLACE, &mx, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
+  const double mean = sum / decomp_.size();
+  return mean > 0.0 ? mx / mean : 1.0;
+}
+
+template <class Geo, class Kernel>
+std::int64_t Simulation<Geo, Kernel>::rebalance_if_needed() {
+  if (decomp_.size() == 1 || imbalance() <= settings_.rebalance_threshold) return 0;
+  LogScope ls(log_events().rebalance);
+  ps_.resize(ps_.n_owned);
+  const std::int64_t moved = decomp_.partition(grid_, ps_, true);
+  halo_.migrate(ps_, grid_, decomp_);
+  ++rebalances_;
+  return moved;
+}
+
+template class Simulation<PlaneStrain, WendlandC2<2>>;
+template class Simulation<PlaneStrain, CubicSpline<2>>;
+template class Simulation<PlaneStrain, QuinticSpline<2>>;
+template class Simulation<ThreeD, WendlandC2<3>>;
+template class Simulation<ThreeD, CubicSpline<3>>;
+template class Simulation<ThreeD, QuinticSpline<3>>;
+
+}  // namespace gransph

@@ -1,0 +1,32 @@
+find_package(GTest REQUIRED)
+
+# Every test binary initialises PETSc (and so MPI) in its own main.
+add_library(gransph_test_main STATIC test_main.cpp)
+target_link_libraries(gransph_test_main PUBLIC gransph_lib GTest::gtest)
+
+set(MPIEXEC_ROOT_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+
+function(gransph_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE gransph_test_main)
+endfunction()
+
+foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest)
+  gransph_test(${t})
+  add_test(NAME ${t} COMMAND ${t})
+  set_tests_properties(${t} PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
+endforeach()
+
+gransph_test(test_parallel)
+add_test(NAME test_parallel_2ranks
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:test_parallel>)
+add_test(NAME test_parallel_4ranks_oversubscribed
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 4 --oversubscribe $<TARGET_FILE:test_parallel>)
+set_tests_properties(test_parallel_2ranks test_parallel_4ranks_oversubscribed
+                     PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)
+
+add_test(NAME test_bad_options
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_options.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
+add_test(NAME test_inputs_run
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inputs_run.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_bad_options test_inputs_run PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")

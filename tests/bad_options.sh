@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Bad input: each case must exit non-zero with one line on stderr naming the option, and must
+# leave an existing output directory untouched.
+set -u
+exe=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+out="$work/out"
+mkdir -p "$out"
+echo sentinel > "$out/series.csv"
+fail=0
+check() {
+  local name=$1
+  shift
+  "$exe" -options_file "$src/inputs/column-bui2008.opts" -output_dir "$out" -time_max_steps 5 "$@" \
+    > "$work/stdout" 2> "$work/stderr"
+  local rc=$?
+  local lines
+  lines=$(wc -l < "$work/stderr")
+  if [ "$rc" -eq 0 ]; then echo "FAIL ($*): exit code 0"; fail=1; return; fi
+  if [ "$lines" -ne 1 ]; then echo "FAIL ($*): $lines lines on stderr:"; cat "$work/stderr"; fail=1; return; fi
+  if ! grep -q -- "$name" "$work/stderr"; then echo "FAIL ($*): message does not name $name:"; cat "$work/stderr"; fail=1; return; fi
+  if [ "$(cat "$out/series.csv")" != sentinel ] || [ "$(ls "$out")" != series.csv ]; then
+    echo "FAIL ($*): output directory was touched"; fail=1; return
+  fi
+  echo "ok   ($*): $(cat "$work/stderr")"
+}
+check -particle_spacing -particle_spacing -0.01
+check -particle_spacing -particle_spacing abc
+check -material_friction_angle -material_friction_angle 95
+check -material_friction_angle -material_friction_angle 0
+check -material_poisson_ratio -material_poisson_ratio 0.5
+check -material_poisson_ratio -material_poisson_ratio -1.2
+check -particle_spacng -particle_spacng 0.01
+check -kernel_type -kernel_type gaussian
+check -wall_condition -wall_condition sticky
+check -scene_dim -scene_dim 4
+check -column_domain_length -column_domain_length 0.1
+check -time_cfl -time_cfl 2
+check -particle_spacing -particle_spacing 0.08
+check "does/not/exist.opts" -options_file "$work/does/not/exist.opts"
+exit $fail

@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Every input in inputs/ parses and runs a few steps (on 2 ranks), writing its outputs.
+set -u
+exe=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail=0
+for f in "$src"/inputs/*.opts "$src"/inputs/*.yaml; do
+  [ -e "$f" ] || continue
+  name=$(basename "$f")
+  case "$f" in *.yaml) flag=-options_file_yaml ;; *) flag=-options_file ;; esac
+  if mpiexec -n 2 --oversubscribe "$exe" $flag "$f" -time_max_steps 20 -output_dir "$work/$name" \
+       > "$work/$name.log" 2>&1 \
+     && [ -s "$work/$name/series.csv" ] && [ -s "$work/$name/particles_final.csv" ] \
+     && [ -s "$work/$name/summary.txt" ]; then
+    echo "ok   $name"
+  else
+    echo "FAIL $name"; tail -5 "$work/$name.log"; fail=1
+  fi
+done
+exit $fail

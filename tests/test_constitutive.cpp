@@ -1,0 +1,107 @@
+// Jaumann rate and Drucker-Prager return (thesis eqs. 3.2.18-3.2.27).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "gransph/physics/constitutive.hpp"
+
+using namespace gransph;
+
+namespace {
+
+MaterialSettings pellets() { return MaterialSettings{}; }  // thesis pellets: G 2 MPa, nu 0.4, c1 1.05
+
+double first_invariant(const double s[6]) { return s[0] + s[1] + s[2]; }
+double second_invariant_dev(const double s[6]) {
+  const double q = DruckerPragerMaterial::von_mises(s);
+  return q * q / 3.0;
+}
+double det3(const double s[6]) {
+  return s[0] * (s[1] * s[2] - s[4] * s[4]) - s[3] * (s[3] * s[2] - s[4] * s[5]) +
+         s[5] * (s[3] * s[4] - s[1] * s[5]);
+}
+
+}  // namespace
+
+TEST(Jaumann, RigidRotationKeepsStressInvariants) {
+  // A rigid spin about z: L = [[0,-w,0],[w,0,0],[0,0,0]] has no strain rate, only rotation.
+  DruckerPragerMaterial m(pellets());
+  m.c1 = 1e6;  // keep the return out of the way: this tests the rate alone
+  double s[6] = {-3e4, -1e4, -2e4, 5e3, 0.0, 0.0};
+  const double I1 = first_invariant(s), J2 = second_invariant_dev(s), I3 = det3(s);
+  const double w = 2.0, dt = 1e-4;
+  const double L[3][3] = {{0, -w, 0}, {w, 0, 0}, {0, 0, 0}};
+  for (int k = 0; k < 5000; ++k) m.update(s, L, dt);  // one radian
+  EXPECT_NEAR(first_invariant(s), I1, 1e-12 * std::abs(I1));
+  EXPECT_NEAR(second_invariant_dev(s), J2, 1e-3 * J2);
+  EXPECT_NEAR(det3(s), I3, 1e-3 * std::abs(I3));
+  // ... while the components did rotate (the shear changed sign region): not a no-op.
+  EXPECT_GT(std::abs(s[3] - 5e3), 1e3);
+}
+
+TEST(Jaumann, RotationTurnsPrincipalAxesWithTheBody) {
+  // Uniaxial stress along x rotated by a quarter turn about z ends up along y.
+  DruckerPragerMaterial m(pellets());
+  m.c1 = 1e6;
+  double s[6] = {-1e4, 0, 0, 0, 0, 0};
+  const double w = 1.0, n = 20000, dt = (M_PI / 2) / w / n;
+  const double L[3][3] = {{0, -w, 0}, {w, 0, 0}, {0, 0, 0}};
+  for (int k = 0; k < n; ++k) m.update(s, L, dt);
+  EXPECT_NEAR(s[1], -1e4, 2.0);
+  EXPECT_NEAR(s[0], 0.0, 2.0);
+}
+
+TEST(DruckerPrager, ElasticStressIsUntouched) {
+  DruckerPragerMaterial m(pellets());
+  double t[3][3] = {{1e3, 2e2, 0}, {2e2, -5e2, 0}, {0, 0, -5e2}};
+  double p = 1e4;  // q ~ 1.6e3 << c1 p = 1.05e4
+  double before[3][3];
+  std::copy(&t[0][0], &t[0][0] + 9, &before[0][0]);
+  EXPECT_EQ(m.return_to_yield(t, p), 0.0);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) EXPECT_EQ(t[a][b], before[a][b]);
+  EXPECT_EQ(p, 1e4);
+}
+
+TEST(DruckerPrager, TrialStressReturnsOntoTheSurface) {
+  DruckerPragerMaterial m(pellets());
+  m.c2 = 500.0;
+  double t[3][3] = {{4e4, 1e4, 0}, {1e4, -1e4, 3e3}, {0, 3e3, -3e4}};
+  double p = 2e4;
+  const double y = m.c1 * p + m.c2;
+  double dir0 = t[0][1] / t[0][0];
+  EXPECT_GT(m.return_to_yield(t, p), 0.0);
+  double s[6] = {t[0][0] - p, t[1][1] - p, t[2][2] - p, t[0][1], t[1][2], t[0][2]};
+  EXPECT_NEAR(DruckerPragerMaterial::von_mises(s), y, 1e-9 * y);
+  EXPECT_NEAR(DruckerPragerMaterial::pressure(s), 2e4, 1e-9);
+  EXPECT_NEAR(t[0][1] / t[0][0], dir0, 1e-12);  // radial: the deviator keeps its direction
+}
+
+TEST(DruckerPrager, TensionIsCutOffAtTheApex) {
+  DruckerPragerMaterial m(pellets());
+  double t[3][3] = {{1e3, 0, 0}, {0, -1e3, 0}, {0, 0, 0}};
+  double p = -200.0;  // cohesionless: no tension
+  m.return_to_yield(t, p);
+  EXPECT_EQ(p, 0.0);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) EXPECT_EQ(t[a][b], 0.0);
+}
+
+TEST(DruckerPrager, MohrCoulombMatchesTriaxialCompressionSlope) {
+  double c1 = 0, c2 = 0;
+  drucker_prager_from_mohr_coulomb(30.0, 1000.0, DruckerPragerFit::Compression, c1, c2);
+  EXPECT_NEAR(c1, 1.2, 1e-12);  // M = 6 sin(phi)/(3 - sin(phi)) = 1.2 at 30 degrees
+  EXPECT_NEAR(c2, 6.0 * 1000.0 * std::cos(M_PI / 6) / 2.5, 1e-9);
+  // The plane-strain fit gives a smaller cone.
+  double p1 = 0, p2 = 0;
+  drucker_prager_from_mohr_coulomb(30.0, 1000.0, DruckerPragerFit::PlaneStrain, p1, p2);
+  EXPECT_LT(p1, c1);
+  EXPECT_NEAR(p1, 3.0 * std::sqrt(3.0) * std::tan(M_PI / 6) / std::sqrt(9.0 + 12.0 / 3.0), 1e-12);
+}
+
+TEST(Material, ElasticConstantsUseCorrectYoungModulus) {
+  MaterialSettings m;  // G = 2 MPa, nu = 0.4
+  EXPECT_NEAR(m.young_modulus(), 5.6e6, 1e-6);         // E = 2G(1+nu), not 2G(1-nu)
+  EXPECT_NEAR(m.bulk_modulus(), 5.6e6 / 0.6, 1e-6);    // K = E / (3(1-2nu))
+  EXPECT_NEAR(m.wave_speed(), std::sqrt((5.6e6 / 0.6 + 4.0 / 3.0 * 2e6) / 2260.0), 1e-9);
+}

@@ -1,0 +1,162 @@
+// Decomposition tests, run under mpiexec with 2 (and 4, oversubscribed) ranks.
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+
+#include "gransph/geometry/dimension.hpp"
+#include "gransph/physics/kernels.hpp"
+#include "gransph/scene/column.hpp"
+#include "gransph/time/simulation.hpp"
+#include "test_support.hpp"
+
+using namespace gransph;
+
+namespace {
+
+int world_rank() {
+  int r = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &r);
+  return r;
+}
+int world_size() {
+  int r = 0;
+  MPI_Comm_size(MPI_COMM_WORLD, &r);
+  return r;
+}
+
+/// Run `steps` steps of the small column on `comm` and return the gathered state (rank 0 of comm).
+template <class Geo, class Kernel>
+std::vector<double> run_on(MPI_Comm comm, const Settings& s, int steps) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  Simulation<Geo, Kernel> sim(s, build_column<Geo::dim>(s, rank), comm);
+  for (int k = 0; k < steps; ++k) sim.step();
+  // The split is real: every rank owns material.
+  std::int64_t material = 0;
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) material += sim.particles().kind[i] == Kind::Material;
+  EXPECT_GT(material, 0);
+  return test::gathered_state(sim.particles(), comm);
+}
+
+template <class Geo, class Kernel>
+void check_rank_invariance(const Settings& s, int steps) {
+  // Reference: every rank alone; then the world, and (with >= 3 ranks) a 2- and 3-rank subset.
+  const auto reference = run_on<Geo, Kernel>(MPI_COMM_SELF, s, steps);
+  ASSERT_FALSE(reference.empty());
+  for (int n = 2; n <= world_size(); ++n) {
+    MPI_Comm sub;
+    MPI_Comm_split(MPI_COMM_WORLD, world_rank() < n ? 0 : MPI_UNDEFINED, world_rank(), &sub);
+    if (sub == MPI_COMM_NULL) continue;
+    const auto state = run_on<Geo, Kernel>(sub, s, steps);
+    if (world_rank() == 0) {
+      EXPECT_TRUE(test::bitwise_equal(state, reference)) << "on " << n << " ranks";
+    }
+    MPI_Comm_free(&sub);
+  }
+}
+
+}  // namespace
+
+TEST(Parallel, ColumnCollapseBitIdenticalAcrossRankCounts2D) {
+  check_rank_invariance<PlaneStrain, WendlandC2<2>>(test::small_column(2), 200);
+}
+
+TEST(Parallel, ColumnCollapseBitIdenticalAcrossRankCounts3D) {
+  Settings s = test::small_column(3);
+  s.wall = WallCondition::Coulomb;
+  s.wall_friction = 0.4;
+  check_rank_invariance<ThreeD, WendlandC2<3>>(s, 60);
+}
+
+TEST(Parallel, HaloHoldsEveryParticleNearABoundaryExactlyOnce) {
+  const Settings s = test::small_column(2);
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, world_rank()), MPI_COMM_WORLD);
+  sim.step();  // builds ghosts
+  const auto& ps = sim.particles();
+  const auto& grid = sim.grid();
+  const auto& dec = sim.decomposition();
+  // Expected ghosts: every particle of another rank in a cell adjacent to one of my cells.
+  auto cell_of = [&](double x, double y) { return grid.key({grid.coord(0, x), grid.coord(1, y)}); };
+  auto near_mine = [&](double x, double y) {
+    const auto c = grid.coords(cell_of(x, y));
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int cx = c[0] + dx, cy = c[1] + dy;
+        if (cx < 0 || cy < 0 || cx >= grid.dims[0] || cy >= grid.dims[1]) continue;
+        if (dec.owner(grid.key({cx, cy})) == world_rank()) return true;
+      }
+    return false;
+  };
+  // All particles everywhere (positions as of the ghost exchange are the ghosts' own).
+  std::vector<double> mine;
+  for (std::size_t i = ps.n_owned; i < ps.size(); ++i) mine.push_back(static_cast<double>(ps.gid[i]));
+  std::multiset<std::int64_t> ghosts;
+  for (double g : mine) ghosts.insert(static_cast<std::int64_t>(g));
+  for (auto g : ghosts) EXPECT_EQ(ghosts.count(g), 1u) << "ghost " << g << " duplicated";
+  for (std::size_t i = ps.n_owned; i < ps.size(); ++i) {
+    EXPECT_NE(dec.owner(cell_of(ps.x[0][i], ps.x[1][i])), world_rank()) << "ghost of an owned cell";
+    EXPECT_TRUE(near_mine(ps.x[0][i], ps.x[1][i])) << "ghost " << ps.gid[i] << " not near my cells";
+  }
+  // Completeness: count, over all ranks, the particles that should be my ghosts.
+  std::int64_t expected = 0;
+  std::vector<double> all_x, all_y;
+  std::vector<int> all_owner;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    all_x.push_back(ps.x[0][i]);
+    all_y.push_back(ps.x[1][i]);
+  }
+  int n = static_cast<int>(all_x.size()), size = world_size();
+  std::vector<int> counts(size), displs(size);
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
+  int total = 0;
+  for (int r = 0; r < size; ++r) displs[r] = total, total += counts[r];
+  std::vector<double> gx(total), gy(total);
+  MPI_Allgatherv(all_x.data(), n, MPI_DOUBLE, gx.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  MPI_Allgatherv(all_y.data(), n, MPI_DOUBLE, gy.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  for (int k = 0; k < total; ++k)
+    if (dec.owner(cell_of(gx[k], gy[k])) != world_rank() && near_mine(gx[k], gy[k])) ++expected;
+  EXPECT_EQ(static_cast<std::int64_t>(ps.n_ghost()), expected);
+}
+
+TEST(Parallel, MigrationKeepsCountAndMass) {
+  Settings s = test::small_column(2);
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, world_rank()), MPI_COMM_WORLD);
+  const Diagnostics before = sim.diagnostics();
+  // Push every material particle sideways by two cells: many change owner.
+  auto& ps = sim.particles();
+  for (std::size_t i = 0; i < ps.n_owned; ++i)
+    if (ps.kind[i] == Kind::Material) ps.x[0][i] += 2.0 * sim.grid().cell_size;
+  sim.step();
+  const Diagnostics after = sim.diagnostics();
+  EXPECT_EQ(after.n_total, before.n_total);
+  EXPECT_EQ(after.n_material, before.n_material);
+  EXPECT_DOUBLE_EQ(after.mass, before.mass);
+  // Every owned particle lies in a cell this rank owns, and ids are unique across ranks.
+  for (std::size_t i = 0; i < ps.n_owned; ++i)
+    EXPECT_EQ(sim.decomposition().owner(sim.grid().key({sim.grid().coord(0, ps.x[0][i]), sim.grid().coord(1, ps.x[1][i])})),
+              world_rank());
+  std::int64_t sum_ids = 0, expect_ids = 0;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) sum_ids += ps.gid[i];
+  MPI_Allreduce(MPI_IN_PLACE, &sum_ids, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  for (std::int64_t g = 0; g < after.n_total; ++g) expect_ids += g;
+  EXPECT_EQ(sum_ids, expect_ids);
+}
+
+TEST(Parallel, ImbalancedStartIsRebalanced) {
+  Settings s = test::small_column(2);
+  s.rebalance_threshold = 1.1;
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, world_rank()), MPI_COMM_WORLD);
+  // Make the load lopsided: move all material to the far end of the floor, where the initial
+  // partition gave little work.
+  auto& ps = sim.particles();
+  for (std::size_t i = 0; i < ps.n_owned; ++i)
+    if (ps.kind[i] == Kind::Material) ps.x[0][i] += 0.18;
+  sim.step();
+  const double before = sim.imbalance();
+  ASSERT_GT(before, s.rebalance_threshold);
+  sim.rebalance_if_needed();
+  sim.step();
+  EXPECT_EQ(sim.rebalance_count(), 1);
+  EXPECT_LE(sim.imbalance(), s.rebalance_threshold) << "was " << before;
+}

@@ -1,0 +1,79 @@
+#pragma once
+// Small scenes and helpers shared by the tests.
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "gransph/core/settings.hpp"
+#include "gransph/scene/column.hpp"
+#include "gransph/time/simulation.hpp"
+
+namespace gransph::test {
+
+/// A small plane-strain collapse (Bui-like material), quick enough for unit tests.
+inline Settings small_column(int dim = 2) {
+  Settings s;
+  s.dim = dim;
+  s.spacing = dim == 2 ? 0.005 : 0.01;
+  s.column.length = 0.1;
+  s.column.height = 0.05;
+  s.column.width = 0.04;
+  s.column.domain_length = 0.3;
+  if (dim == 3) {  // enough material that every rank of a 4-way split owns some
+    s.column.height = 0.08;
+    s.column.width = 0.06;
+    s.column.domain_length = 0.16;
+  }
+  s.material.density = 2650.0;
+  s.material.shear_modulus = 3.23e5;
+  s.material.poisson_ratio = 0.3;
+  drucker_prager_from_mohr_coulomb(19.8, 0.0, DruckerPragerFit::PlaneStrain, s.material.dp_c1,
+                                   s.material.dp_c2);
+  s.wall = WallCondition::NoSlip;
+  s.geostatic = true;
+  s.write_output = false;
+  return s;
+}
+
+/// The raw state of all owned particles (gid, x, v, rho, stress, plastic strain) in global-id
+/// order, gathered on rank 0 (empty elsewhere).
+template <int D>
+std::vector<double> gathered_state(const ParticleSet<D>& ps, MPI_Comm comm) {
+  constexpr int cols = 1 + 2 * D + 1 + 6 + 1;
+  std::vector<double> mine;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    mine.push_back(static_cast<double>(ps.gid[i]));
+    for (int d = 0; d < D; ++d) mine.push_back(ps.x[d][i]);
+    for (int d = 0; d < D; ++d) mine.push_back(ps.v[d][i]);
+    mine.push_back(ps.rho[i]);
+    for (int c = 0; c < 6; ++c) mine.push_back(ps.s[c][i]);
+    mine.push_back(ps.plastic_strain[i]);
+  }
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  int n = static_cast<int>(mine.size());
+  std::vector<int> counts(size), displs(size);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  std::vector<double> all;
+  if (rank == 0) {
+    int off = 0;
+    for (int r = 0; r < size; ++r) displs[r] = off, off += counts[r];
+    all.resize(off);
+  }
+  MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm);
+  std::vector<std::vector<double>> rows;
+  for (std::size_t k = 0; k + cols <= all.size(); k += cols) rows.emplace_back(all.begin() + k, all.begin() + k + cols);
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
+  std::vector<double> flat;
+  for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
+  return flat;
+}
+
+inline bool bitwise_equal(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+}  // namespace gransph::test
