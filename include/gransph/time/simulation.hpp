@@ -19,6 +19,16 @@
 
 namespace gransph {
 
+/// Everything besides the particles that a step depends on: restoring it (with the particles)
+/// continues a run exactly.
+struct Clock {
+  double time = 0.0;
+  double dt = 0.0;         // last step's dt
+  double max_accel = 0.0;  // last step's largest acceleration: it limits the next dt
+  long step = 0;
+  std::int64_t rebalances = 0;
+};
+
 /// Global (all-rank) summary of the state, for time series and end conditions.
 struct Diagnostics {
   double time = 0.0, dt = 0.0;
@@ -50,6 +60,14 @@ class Simulation {
   double time() const { return time_; }
   long step_count() const { return step_; }
   double last_dt() const { return dt_; }
+  Clock clock() const { return Clock{time_, dt_, max_accel_, step_, rebalances_}; }
+  void restore_clock(const Clock& c) {
+    time_ = c.time;
+    dt_ = c.dt;
+    max_accel_ = c.max_accel;
+    step_ = c.step;
+    rebalances_ = c.rebalances;
+  }
   /// Measured load imbalance: max over ranks of work / mean work.
   double imbalance() const;
   /// Repartition if the imbalance exceeds the threshold; returns particles moved (0: none).
