@@ -27,6 +27,8 @@ struct Clock {
   double max_accel = 0.0;  // last step's largest acceleration: it limits the next dt
   long step = 0;
   std::int64_t rebalances = 0;
+  double removed_mass = 0.0;      // material removed through an outflow (kg), all ranks
+  std::int64_t removed_count = 0; // material particles removed, all ranks
 };
 
 /// Global (all-rank) summary of the state, for time series and end conditions.
@@ -60,13 +62,49 @@ class Simulation {
   double time() const { return time_; }
   long step_count() const { return step_; }
   double last_dt() const { return dt_; }
-  Clock clock() const { return Clock{time_, dt_, max_accel_, step_, rebalances_}; }
+  Clock clock() const {
+    return Clock{time_, dt_, max_accel_, step_, rebalances_, removed_mass_, removed_count_};
+  }
   void restore_clock(const Clock& c) {
     time_ = c.time;
     dt_ = c.dt;
     max_accel_ = c.max_accel;
     step_ = c.step;
     rebalances_ = c.rebalances;
+    removed_mass_ = c.removed_mass;
+    removed_count_ = c.removed_count;
+  }
+
+  /// Remove the owned particles for which pred(particles, i) is true (e.g. material that has
+  /// left through an outlet, or the gate wall of an outlet being opened). Material removed is
+  /// added to the tally. Collective; returns the global number removed.
+  template <class Pred>
+  std::int64_t remove_particles(Pred&& pred) {
+    std::vector<std::size_t> keep;
+    keep.reserve(ps_.n_owned);
+    double mass = 0.0;
+    std::int64_t material = 0, removed = 0;
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (pred(static_cast<const ParticleSet<D>&>(ps_), i)) {
+        ++removed;
+        if (ps_.kind[i] == Kind::Material) mass += ps_.mass[i], ++material;
+      } else {
+        keep.push_back(i);
+      }
+    }
+    if (removed > 0) {
+      ps_.resize(ps_.n_owned);
+      ps_.permute(0, keep);
+      ps_.resize(keep.size());
+      ps_.n_owned = keep.size();
+    }
+    double m_sum = mass;
+    std::int64_t counts[2] = {material, removed};
+    MPI_Allreduce(MPI_IN_PLACE, &m_sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
+    MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_SUM, comm_);
+    removed_mass_ += m_sum;
+    removed_count_ += counts[0];
+    return counts[1];
   }
   /// Measured load imbalance: max over ranks of work / mean work.
   double imbalance() const;
@@ -94,6 +132,8 @@ class Simulation {
   double time_ = 0.0, dt_ = 0.0, max_accel_ = 0.0;
   long step_ = 0;
   std::int64_t rebalances_ = 0;
+  double removed_mass_ = 0.0;
+  std::int64_t removed_count_ = 0;
 };
 
 }  // namespace gransph
