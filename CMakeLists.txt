@@ -43,10 +43,15 @@ add_library(gransph_lib
   src/core/settings.cpp
   src/core/log_events.cpp
   src/scene/column.cpp
+  src/scene/silo.cpp
+  src/scene/silo_control.cpp
   src/parallel/decomposition.cpp
   src/parallel/halo.cpp
   src/io/time_series.cpp
   src/io/particle_output.cpp
+  src/io/checkpoint.cpp
+  src/io/checkpoint_h5.cpp
+  src/io/snapshot.cpp
   src/time/simulation.cpp
   src/time/run.cpp
 )

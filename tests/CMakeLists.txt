@@ -30,3 +30,13 @@ add_test(NAME test_bad_options
 add_test(NAME test_inputs_run
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inputs_run.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_bad_options test_inputs_run PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
+
+# Checkpoint/restart: 1 rank, 2 ranks, and 3 ranks oversubscribed (written on 2, read on 1 and 3).
+gransph_test(test_checkpoint)
+add_test(NAME test_checkpoint COMMAND test_checkpoint)
+add_test(NAME test_checkpoint_2ranks
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:test_checkpoint>)
+add_test(NAME test_checkpoint_3ranks_oversubscribed
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:test_checkpoint>)
+set_tests_properties(test_checkpoint test_checkpoint_2ranks test_checkpoint_3ranks_oversubscribed
+                     PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)

@@ -209,6 +209,37 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   r.real("-column_domain_length", "Floor length from the back wall (m)", s.column.domain_length);
   r.flag("-column_right_wall", "Confine the column with a second wall (column at rest)",
          s.column.right_wall);
+  auto& o = s.silo;
+  r.choice("-silo_shape", "Silo cross-section: cylinder|box", {"cylinder", "box"}, o.shape);
+  r.real("-silo_diameter", "Silo diameter, or box/channel width along x (m)", o.diameter);
+  r.real("-silo_depth", "Box silo extent along y, 3D (m)", o.depth);
+  r.real("-silo_height", "Silo wall height above the outlet level (m)", o.height);
+  r.real("-silo_fill_height", "Fill level above the outlet level (m)", o.fill_height);
+  r.choice("-silo_bottom", "Silo bottom: flat|hopper", {"flat", "hopper"}, o.bottom);
+  r.real("-silo_hopper_half_angle", "Hopper half-angle from the vertical (degrees)", o.hopper_half_angle);
+  r.choice("-silo_outlet_shape", "Outlet shape: circle|slot", {"circle", "slot"}, o.outlet);
+  r.real("-silo_outlet_width", "Outlet diameter (circle) or width (slot) (m)", o.outlet_width);
+  r.real("-silo_outlet_offset", "Outlet centre offset along x from the silo axis (m)", o.outlet_offset);
+  r.real("-silo_valve_opening", "Slide-valve opening across the outlet, 0 = fully open (m)", o.valve_opening);
+  r.real("-silo_open_time", "Time at which the outlet opens; damped settling before (s)", o.open_time);
+  r.real("-silo_removal_depth", "Depth below the outlet at which material is removed, 0 = auto (m)",
+         o.removal_depth);
+  r.real("-silo_grain_diameter", "Grain diameter d for the Beverloo prediction (m)", o.grain_diameter);
+  r.real("-silo_stop_flow_rate", "Flow rate below which flow counts as stopped, 0 = 0.5% of peak (kg/s)",
+         o.stop_flow_rate);
+  r.real("-silo_stop_duration", "Stopped flow for this long ends the run (s)", o.stop_duration);
+  r.real("-silo_monitor_interval", "Silo diagnostics interval and flow-rate window (s)", o.monitor_interval);
+  r.real("-silo_particles_interval", "Interval of particle files for cross-sections, 0 = none (s)",
+         o.particles_interval);
+  r.text("-restart", "Continue from a checkpoint file, or 'latest' in -output_dir", s.restart);
+  r.integer("-checkpoint_every_steps", "Steps between checkpoints, 0 = off", s.checkpoint_every_steps);
+  r.real("-checkpoint_every_time", "Simulated time between checkpoints, 0 = off (s)", s.checkpoint_every_time);
+  r.real("-checkpoint_every_wall_minutes", "Wall-clock time between checkpoints, 0 = off (min)",
+         s.checkpoint_every_wall_minutes);
+  r.integer("-checkpoint_keep", "Newest checkpoints kept, 0 = all", s.checkpoint_keep);
+  r.flag("-checkpoint_at_end", "Write a checkpoint when the run ends", s.checkpoint_at_end);
+  r.real("-snapshot_every_time", "Simulated time between ParaView (HDF5 + XDMF) snapshots, 0 = off (s)",
+         s.snapshot_every_time);
   PetscOptionsEnd();
   return 0;
 }
@@ -258,9 +289,51 @@ Settings read_settings() {
   return s;
 }
 
+namespace {
+
+void validate_silo(const Settings& s) {
+  const auto& o = s.silo;
+  const double dx = s.spacing;
+  if (!(o.diameter > 0.0)) bad("-silo_diameter", fmt(o.diameter) + " must be > 0");
+  if (s.dim == 3 && o.shape == SiloShape::Box && !(o.depth > 0.0)) bad("-silo_depth", fmt(o.depth) + " must be > 0");
+  if (!(o.height > 0.0)) bad("-silo_height", fmt(o.height) + " must be > 0");
+  if (!(o.fill_height > 0.0)) bad("-silo_fill_height", fmt(o.fill_height) + " must be > 0");
+  if (o.fill_height > o.height)
+    bad("-silo_fill_height", fmt(o.fill_height) + " is above the silo wall height " + fmt(o.height));
+  if (!(o.outlet_width > 0.0)) bad("-silo_outlet_width", fmt(o.outlet_width) + " must be > 0");
+  if (o.outlet_width < 2.0 * dx)
+    bad("-silo_outlet_width", fmt(o.outlet_width) + " is narrower than two particle spacings");
+  if (std::abs(o.outlet_offset) + 0.5 * o.outlet_width > 0.5 * o.diameter + 1e-12)
+    bad("-silo_outlet_width", "the outlet (width " + fmt(o.outlet_width) + ", offset " + fmt(o.outlet_offset) +
+                                  ") does not fit in the silo of diameter " + fmt(o.diameter));
+  if (o.bottom == SiloBottom::Hopper) {
+    if (!(o.hopper_half_angle > 0.0 && o.hopper_half_angle < 90.0))
+      bad("-silo_hopper_half_angle", fmt(o.hopper_half_angle) + " is outside (0, 90) degrees");
+    if (o.outlet_offset != 0.0) bad("-silo_outlet_offset", "an eccentric outlet needs -silo_bottom flat");
+  }
+  if (s.dim == 3 && o.shape == SiloShape::Cylinder && o.outlet == OutletShape::Slot)
+    bad("-silo_outlet_shape", "a slot outlet needs -silo_shape box (or plane strain)");
+  if (o.valve_opening < 0.0) bad("-silo_valve_opening", fmt(o.valve_opening) + " must be >= 0");
+  if (o.valve_opening > o.outlet_width)
+    bad("-silo_valve_opening", fmt(o.valve_opening) + " is wider than the outlet " + fmt(o.outlet_width));
+  if (o.valve_opening > 0.0 && o.valve_opening < 2.0 * dx)
+    bad("-silo_valve_opening", fmt(o.valve_opening) + " is narrower than two particle spacings");
+  if (o.open_time < 0.0) bad("-silo_open_time", fmt(o.open_time) + " must be >= 0");
+  if (o.removal_depth < 0.0) bad("-silo_removal_depth", fmt(o.removal_depth) + " must be >= 0");
+  if (!(o.grain_diameter > 0.0)) bad("-silo_grain_diameter", fmt(o.grain_diameter) + " must be > 0");
+  if (o.stop_flow_rate < 0.0) bad("-silo_stop_flow_rate", fmt(o.stop_flow_rate) + " must be >= 0");
+  if (!(o.stop_duration > 0.0)) bad("-silo_stop_duration", fmt(o.stop_duration) + " must be > 0");
+  if (!(o.monitor_interval > 0.0)) bad("-silo_monitor_interval", fmt(o.monitor_interval) + " must be > 0");
+  if (o.particles_interval < 0.0) bad("-silo_particles_interval", fmt(o.particles_interval) + " must be >= 0");
+  if (o.diameter < 4.0 * dx) bad("-particle_spacing", fmt(dx) + " leaves fewer than four particles across the silo");
+}
+
+}  // namespace
+
 void validate(const Settings& s) {
   if (s.dim != 2 && s.dim != 3) bad("-scene_dim", std::to_string(s.dim) + " is not 2 or 3");
-  if (s.scene != "column") bad("-scene_type", "unknown scene '" + s.scene + "' (expected column)");
+  if (s.scene != "column" && s.scene != "silo")
+    bad("-scene_type", "unknown scene '" + s.scene + "' (expected column|silo)");
   if (!(s.spacing > 0.0)) bad("-particle_spacing", fmt(s.spacing) + " must be > 0");
   if (!(s.h_ratio >= 0.8 && s.h_ratio <= 3.0)) bad("-kernel_h_ratio", fmt(s.h_ratio) + " is outside [0.8, 3]");
   const auto& m = s.material;
@@ -285,6 +358,14 @@ void validate(const Settings& s) {
   if (s.output_dir.empty()) bad("-output_dir", "must not be empty");
   if (!(s.rebalance_threshold >= 1.0)) bad("-decomp_rebalance_threshold", fmt(s.rebalance_threshold) + " must be >= 1");
   if (s.rebalance_check_every < 1) bad("-decomp_rebalance_every", "must be >= 1");
+  if (s.checkpoint_every_steps < 0) bad("-checkpoint_every_steps", "must be >= 0");
+  if (!(s.checkpoint_every_time >= 0.0)) bad("-checkpoint_every_time", fmt(s.checkpoint_every_time) + " must be >= 0");
+  if (!(s.checkpoint_every_wall_minutes >= 0.0))
+    bad("-checkpoint_every_wall_minutes", fmt(s.checkpoint_every_wall_minutes) + " must be >= 0");
+  if (s.checkpoint_keep < 0) bad("-checkpoint_keep", "must be >= 0");
+  if (!(s.snapshot_every_time >= 0.0)) bad("-snapshot_every_time", fmt(s.snapshot_every_time) + " must be >= 0");
+  if (s.scene == "silo") validate_silo(s);
+  if (s.scene != "column") return;
   const auto& c = s.column;
   if (!(c.length > 0.0)) bad("-column_length", fmt(c.length) + " must be > 0");
   if (!(c.height > 0.0)) bad("-column_height", fmt(c.height) + " must be > 0");

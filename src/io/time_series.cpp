@@ -1,6 +1,7 @@
 #include "gransph/io/time_series.hpp"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <system_error>
@@ -22,13 +23,27 @@ void commit_file(const std::string& tmp, const std::string& final_name) {
     throw RunError("cannot rename " + tmp + " to " + final_name + ": " + std::strerror(errno));
 }
 
-TimeSeries::TimeSeries(const std::string& path, int rank) : tmp_(path + ".part"), path_(path) {
+TimeSeries::TimeSeries(const std::string& path, int rank, long resume_step)
+    : tmp_(path + ".part"), path_(path) {
   if (rank != 0) return;
   file_ = std::fopen(tmp_.c_str(), "w");
   if (!file_) throw InputError("cannot write " + tmp_ + ": " + std::strerror(errno));
-  std::fprintf(file_,
-               "time,step,dt,kinetic_energy,n_material,max_speed,mass,momentum_x,momentum_y,"
-               "momentum_z,wall_seconds\n");
+  const char* header =
+      "time,step,dt,kinetic_energy,n_material,max_speed,mass,momentum_x,momentum_y,"
+      "momentum_z,wall_seconds\n";
+  std::fputs(header, file_);
+  if (resume_step < 0) return;
+  // A restart continues the series: keep the earlier rows (same columns) before the restart step.
+  std::FILE* old = std::fopen(path.c_str(), "r");
+  if (!old) return;
+  char line[4096];
+  if (std::fgets(line, sizeof line, old) && std::string(line) == header) {
+    while (std::fgets(line, sizeof line, old)) {
+      const char* comma = std::strchr(line, ',');
+      if (comma && std::strtol(comma + 1, nullptr, 10) < resume_step) std::fputs(line, file_);
+    }
+  }
+  std::fclose(old);
 }
 
 TimeSeries::~TimeSeries() {

@@ -11,10 +11,14 @@
 #include "gransph/core/error.hpp"
 #include "gransph/core/log_events.hpp"
 #include "gransph/io/output_dir.hpp"
+#include "gransph/io/checkpoint.hpp"
 #include "gransph/io/particle_output.hpp"
+#include "gransph/io/snapshot.hpp"
 #include "gransph/io/time_series.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/scene/column.hpp"
+#include "gransph/scene/silo.hpp"
+#include "gransph/scene/silo_control.hpp"
 
 namespace gransph {
 
@@ -31,7 +35,11 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   const auto t0 = std::chrono::steady_clock::now();
-  Simulation<Geo, Kernel> sim(s, build_column<D>(s, rank), comm);
+  // A restart reads and checks its checkpoint before anything in the output directory is touched.
+  const std::string restart_file = s.restart.empty() ? "" : resolve_restart(s.restart, s.output_dir);
+  const bool restarting = !restart_file.empty();
+  CheckpointHeader resumed;
+  Simulation<Geo, Kernel> sim(s, restarting ? read_checkpoint<D>(restart_file, s, comm, resumed) : s.scene == "silo" ? build_silo<D>(s, rank) : build_column<D>(s, rank), comm);
   const auto& scene = sim.scene_info();
   PetscPrintf(comm,
               "gransph %s (%s): %s %s scene, %lld material + %lld wall particles, dx = %g m, "
@@ -44,6 +52,13 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
               s.material.density, s.material.shear_modulus, s.material.poisson_ratio,
               s.material.bulk_modulus(), s.material.dp_c1, s.material.dp_c2, s.material.wave_speed());
 
+  if (restarting) {
+    sim.restore_clock(resumed.clock);
+    PetscPrintf(comm, "  restarted from %s: step %ld, t = %.9g s (written by gransph %s (%s) on %lld rank(s))\n",
+                restart_file.c_str(), sim.step_count(), sim.time(), resumed.version.c_str(), resumed.git.c_str(),
+                static_cast<long long>(resumed.ranks));
+  }
+
   std::unique_ptr<TimeSeries> series;
   if (s.write_output) {
     ensure_directory(s.output_dir);
@@ -51,18 +66,43 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
     PetscViewerASCIIOpen(comm, (s.output_dir + "/options_used.txt").c_str(), &viewer);
     PetscOptionsView(nullptr, viewer);
     PetscViewerDestroy(&viewer);
-    series = std::make_unique<TimeSeries>(s.output_dir + "/series.csv", rank);
+    series = std::make_unique<TimeSeries>(s.output_dir + "/series.csv", rank, restarting ? sim.step_count() : -1);
+  }
+  std::unique_ptr<SiloControl<D>> silo;
+  if (s.scene == "silo") {
+    silo = std::make_unique<SiloControl<D>>(s, comm);
+    PetscPrintf(comm, "  silo: outlet opens at t = %g s; open area %g m^%d; Beverloo W = %g kg/s%s\n",
+                s.silo.open_time, silo->geometry().open_area(), D - 1,
+                silo->geometry().beverloo(s.material.density, s.gravity), D == 2 ? " per m" : "");
   }
 
   RunSummary out;
-  double peak_ke = 0.0;
+  double peak_ke = resumed.extras.peak_kinetic_energy;
   Diagnostics diag = sim.diagnostics();
   if (series) series->write(diag, 0.0);
+  CheckpointSchedule checkpoints(s, comm, sim.time(), restarting ? sim.step_count() : -1);
+  SnapshotSeries snapshots(s, comm, sim.time(), sim.step_count(), restarting);
+  auto write_snapshot_now = [&] {
+    LogScope ls(log_events().io);
+    snapshots.write(sim.particles(), sim.time(), sim.step_count());
+  };
+  auto write_checkpoint_now = [&] {
+    LogScope ls(log_events().io);
+    checkpoints.write(sim, CheckpointExtras{peak_ke, {}});
+  };
+  if (snapshots.due(sim.time())) write_snapshot_now();
   const auto tstep = std::chrono::steady_clock::now();
   while (true) {
     if (sim.time() >= s.time_end) { out.stop_reason = "reached -time_end"; break; }
     if (sim.step_count() >= s.max_steps) { out.stop_reason = "reached -time_max_steps"; break; }
     sim.step();
+    if (silo) {
+      const std::string why = silo->after_step(sim);
+      if (!why.empty()) {
+        out.stop_reason = why;
+        break;
+      }
+    }
     const long n = sim.step_count();
     if (n % s.rebalance_check_every == 0) {
       const double imb = sim.imbalance();
@@ -92,7 +132,18 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
         break;
       }
     }
+    if (snapshots.due(sim.time())) write_snapshot_now();
+    if (checkpoints.due(sim.time(), n)) write_checkpoint_now();
+    if (checkpoints.stop_requested()) {
+      out.stop_reason = std::string("received ") + checkpoints.signal_name() +
+                        (checkpoints.enabled() ? " (checkpoint written; continue with -restart latest)" : "");
+      break;
+    }
   }
+  if (snapshots.enabled() && snapshots.last_written() != sim.step_count()) write_snapshot_now();
+  if (checkpoints.enabled() && (s.checkpoint_at_end || checkpoints.stop_requested()) &&
+      checkpoints.last_written() != sim.step_count())
+    write_checkpoint_now();
   out.wall_seconds = seconds_since(tstep);
   out.final_state = sim.diagnostics();
   out.rebalances = sim.rebalance_count();
@@ -101,6 +152,7 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
                                    (out.wall_seconds * size)
                              : 0.0;
 
+  if (silo) out.silo = silo->report(sim);
   const auto rows = gather_particles(sim.particles(), comm);
   if (rank == 0) {
     for (const auto& r : rows) {
@@ -125,6 +177,16 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
                    static_cast<long long>(out.final_state.n_material), out.runout, out.final_height,
                    s.column.length, s.column.height, out.final_state.kinetic_energy,
                    static_cast<long long>(out.rebalances));
+      if (out.silo) {
+        const auto& r = *out.silo;
+        std::fprintf(f, "initial_mass_kg: %.6g\ndischarged_mass_kg: %.6g\nresidual_mass_kg: %.6g\n"
+                     "mass_balance_error_kg: %.3g\nopen_time_s: %.6g\ndischarge_time_s: %.6g\n"
+                     "peak_flow_rate_kg_s: %.6g\nmean_flow_rate_kg_s: %.6g\nbeverloo_kg_s: %.6g\n"
+                     "residual_heap_angle_deg: %.4g\n",
+                     r.initial_mass, r.discharged_mass, r.residual_mass,
+                     r.initial_mass - r.discharged_mass - r.residual_mass, r.open_time, r.discharge_time,
+                     r.peak_flow_rate, r.mean_flow_rate, r.beverloo, r.heap_angle_deg);
+      }
       std::fclose(f);
       commit_file(tmp, s.output_dir + "/summary.txt");
     }
@@ -133,6 +195,13 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
               "run-out %.4g m, height %.4g m\n",
               out.stop_reason.c_str(), sim.step_count(), sim.time(), out.wall_seconds,
               out.particle_steps_per_core_second, out.runout, out.final_height);
+  if (out.silo) {
+    const auto& r = *out.silo;
+    PetscPrintf(comm, "silo: discharged %.6g kg of %.6g kg in %.4g s (mean %.4g kg/s, peak %.4g kg/s, "
+                "Beverloo %.4g kg/s); residual %.6g kg, heap angle %.3g deg\n",
+                r.discharged_mass, r.initial_mass, r.discharge_time, r.mean_flow_rate, r.peak_flow_rate,
+                r.beverloo, r.residual_mass, r.heap_angle_deg);
+  }
   return out;
 }
 
@@ -149,7 +218,10 @@ RunSummary dispatch_kernel(const Settings& s, MPI_Comm comm) {
 
 }  // namespace
 
-RunSummary run_simulation(const Settings& s, MPI_Comm comm) {
+RunSummary run_simulation(const Settings& settings, MPI_Comm comm) {
+  Settings s = settings;
+  // A silo settles (damped) with its outlet closed, then discharges undamped.
+  if (s.scene == "silo") s.damping_end = std::min(s.damping_end, s.silo.open_time);
   return s.dim == 2 ? dispatch_kernel<PlaneStrain>(s, comm) : dispatch_kernel<ThreeD>(s, comm);
 }
 

@@ -1,6 +1,7 @@
 #include "gransph/time/simulation.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -164,10 +165,19 @@ void Simulation<Geo, Kernel>::check_state() const {
     if (!finite || !grid_.contains(p)) bad = std::min(bad, ps_.gid[i]);
   }
   MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_INT64_T, MPI_MIN, comm_);
-  if (bad != std::numeric_limits<std::int64_t>::max())
-    throw RunError("step " + std::to_string(step_) + " (t = " + std::to_string(time_) +
-                   " s): particle " + std::to_string(bad) +
-                   " became non-finite or left the domain; reduce -time_cfl or check the scene");
+  if (bad == std::numeric_limits<std::int64_t>::max()) return;
+  // Tell every rank where the particle was and how fast it went.
+  double where[2 * 3] = {0, 0, 0, 0, 0, 0};
+  for (std::size_t i = 0; i < ps_.n_owned; ++i)
+    if (ps_.gid[i] == bad)
+      for (int d = 0; d < D; ++d) where[d] = ps_.x[d][i], where[3 + d] = ps_.v[d][i];
+  MPI_Allreduce(MPI_IN_PLACE, where, 6, MPI_DOUBLE, MPI_SUM, comm_);
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "at (%.4g, %.4g, %.4g) m with velocity (%.3g, %.3g, %.3g) m/s", where[0],
+                where[1], where[2], where[3], where[4], where[5]);
+  throw RunError("step " + std::to_string(step_) + " (t = " + std::to_string(time_) + " s): particle " +
+                 std::to_string(bad) + " became non-finite or left the domain " + buf +
+                 "; reduce -time_cfl or check the scene");
 }
 
 template <class Geo, class Kernel>

@@ -31,9 +31,37 @@ struct ColumnSettings {
   bool right_wall = false;      // confine the column on both sides (column at rest)
 };
 
+enum class SiloShape { Cylinder, Box };
+enum class SiloBottom { Flat, Hopper };
+enum class OutletShape { Circle, Slot };
+
+/// A silo: vertical walls (a cylinder, or a box in 3D; in plane strain a channel of the given
+/// width), a flat bottom or a hopper converging to the outlet at z = 0, an outlet closed by a
+/// gate until open_time, optionally a slide valve leaving only part of the outlet open.
+struct SiloSettings {
+  SiloShape shape = SiloShape::Cylinder;
+  double diameter = 3.8;           // m: cylinder diameter, or box/channel width along x
+  double depth = 3.8;              // m: box extent along y (3D box only)
+  double height = 9.0;             // m: wall height above the outlet level z = 0
+  double fill_height = 8.2;        // m: level fill above z = 0
+  SiloBottom bottom = SiloBottom::Flat;
+  double hopper_half_angle = 30.0; // degrees from the vertical
+  OutletShape outlet = OutletShape::Circle;
+  double outlet_width = 1.8;       // m: diameter (circle) or width along x (slot)
+  double outlet_offset = 0.0;      // m: outlet centre along x (eccentric outlet)
+  double valve_opening = 0.0;      // m: slide-valve opening across the outlet; 0 = fully open
+  double open_time = 0.5;          // s: the gate is removed at this time (damped settling before)
+  double removal_depth = 0.0;      // m below the outlet at which material is removed; 0 = auto
+  double grain_diameter = 0.012;   // m: for the Beverloo prediction
+  double stop_flow_rate = 0.0;     // kg/s: flow counts as stopped below this; 0 = 0.5% of peak
+  double stop_duration = 1.0;      // s: stopped flow for this long ends the run
+  double monitor_interval = 0.05;  // s: silo diagnostics cadence (and flow-rate window)
+  double particles_interval = 0.0; // s: particle files for cross-sections; 0 = none
+};
+
 struct Settings {
   int dim = 2;                            // 2: plane strain, 3: three-dimensional
-  std::string scene = "column";
+  std::string scene = "column";          // column | silo
   bool geostatic = false;                 // start from the elastic at-rest stress (K0 = nu/(1-nu))
   double spacing = 0.005;                 // m, initial particle spacing dx
   KernelType kernel = KernelType::WendlandC2;
@@ -61,7 +89,15 @@ struct Settings {
   bool write_output = true;
   double rebalance_threshold = 1.2;       // repartition when max/mean rank work exceeds this
   long rebalance_check_every = 50;        // steps
+  std::string restart;                    // checkpoint file to continue from, "latest", or empty
+  long checkpoint_every_steps = 0;        // 0: off
+  double checkpoint_every_time = 0.0;     // s simulated; 0: off
+  double checkpoint_every_wall_minutes = 0.0;  // 0: off
+  long checkpoint_keep = 2;               // newest checkpoints kept; 0: all
+  bool checkpoint_at_end = true;          // also write one when the run ends
+  double snapshot_every_time = 0.0;       // s simulated between ParaView snapshots; 0: off
   ColumnSettings column;
+  SiloSettings silo;
 
   double smoothing_length() const { return h_ratio * spacing; }
   int effective_wall_layers() const;

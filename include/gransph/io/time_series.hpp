@@ -9,8 +9,9 @@ namespace gransph {
 
 class TimeSeries {
  public:
-  /// Opens `path` on rank 0 (other ranks hold no file).
-  TimeSeries(const std::string& path, int rank);
+  /// Opens `path` on rank 0 (other ranks hold no file). With resume_step >= 0 (a restart), the
+  /// rows of an existing `path` before that step are kept.
+  TimeSeries(const std::string& path, int rank, long resume_step = -1);
   ~TimeSeries();
   TimeSeries(const TimeSeries&) = delete;
   TimeSeries& operator=(const TimeSeries&) = delete;

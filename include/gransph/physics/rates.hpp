@@ -18,16 +18,16 @@ struct Rates {
 };
 
 template <int D>
-bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv) {
+bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, double min_det) {
   if constexpr (D == 2) {
     const double det = m[0] * m[3] - m[1] * m[2];
-    if (!(std::abs(det) > 1e-3)) return false;
+    if (!(det > min_det)) return false;
     inv = {m[3] / det, -m[1] / det, -m[2] / det, m[0] / det};
   } else {
     const double c00 = m[4] * m[8] - m[5] * m[7], c01 = m[5] * m[6] - m[3] * m[8],
                  c02 = m[3] * m[7] - m[4] * m[6];
     const double det = m[0] * c00 + m[1] * c01 + m[2] * c02;
-    if (!(std::abs(det) > 1e-3)) return false;
+    if (!(det > min_det)) return false;
     const double id = 1.0 / det;
     inv = {c00 * id, (m[2] * m[7] - m[1] * m[8]) * id, (m[1] * m[5] - m[2] * m[4]) * id,
            c01 * id, (m[0] * m[8] - m[2] * m[6]) * id, (m[2] * m[3] - m[0] * m[5]) * id,
@@ -75,7 +75,7 @@ void compute_rates(const ParticleSet<D>& ps, const CellList<D>& cells, const Ker
       }
     });
     std::array<double, D * D> minv;
-    if (correct && invert<D>(m, minv)) {
+    if (correct && invert<D>(m, minv, 0.5)) {
       std::array<double, D * D> c{};
       for (int a = 0; a < D; ++a)
         for (int b = 0; b < D; ++b)

@@ -3,9 +3,11 @@
 // time series, progress lines and final particle file, and returns a summary.
 #include <mpi.h>
 
+#include <optional>
 #include <string>
 
 #include "gransph/core/settings.hpp"
+#include "gransph/scene/silo_control.hpp"
 #include "gransph/time/simulation.hpp"
 
 namespace gransph {
@@ -18,6 +20,7 @@ struct RunSummary {
   double runout = 0.0;        // column: furthest material from the back wall (m)
   double final_height = 0.0;  // column: highest material (m)
   std::int64_t rebalances = 0;
+  std::optional<SiloReport> silo;  // silo scenes only
 };
 
 RunSummary run_simulation(const Settings& settings, MPI_Comm comm);

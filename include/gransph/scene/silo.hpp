@@ -1,0 +1,49 @@
+#pragma once
+// Silo scenes. SiloGeometry answers "where is the container wall, where is the outlet" for a
+// point; the builder fills the interior on a lattice and lays wall particles in the shell
+// outside it; the driver asks the geometry which wall particles form the gate to remove when
+// the outlet opens, and at which level discharged material leaves the simulation.
+#include <array>
+#include <cmath>
+
+#include "gransph/core/settings.hpp"
+#include "gransph/scene/scene.hpp"
+
+namespace gransph {
+
+template <int D>
+class SiloGeometry {
+ public:
+  SiloGeometry(const SiloSettings& s, double spacing, double wall_depth);
+
+  /// Approximate signed distance to the container surface: < 0 inside, > 0 outside. The
+  /// outlet is not a hole here (see in_outlet).
+  double distance(const std::array<double, D>& p) const;
+  /// Below the outlet level and over the outlet footprint.
+  bool in_outlet(const std::array<double, D>& p) const;
+  /// Over the part of the outlet the slide valve leaves open.
+  bool in_opening(const std::array<double, D>& p) const;
+  /// A wall particle here is part of the gate that closes the outlet until it opens.
+  bool is_gate(const std::array<double, D>& p) const { return p[D - 1] < 0.0 && in_opening(p); }
+  /// Material below this height has left the silo and is removed.
+  double removal_level() const { return -removal_depth_; }
+  /// Outlet area (m^2; m per unit depth in plane strain) actually open.
+  double open_area() const;
+  /// Beverloo mass flow rate (kg/s; kg/s per m in plane strain) for bulk density rho.
+  double beverloo(double rho, double gravity) const;
+  /// Height of the hopper (0 for a flat bottom).
+  double hopper_height() const { return hopper_height_; }
+
+ private:
+  /// Horizontal distance from the silo axis (cylinder), or the box-norm distance.
+  double radial(const std::array<double, D>& p) const;
+  SiloSettings s_;
+  double half_width_, half_depth_, outlet_half_, tan_angle_ = 0.0, cos_angle_ = 1.0, hopper_height_ = 0.0;
+  double removal_depth_;
+};
+
+/// Build the filled silo on rank 0 (other ranks get an empty set and the same box).
+template <int D>
+Scene<D> build_silo(const Settings& s, int rank);
+
+}  // namespace gransph

@@ -1,0 +1,61 @@
+#pragma once
+// Run control of a silo discharge: opens the outlet at the set time, removes material that
+// has fallen through it (tallying the discharged mass), records the discharge diagnostics,
+// and decides when the discharge is over (silo empty, or flow stopped: a dead heap remains).
+#include <mpi.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "gransph/core/settings.hpp"
+#include "gransph/particles/particle_set.hpp"
+#include "gransph/scene/silo.hpp"
+
+namespace gransph {
+
+struct SiloReport {
+  double discharged_mass = 0.0, residual_mass = 0.0, initial_mass = 0.0;
+  double open_time = 0.0, discharge_time = 0.0;  // discharge_time: opening to last outflow
+  double peak_flow_rate = 0.0, mean_flow_rate = 0.0, beverloo = 0.0;
+  double heap_angle_deg = 0.0;
+};
+
+template <int D>
+class SiloControl {
+ public:
+  SiloControl(const Settings& s, MPI_Comm comm);
+  ~SiloControl();
+  SiloControl(const SiloControl&) = delete;
+  SiloControl& operator=(const SiloControl&) = delete;
+
+  /// Open the outlet when its time has come; remove discharged material. Call after each step.
+  /// Returns a non-empty reason when the discharge is over.
+  template <class Sim>
+  std::string after_step(Sim& sim);
+
+  /// Final figures (collective: gathers the remaining particles' surface).
+  template <class Sim>
+  SiloReport report(Sim& sim);
+
+  const SiloGeometry<D>& geometry() const { return geo_; }
+
+ private:
+  void monitor(double time, double discharged, double in_silo, const ParticleSet<D>& ps, double support);
+
+  Settings s_;
+  MPI_Comm comm_;
+  int rank_ = 0;
+  SiloGeometry<D> geo_;
+  bool opened_ = false;
+  double initial_mass_ = -1.0;
+  double last_monitor_time_ = -1e300, last_discharged_ = 0.0;
+  double peak_rate_ = 0.0, stopped_since_ = -1.0, last_outflow_time_ = 0.0;
+  double next_particles_time_ = 0.0;
+  std::FILE* series_ = nullptr;
+  std::FILE* wall_ = nullptr;
+};
+
+}  // namespace gransph
+
+#include "gransph/scene/silo_control_impl.hpp"

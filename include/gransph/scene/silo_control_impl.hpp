@@ -1,0 +1,113 @@
+#pragma once
+// Template members of SiloControl (they take the Simulation type).
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <petscsys.h>
+
+#include "gransph/geometry/dimension.hpp"
+#include "gransph/io/particle_output.hpp"
+
+namespace gransph {
+
+template <int D>
+template <class Sim>
+std::string SiloControl<D>::after_step(Sim& sim) {
+  const double t = sim.time();
+  if (initial_mass_ < 0.0) {
+    const auto d = sim.diagnostics();
+    initial_mass_ = d.mass + sim.clock().removed_mass;
+  }
+  if (!opened_ && t >= s_.silo.open_time) {
+    const auto n = sim.remove_particles([&](const ParticleSet<D>& ps, std::size_t i) {
+      std::array<double, D> p;
+      for (int d = 0; d < D; ++d) p[d] = ps.x[d][i];
+      return ps.kind[i] == Kind::Wall && geo_.is_gate(p);
+    });
+    opened_ = true;
+    PetscPrintf(comm_, "  outlet opened at t = %.4g s (%lld gate particles removed)\n", t,
+                static_cast<long long>(n));
+  }
+  const double level = geo_.removal_level();
+  sim.remove_particles([&](const ParticleSet<D>& ps, std::size_t i) {
+    return ps.kind[i] == Kind::Material && ps.x[D - 1][i] < level;
+  });
+  if (t - last_monitor_time_ < s_.silo.monitor_interval - 1e-12) return {};
+  // Monitor: flow rate over the last interval, and the end conditions.
+  const auto diag = sim.diagnostics();
+  const double discharged = sim.clock().removed_mass;
+  const double dt = last_monitor_time_ > -1e299 ? t - last_monitor_time_ : 0.0;
+  const double rate = dt > 0.0 ? (discharged - last_discharged_) / dt : 0.0;
+  if (discharged > last_discharged_) last_outflow_time_ = t;
+  last_monitor_time_ = t;
+  last_discharged_ = discharged;
+  peak_rate_ = std::max(peak_rate_, rate);
+  monitor(t, discharged, diag.mass, sim.particles(), sim.grid().cell_size);
+  if (series_)
+    std::fprintf(series_, "%.6e,%.9e,%.6e,%.9e,%lld\n", t, discharged, rate, diag.mass,
+                 static_cast<long long>(diag.n_material));
+  if (s_.silo.particles_interval > 0.0 && t >= next_particles_time_ && s_.write_output) {
+    const auto rows = gather_particles(sim.particles(), comm_);
+    if (rank_ == 0) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/particles_t%08.3f.csv", t);
+      write_particles_csv<D>(s_.output_dir + name, rows);
+    }
+    next_particles_time_ = t + s_.silo.particles_interval;
+  }
+  if (diag.n_material == 0) return "silo empty";
+  if (opened_ && t > s_.silo.open_time + s_.silo.stop_duration) {
+    const double threshold = s_.silo.stop_flow_rate > 0.0 ? s_.silo.stop_flow_rate : 0.005 * peak_rate_;
+    if (rate <= threshold) {
+      if (stopped_since_ < 0.0) stopped_since_ = t;
+      if (t - stopped_since_ >= s_.silo.stop_duration) return "flow stopped (a dead heap remains)";
+    } else {
+      stopped_since_ = -1.0;
+    }
+  }
+  return {};
+}
+
+template <int D>
+template <class Sim>
+SiloReport SiloControl<D>::report(Sim& sim) {
+  SiloReport r;
+  const auto diag = sim.diagnostics();
+  r.initial_mass = initial_mass_;
+  r.discharged_mass = sim.clock().removed_mass;
+  r.residual_mass = diag.mass;
+  r.open_time = s_.silo.open_time;
+  r.discharge_time = std::max(0.0, last_outflow_time_ - s_.silo.open_time);
+  r.peak_flow_rate = peak_rate_;
+  r.mean_flow_rate = r.discharge_time > 0.0 ? r.discharged_mass / r.discharge_time : 0.0;
+  r.beverloo = geo_.beverloo(s_.material.density, s_.gravity);
+  // Residual heap: surface height in radial bins, a straight line through the bins that hold
+  // material between the outlet edge and the wall; its slope is the heap angle.
+  const auto& ps = sim.particles();
+  const double R = 0.5 * s_.silo.diameter, r0 = 0.5 * s_.silo.outlet_width;
+  const int bins = 20;
+  std::vector<double> top(bins, -1e300);
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    double rad = std::abs(ps.x[0][i] - s_.silo.outlet_offset);
+    if constexpr (D == 3) rad = std::hypot(ps.x[0][i] - s_.silo.outlet_offset, ps.x[1][i]);
+    const int b = static_cast<int>((rad - r0) / (R - r0) * bins);
+    if (b >= 0 && b < bins) top[b] = std::max(top[b], ps.x[D - 1][i]);
+  }
+  MPI_Allreduce(MPI_IN_PLACE, top.data(), bins, MPI_DOUBLE, MPI_MAX, comm_);
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (int b = 0; b < bins; ++b) {
+    if (top[b] < 0.0) continue;
+    const double x = r0 + (b + 0.5) * (R - r0) / bins;
+    sx += x, sy += top[b], sxx += x * x, sxy += x * top[b], ++n;
+  }
+  if (n >= 3) {
+    const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+    r.heap_angle_deg = std::atan(std::abs(slope)) * 180.0 / std::numbers::pi;
+  }
+  return r;
+}
+
+}  // namespace gransph

@@ -1,0 +1,195 @@
+#include "gransph/scene/silo.hpp"
+
+#include <algorithm>
+#include <numbers>
+
+namespace gransph {
+
+template <int D>
+SiloGeometry<D>::SiloGeometry(const SiloSettings& s, double spacing, double wall_depth)
+    : s_(s),
+      half_width_(0.5 * s.diameter),
+      half_depth_(0.5 * s.depth),
+      outlet_half_(0.5 * s.outlet_width) {
+  if (s.bottom == SiloBottom::Hopper) {
+    const double a = s.hopper_half_angle * std::numbers::pi / 180.0;
+    tan_angle_ = std::tan(a);
+    cos_angle_ = std::cos(a);
+    hopper_height_ = (half_width_ - outlet_half_) / tan_angle_;
+  }
+  // Far enough below the outlet that removal does not disturb the flow through it.
+  removal_depth_ = s.removal_depth > 0.0 ? s.removal_depth : std::max(3.0 * wall_depth, 4.0 * spacing);
+}
+
+template <int D>
+double SiloGeometry<D>::radial(const std::array<double, D>& p) const {
+  if constexpr (D == 2) {
+    return std::abs(p[0]);
+  } else {
+    if (s_.shape == SiloShape::Cylinder) return std::hypot(p[0], p[1]);
+    // Box: distance measured along x, scaled so the y walls sit at the same "radius".
+    return std::max(std::abs(p[0]), std::abs(p[1]) * half_width_ / half_depth_);
+  }
+}
+
+template <int D>
+double SiloGeometry<D>::distance(const std::array<double, D>& p) const {
+  const double z = p[D - 1];
+  double d = -z;  // the bottom plane z = 0
+  if constexpr (D == 3) {
+    if (s_.shape == SiloShape::Box) {
+      d = std::max(d, std::abs(p[1]) - half_depth_);
+      const double rx = std::abs(p[0]);
+      d = std::max(d, rx - half_width_);
+      if (s_.bottom == SiloBottom::Hopper)  // wedge converging along x to the slot
+        d = std::max(d, (rx - outlet_half_ - z * tan_angle_) * cos_angle_);
+      return d;
+    }
+  }
+  const double r = radial(p);
+  d = std::max(d, r - half_width_);
+  if (s_.bottom == SiloBottom::Hopper) d = std::max(d, (r - outlet_half_ - z * tan_angle_) * cos_angle_);
+  return d;
+}
+
+template <int D>
+bool SiloGeometry<D>::in_outlet(const std::array<double, D>& p) const {
+  if (p[D - 1] >= 0.0) return false;
+  const double x = p[0] - s_.outlet_offset;
+  if constexpr (D == 3) {
+    if (s_.outlet == OutletShape::Circle) return std::hypot(x, p[1]) < outlet_half_;
+    return std::abs(x) < outlet_half_ && std::abs(p[1]) < half_depth_;
+  }
+  return std::abs(x) < outlet_half_;
+}
+
+template <int D>
+bool SiloGeometry<D>::in_opening(const std::array<double, D>& p) const {
+  if (!in_outlet(p)) return false;
+  if (s_.valve_opening <= 0.0) return true;
+  // The plate slides in along -x: it covers the outlet up to the straight edge at
+  // x = outlet_half - opening (relative to the outlet centre).
+  return p[0] - s_.outlet_offset > outlet_half_ - s_.valve_opening;
+}
+
+template <int D>
+double SiloGeometry<D>::open_area() const {
+  const double r = outlet_half_;
+  const double w = s_.valve_opening > 0.0 ? s_.valve_opening : 2.0 * r;
+  if constexpr (D == 2) {
+    return w;
+  } else {
+    if (s_.outlet == OutletShape::Slot) return w * s_.depth;
+    // Circular segment of the part of the circle with x > r - w.
+    const double c = r - w;  // chord position
+    const double theta = 2.0 * std::acos(std::clamp(c / r, -1.0, 1.0));
+    return 0.5 * r * r * (theta - std::sin(theta));
+  }
+}
+
+template <int D>
+double SiloGeometry<D>::beverloo(double rho, double g) const {
+  // Beverloo et al. (1961): W = C rho sqrt(g) (D - k d)^{5/2}, C = 0.58, k = 1.5. For a slot of
+  // width w and length l (and per unit length in plane strain): W = C' rho sqrt(g) l (w - k d)^{3/2}
+  // with C' = 1.03 (the slot form of the same law). A part-open circle uses the hydraulic
+  // diameter 4A/P of the open segment.
+  const double C = 0.58, k = 1.5, d = s_.grain_diameter;
+  if (D == 2 || s_.outlet == OutletShape::Slot) {
+    const double w = s_.valve_opening > 0.0 ? s_.valve_opening : s_.outlet_width;
+    const double l = D == 2 ? 1.0 : s_.depth;
+    const double e = std::max(0.0, w - k * d);
+    return 1.03 * rho * std::sqrt(g) * l * std::pow(e, 1.5);
+  }
+  double Dh = s_.outlet_width;
+  if (s_.valve_opening > 0.0) {
+    const double r = outlet_half_, c = r - s_.valve_opening;
+    const double theta = 2.0 * std::acos(std::clamp(c / r, -1.0, 1.0));
+    const double perimeter = r * theta + 2.0 * std::sqrt(std::max(0.0, r * r - c * c));
+    Dh = 4.0 * open_area() / perimeter;
+  }
+  const double e = std::max(0.0, Dh - k * d);
+  return C * rho * std::sqrt(g) * std::pow(e, 2.5);
+}
+
+template <int D>
+Scene<D> build_silo(const Settings& s, int rank) {
+  Scene<D> scene;
+  const double dx = s.spacing;
+  const int layers = s.effective_wall_layers();
+  const double depth = layers * dx;
+  const SiloGeometry<D> geo(s.silo, dx, depth);
+  const auto& o = s.silo;
+  constexpr int up = D - 1;
+  // Lattice bounds: the container plus its wall shell.
+  std::array<double, D> lo{}, hi{};
+  lo[0] = -0.5 * o.diameter - depth;
+  hi[0] = 0.5 * o.diameter + depth;
+  if constexpr (D == 3) {
+    const double half_y = o.shape == SiloShape::Box ? 0.5 * o.depth : 0.5 * o.diameter;
+    lo[1] = -half_y - depth;
+    hi[1] = half_y + depth;
+  }
+  lo[up] = -depth;
+  hi[up] = o.height;
+  std::array<int, D> nlo{}, nhi{};
+  for (int d = 0; d < D; ++d) {
+    nlo[d] = static_cast<int>(std::floor(lo[d] / dx));
+    nhi[d] = static_cast<int>(std::ceil(hi[d] / dx));
+  }
+  const double rho0 = s.material.density, mass = rho0 * std::pow(dx, D);
+  const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
+  const double probe = 0.25 * dx;  // step for the wall normal (gradient of the distance)
+  auto& ps = scene.particles;
+  std::int64_t id = 0;
+  if (rank == 0) {
+    std::array<int, D> k = nlo;
+    while (true) {
+      std::array<double, D> p{};
+      for (int d = 0; d < D; ++d) p[d] = (k[d] + 0.5) * dx;
+      const double phi = geo.distance(p);
+      if (phi < 0.0 && p[up] < o.fill_height) {
+        ps.push_back(id++, Kind::Material, p, mass, rho0, p[up]);
+        if (s.geostatic) {
+          const double sv = -rho0 * s.gravity * (o.fill_height - p[up]);
+          for (int c = 0; c < 3; ++c) ps.s[c].back() = k0 * sv;
+          ps.s[up].back() = sv;
+        }
+        ++scene.n_material;
+      } else if (phi >= 0.0 && phi < depth) {
+        // Wall shell, including the gate across the outlet (removed when it opens) and the
+        // slide-valve plate over the part of the outlet that stays closed.
+        ps.push_back(id++, Kind::Wall, p, mass, rho0, 0.0);
+        std::array<double, D> n{};
+        double nn = 0.0;
+        for (int d = 0; d < D; ++d) {
+          auto a = p, b = p;
+          a[d] += probe;
+          b[d] -= probe;
+          n[d] = -(geo.distance(a) - geo.distance(b));  // into the material
+          nn += n[d] * n[d];
+        }
+        if (nn == 0.0) n[up] = 1.0, nn = 1.0;
+        for (int d = 0; d < D; ++d) ps.n[d].back() = n[d] / std::sqrt(nn);
+        ++scene.n_wall;
+      }
+      int d = 0;
+      while (d < D && ++k[d] >= nhi[d]) k[d] = nlo[d], ++d;
+      if (d == D) break;
+    }
+  }
+  for (int d = 0; d < D; ++d) {
+    scene.lo[d] = lo[d] - depth;
+    scene.hi[d] = hi[d] + depth;
+  }
+  scene.lo[up] = geo.removal_level() - 2.0 * depth;
+  scene.hi[up] = o.height + 2.0 * depth;
+  scene.fill_height = o.fill_height;
+  return scene;
+}
+
+template class SiloGeometry<2>;
+template class SiloGeometry<3>;
+template Scene<2> build_silo<2>(const Settings&, int);
+template Scene<3> build_silo<3>(const Settings&, int);
+
+}  // namespace gransph

@@ -1,0 +1,303 @@
+// Checkpoint/restart tests. Run on 1 rank, on 2 ranks and on 3 (oversubscribed): whatever the
+// world size, checkpoints are also written and read on sub-communicators of other sizes.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "gransph/core/error.hpp"
+#include "gransph/geometry/dimension.hpp"
+#include "gransph/io/checkpoint.hpp"
+#include "gransph/physics/kernels.hpp"
+#include "gransph/scene/column.hpp"
+#include "gransph/time/simulation.hpp"
+#include "test_support.hpp"
+
+using namespace gransph;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Sim2 = Simulation<PlaneStrain, WendlandC2<2>>;
+using Sim3 = Simulation<ThreeD, WendlandC2<3>>;
+
+int rank_of(MPI_Comm c) {
+  int r = 0;
+  MPI_Comm_rank(c, &r);
+  return r;
+}
+int size_of(MPI_Comm c) {
+  int r = 0;
+  MPI_Comm_size(c, &r);
+  return r;
+}
+
+/// A fresh directory shared by all ranks of the world, removed at the end of the test.
+class TempDir {
+ public:
+  TempDir() {
+    char buf[256] = "";
+    if (rank_of(MPI_COMM_WORLD) == 0) {
+      std::snprintf(buf, sizeof buf, "%s/gransph_ckpt_XXXXXX", fs::temp_directory_path().c_str());
+      if (!mkdtemp(buf)) buf[0] = '\0';
+    }
+    MPI_Bcast(buf, sizeof buf, MPI_CHAR, 0, MPI_COMM_WORLD);
+    path_ = buf;
+  }
+  ~TempDir() {
+    MPI_Barrier(MPI_COMM_WORLD);
+    if (rank_of(MPI_COMM_WORLD) == 0) fs::remove_all(path_);
+  }
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+/// Sub-communicator of the first n world ranks (MPI_COMM_NULL on the others).
+MPI_Comm first_ranks(int n) {
+  MPI_Comm sub;
+  MPI_Comm_split(MPI_COMM_WORLD, rank_of(MPI_COMM_WORLD) < n ? 0 : MPI_UNDEFINED, rank_of(MPI_COMM_WORLD), &sub);
+  return sub;
+}
+
+template <class Sim>
+std::vector<double> straight_run(const Settings& s, MPI_Comm comm, int steps) {
+  Sim sim(s, build_column<Sim::D>(s, rank_of(comm)), comm);
+  for (int k = 0; k < steps; ++k) sim.step();
+  return test::gathered_state(sim.particles(), comm);
+}
+
+/// Run `steps` on comm and write a checkpoint; returns its path.
+template <class Sim>
+std::string run_and_checkpoint(const Settings& s, MPI_Comm comm, int steps, const std::string& dir, Clock* clock = nullptr) {
+  Sim sim(s, build_column<Sim::D>(s, rank_of(comm)), comm);
+  for (int k = 0; k < steps; ++k) sim.step();
+  const std::string path = checkpoint_path(dir, sim.step_count());
+  write_checkpoint<Sim::D>(path, s, sim.scene_info(), sim.particles(), sim.clock(), CheckpointExtras{1.5, {2.0, 3.0}},
+                           comm);
+  if (clock) *clock = sim.clock();
+  return path;
+}
+
+/// Restart from `path` on comm, run `steps` more; returns the gathered state.
+template <class Sim>
+std::vector<double> restart_and_run(const Settings& s, MPI_Comm comm, const std::string& path, int steps,
+                                    CheckpointHeader* header = nullptr) {
+  CheckpointHeader h;
+  Sim sim(s, read_checkpoint<Sim::D>(path, s, comm, h), comm);
+  sim.restore_clock(h.clock);
+  for (int k = 0; k < steps; ++k) sim.step();
+  if (header) *header = h;
+  return test::gathered_state(sim.particles(), comm);
+}
+
+void expect_same_clock(const Clock& a, const Clock& b) {
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.dt, b.dt);
+  EXPECT_EQ(a.max_accel, b.max_accel);
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.rebalances, b.rebalances);
+  EXPECT_EQ(a.removed_mass, b.removed_mass);
+  EXPECT_EQ(a.removed_count, b.removed_count);
+}
+
+/// The message of the InputError that reading `path` throws (empty if none).
+std::string read_error(const std::string& path, const Settings& s) {
+  try {
+    CheckpointHeader h;
+    read_checkpoint<2>(path, s, MPI_COMM_WORLD, h);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr int N = 60;  // steps before and after the checkpoint
+
+}  // namespace
+
+TEST(Checkpoint, RestartContinuesBitIdentically2D) {
+  TempDir dir;
+  const Settings s = test::small_column(2);
+  const auto reference = straight_run<Sim2>(s, MPI_COMM_WORLD, 2 * N);
+  Clock written;
+  const std::string path = run_and_checkpoint<Sim2>(s, MPI_COMM_WORLD, N, dir.path(), &written);
+  CheckpointHeader h;
+  const auto state = restart_and_run<Sim2>(s, MPI_COMM_WORLD, path, N, &h);
+  expect_same_clock(h.clock, written);
+  EXPECT_EQ(h.extras.peak_kinetic_energy, 1.5);
+  EXPECT_EQ(h.extras.scene_state, (std::vector<double>{2.0, 3.0}));
+  EXPECT_EQ(h.ranks, size_of(MPI_COMM_WORLD));
+  EXPECT_EQ(h.version, GRANSPH_VERSION);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    ASSERT_FALSE(reference.empty());
+    EXPECT_TRUE(test::bitwise_equal(state, reference)) << "on " << size_of(MPI_COMM_WORLD) << " rank(s)";
+  }
+}
+
+TEST(Checkpoint, RestartContinuesBitIdentically3D) {
+  TempDir dir;
+  Settings s = test::small_column(3);
+  s.wall = WallCondition::Coulomb;
+  s.wall_friction = 0.4;
+  const int n = 15;
+  const auto reference = straight_run<Sim3>(s, MPI_COMM_WORLD, 2 * n);
+  const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
+  const auto state = restart_and_run<Sim3>(s, MPI_COMM_WORLD, path, n);
+  if (rank_of(MPI_COMM_WORLD) == 0) EXPECT_TRUE(test::bitwise_equal(state, reference));
+}
+
+TEST(Checkpoint, WrittenOnTwoRanksRestartsOnOtherRankCounts) {
+  if (size_of(MPI_COMM_WORLD) < 2) GTEST_SKIP() << "needs 2 or more ranks";
+  TempDir dir;
+  const Settings s = test::small_column(2);
+  std::vector<double> reference;
+  if (rank_of(MPI_COMM_WORLD) == 0) reference = straight_run<Sim2>(s, MPI_COMM_SELF, 2 * N);
+  // Written on 2 ranks...
+  std::string path;
+  if (MPI_Comm two = first_ranks(2); two != MPI_COMM_NULL) {
+    path = run_and_checkpoint<Sim2>(s, two, N, dir.path());
+    MPI_Comm_free(&two);
+  }
+  char buf[512] = "";
+  std::snprintf(buf, sizeof buf, "%s", path.c_str());
+  MPI_Bcast(buf, sizeof buf, MPI_CHAR, 0, MPI_COMM_WORLD);
+  path = buf;
+  // ...restarted on 1 rank, and on the whole world (2 or 3 ranks).
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    CheckpointHeader h;
+    const auto one = restart_and_run<Sim2>(s, MPI_COMM_SELF, path, N, &h);
+    EXPECT_EQ(h.ranks, 2);
+    EXPECT_TRUE(test::bitwise_equal(one, reference)) << "restart on 1 rank";
+  }
+  const auto all = restart_and_run<Sim2>(s, MPI_COMM_WORLD, path, N);
+  if (rank_of(MPI_COMM_WORLD) == 0)
+    EXPECT_TRUE(test::bitwise_equal(all, reference)) << "restart on " << size_of(MPI_COMM_WORLD) << " ranks";
+}
+
+TEST(Checkpoint, FailedWriteKeepsThePreviousCheckpoint) {
+  TempDir dir;
+  Settings s = test::small_column(2);
+  const auto reference = straight_run<Sim2>(s, MPI_COMM_WORLD, 2 * N);
+  Sim2 sim(s, build_column<2>(s, rank_of(MPI_COMM_WORLD)), MPI_COMM_WORLD);
+  for (int k = 0; k < N; ++k) sim.step();
+  const std::string first = checkpoint_path(dir.path(), sim.step_count());
+  write_checkpoint<2>(first, s, sim.scene_info(), sim.particles(), sim.clock(), {}, MPI_COMM_WORLD);
+  for (int k = 0; k < 10; ++k) sim.step();
+  // The rename of the next checkpoint fails: its final name is taken by a non-empty directory.
+  const std::string second = checkpoint_path(dir.path(), sim.step_count());
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    fs::create_directories(second);
+    std::ofstream(second + "/blocker") << "x";
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  EXPECT_THROW(write_checkpoint<2>(second, s, sim.scene_info(), sim.particles(), sim.clock(), {}, MPI_COMM_WORLD),
+               RunError);
+  MPI_Barrier(MPI_COMM_WORLD);
+  EXPECT_FALSE(fs::exists(second + ".part")) << "temporary file left behind";
+  // The previous checkpoint is still the latest, intact, and a restart from it is exact.
+  EXPECT_EQ(resolve_restart("latest", dir.path()), first);
+  const auto state = restart_and_run<Sim2>(s, MPI_COMM_WORLD, resolve_restart("latest", dir.path()), N);
+  if (rank_of(MPI_COMM_WORLD) == 0) EXPECT_TRUE(test::bitwise_equal(state, reference));
+}
+
+TEST(Checkpoint, KeepsOnlyTheNewestAndIgnoresPartialFiles) {
+  TempDir dir;
+  const Settings s = test::small_column(2);
+  Sim2 sim(s, build_column<2>(s, rank_of(MPI_COMM_WORLD)), MPI_COMM_WORLD);
+  for (long step : {5L, 10L, 100L, 2000L}) {
+    Clock c = sim.clock();
+    c.step = step;
+    write_checkpoint<2>(checkpoint_path(dir.path(), step), s, sim.scene_info(), sim.particles(), c, {},
+                        MPI_COMM_WORLD);
+  }
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    std::ofstream(checkpoint_path(dir.path(), 3000) + ".part") << "half-written";
+    EXPECT_EQ(resolve_restart("latest", dir.path()), checkpoint_path(dir.path(), 2000));
+    prune_checkpoints(dir.path(), 2);
+    const auto left = list_checkpoints(dir.path());
+    ASSERT_EQ(left.size(), 2u);
+    EXPECT_EQ(left[0], checkpoint_path(dir.path(), 100));
+    EXPECT_EQ(left[1], checkpoint_path(dir.path(), 2000));
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  CheckpointHeader h;
+  read_checkpoint<2>(resolve_restart("latest", dir.path()), s, MPI_COMM_WORLD, h);
+  EXPECT_EQ(h.clock.step, 2000);
+}
+
+TEST(Checkpoint, BadFilesGiveOneLineErrorsNamingTheFile) {
+  TempDir dir;
+  Settings s = test::small_column(2);
+  const std::string good = run_and_checkpoint<Sim2>(s, MPI_COMM_WORLD, 3, dir.path());
+  const std::string d = dir.path();
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    std::ofstream(d + "/foreign.h5") << "this is not HDF5\n";
+    {  // truncated: the first half of a good checkpoint
+      const auto size = fs::file_size(good);
+      std::ifstream in(good, std::ios::binary);
+      std::string bytes(size / 2, '\0');
+      in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      std::ofstream(d + "/truncated.h5", std::ios::binary) << bytes;
+    }
+    // Damaged data: flip bytes inside the density dataset (HDF5 reads it without complaint).
+    fs::copy_file(good, d + "/damaged.h5");
+    hid_t f = H5Fopen((d + "/damaged.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t ds = H5Dopen2(f, "rho", H5P_DEFAULT);
+    const haddr_t at = H5Dget_offset(ds);
+    H5Dclose(ds);
+    H5Fclose(f);
+    {
+      std::fstream io(d + "/damaged.h5", std::ios::in | std::ios::out | std::ios::binary);
+      io.seekp(static_cast<std::streamoff>(at + 16));
+      io.write("\x7f\x7f\x7f", 3);
+    }
+    // An HDF5 file that is not a checkpoint.
+    hid_t g = H5Fcreate((d + "/other.h5").c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    H5Fclose(g);
+    // A checkpoint from a future format version.
+    fs::copy_file(good, d + "/future.h5");
+    hid_t fu = H5Fopen((d + "/future.h5").c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t a = H5Aopen(fu, "format_version", H5P_DEFAULT);
+    const std::int64_t v = 99;
+    H5Awrite(a, H5T_NATIVE_INT64, &v);
+    H5Aclose(a);
+    H5Fclose(fu);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+  auto expect_error = [&](const std::string& name, const std::string& needle, const Settings& settings) {
+    const std::string path = d + "/" + name;
+    const std::string msg = read_error(path, settings);
+    EXPECT_NE(msg.find(path), std::string::npos) << name << ": " << msg;
+    EXPECT_NE(msg.find(needle), std::string::npos) << name << ": " << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << name << ": " << msg;
+  };
+  expect_error("missing.h5", "no such file", s);
+  expect_error("foreign.h5", "not an HDF5 file", s);
+  expect_error("truncated.h5", "truncated", s);
+  expect_error("damaged.h5", "damaged", s);
+  expect_error("other.h5", "not a gransph checkpoint", s);
+  expect_error("future.h5", "format version 99", s);
+  Settings finer = s;
+  finer.spacing = 0.004;
+  expect_error(fs::path(good).filename().string(), "-particle_spacing", finer);
+  Settings cubic = s;
+  cubic.kernel = KernelType::CubicSpline;
+  expect_error(fs::path(good).filename().string(), "-kernel_type", cubic);
+  Settings three = test::small_column(3);
+  try {
+    CheckpointHeader h;
+    read_checkpoint<3>(good, three, MPI_COMM_WORLD, h);
+    ADD_FAILURE() << "a 2D checkpoint was read by a 3D run";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("-scene_dim"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(resolve_restart("latest", d + "/empty-dir-that-does-not-exist"), InputError);
+  // And the good one still reads.
+  EXPECT_EQ(read_error(good, s), "");
+}
