@@ -149,7 +149,9 @@ TEST(Checkpoint, RestartContinuesBitIdentically3D) {
   const auto reference = straight_run<Sim3>(s, MPI_COMM_WORLD, 2 * n);
   const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
   const auto state = restart_and_run<Sim3>(s, MPI_COMM_WORLD, path, n);
-  if (rank_of(MPI_COMM_WORLD) == 0) EXPECT_TRUE(test::bitwise_equal(state, reference));
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    EXPECT_TRUE(test::bitwise_equal(state, reference));
+  }
 }
 
 TEST(Checkpoint, WrittenOnTwoRanksRestartsOnOtherRankCounts) {
@@ -176,8 +178,9 @@ TEST(Checkpoint, WrittenOnTwoRanksRestartsOnOtherRankCounts) {
     EXPECT_TRUE(test::bitwise_equal(one, reference)) << "restart on 1 rank";
   }
   const auto all = restart_and_run<Sim2>(s, MPI_COMM_WORLD, path, N);
-  if (rank_of(MPI_COMM_WORLD) == 0)
+  if (rank_of(MPI_COMM_WORLD) == 0) {
     EXPECT_TRUE(test::bitwise_equal(all, reference)) << "restart on " << size_of(MPI_COMM_WORLD) << " ranks";
+  }
 }
 
 TEST(Checkpoint, FailedWriteKeepsThePreviousCheckpoint) {
@@ -203,7 +206,9 @@ TEST(Checkpoint, FailedWriteKeepsThePreviousCheckpoint) {
   // The previous checkpoint is still the latest, intact, and a restart from it is exact.
   EXPECT_EQ(resolve_restart("latest", dir.path()), first);
   const auto state = restart_and_run<Sim2>(s, MPI_COMM_WORLD, resolve_restart("latest", dir.path()), N);
-  if (rank_of(MPI_COMM_WORLD) == 0) EXPECT_TRUE(test::bitwise_equal(state, reference));
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    EXPECT_TRUE(test::bitwise_equal(state, reference));
+  }
 }
 
 TEST(Checkpoint, KeepsOnlyTheNewestAndIgnoresPartialFiles) {
