@@ -147,10 +147,8 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
   out.wall_seconds = seconds_since(tstep);
   out.final_state = sim.diagnostics();
   out.rebalances = sim.rebalance_count();
-  out.particle_steps_per_core_second =
-      out.wall_seconds > 0.0 ? static_cast<double>(out.final_state.n_material) * sim.step_count() /
-                                   (out.wall_seconds * size)
-                             : 0.0;
+  const double work = sim.material_particle_steps();
+  out.particle_steps_per_core_second = out.wall_seconds > 0.0 ? work / (out.wall_seconds * size) : 0.0;
 
   if (silo) out.silo = silo->report(sim);
   const auto rows = gather_particles(sim.particles(), comm);

@@ -95,6 +95,7 @@ void Simulation<Geo, Kernel>::step() {
     LogScope ls(ev.stress);
     for (std::size_t i = 0; i < ps_.n_owned; ++i) {
       if (ps_.kind[i] != Kind::Material) continue;
+      material_steps_ += 1.0;
       const auto& g = rates_.grad_v[i];
       double L[3][3] = {};
       double div = 0.0;
@@ -118,7 +119,7 @@ void Simulation<Geo, Kernel>::step() {
   }
   {
     LogScope ls(ev.forces);
-    compute_forces(ps_, cells_, kernel_,
+    compute_forces(ps_, rates_.neighbours, kernel_,
                    ViscosityParams{settings_.viscosity_alpha, settings_.viscosity_beta,
                                    settings_.material.wave_speed()},
                    forces_);

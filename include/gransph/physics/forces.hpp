@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "gransph/geometry/dimension.hpp"
-#include "gransph/neighbours/cell_list.hpp"
 #include "gransph/particles/particle_set.hpp"
+#include "gransph/physics/rates.hpp"
 
 namespace gransph {
 
@@ -22,10 +22,11 @@ struct Forces {
   std::array<std::vector<double>, D> a;       // total pair acceleration
   std::array<std::vector<double>, D> a_wall;  // contribution of wall particles
   std::array<std::vector<double>, D> n_wall;  // kernel-weighted wall normal seen by a particle
+  std::array<std::vector<double>, D * (D + 1) / 2> s_over_rho2;  // sigma/rho^2 of every particle
 };
 
 template <int D, class Kernel>
-void compute_forces(const ParticleSet<D>& ps, const CellList<D>& cells, const Kernel& kernel,
+void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
                     const ViscosityParams& visc, Forces<D>& out) {
   const std::size_t n = ps.n_owned;
   for (int d = 0; d < D; ++d) {
@@ -33,19 +34,33 @@ void compute_forces(const ParticleSet<D>& ps, const CellList<D>& cells, const Ke
     out.a_wall[d].assign(n, 0.0);
     out.n_wall[d].assign(n, 0.0);
   }
+  // In-plane stress components over rho^2, once per particle (owned and ghosts): the pair loop
+  // then reads D(D+1)/2 numbers per neighbour instead of dividing.
+  constexpr int nc = D * (D + 1) / 2;
+  int comp[nc];
+  int c = 0;
+  for (int a = 0; a < D; ++a)
+    for (int b = a; b < D; ++b) comp[c++] = sym_index(a, b);
+  auto tidx = [](int a, int b) {  // position of (a, b) in the packed in-plane list
+    const int lo = a < b ? a : b, hi = a < b ? b : a;
+    return lo * D - lo * (lo - 1) / 2 + (hi - lo);
+  };
+  for (int k = 0; k < nc; ++k) {
+    auto& dst = out.s_over_rho2[k];
+    dst.resize(ps.size());
+    const auto& src = ps.s[comp[k]];
+    for (std::size_t j = 0; j < ps.size(); ++j) dst[j] = src[j] / (ps.rho[j] * ps.rho[j]);
+  }
   const double h = kernel.h;
-  const double r2max = Kernel::support * h * Kernel::support * h;
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
     std::array<double, D> xi, vi;
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
-    const double inv_rho_i2 = 1.0 / (ps.rho[i] * ps.rho[i]);
-    double si[D][D];
-    for (int a = 0; a < D; ++a)
-      for (int b = 0; b < D; ++b) si[a][b] = ps.s[sym_index(a, b)][i] * inv_rho_i2;
+    double si[nc];
+    for (int k = 0; k < nc; ++k) si[k] = out.s_over_rho2[k][i];
     std::array<double, D> acc{}, accw{}, nw{};
-    cells.for_each_candidate(i, [&](std::size_t j) {
-      if (j == i) return;
+    for (std::uint32_t q = nl.start[i]; q < nl.start[i + 1]; ++q) {
+      const std::size_t j = nl.index[q];
       std::array<double, D> xij, vij;
       double r2 = 0.0, vdotx = 0.0;
       for (int d = 0; d < D; ++d) {
@@ -54,11 +69,9 @@ void compute_forces(const ParticleSet<D>& ps, const CellList<D>& cells, const Ke
         r2 += xij[d] * xij[d];
         vdotx += vij[d] * xij[d];
       }
-      if (r2 >= r2max) return;
       const double r = std::sqrt(r2);
       const double F = kernel.F(r);
       const double rho_j = ps.rho[j];
-      const double inv_rho_j2 = 1.0 / (rho_j * rho_j);
       double pi_ij = 0.0;
       if (vdotx < 0.0) {
         const double mu = h * vdotx / (r2 + 0.01 * h * h);
@@ -68,7 +81,10 @@ void compute_forces(const ParticleSet<D>& ps, const CellList<D>& cells, const Ke
       const bool wall = ps.kind[j] == Kind::Wall;
       for (int a = 0; a < D; ++a) {
         double t = -pi_ij * xij[a];
-        for (int b = 0; b < D; ++b) t += (si[a][b] + ps.s[sym_index(a, b)][j] * inv_rho_j2) * xij[b];
+        for (int b = 0; b < D; ++b) {
+          const int k = tidx(a, b);
+          t += (si[k] + out.s_over_rho2[k][j]) * xij[b];
+        }
         acc[a] += mF * t;
         if (wall) accw[a] += mF * t;
       }
@@ -76,7 +92,7 @@ void compute_forces(const ParticleSet<D>& ps, const CellList<D>& cells, const Ke
         const double w = kernel.W(r);
         for (int d = 0; d < D; ++d) nw[d] += ps.n[d][j] * w;
       }
-    });
+    }
     for (int d = 0; d < D; ++d) {
       out.a[d][i] = acc[d];
       out.a_wall[d][i] = accw[d];

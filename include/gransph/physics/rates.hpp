@@ -11,10 +11,18 @@
 
 namespace gransph {
 
+/// Neighbours of each owned particle within the kernel support (itself excluded), in the
+/// fixed visiting order of the cell list: found once per step by the rates pass and reused by
+/// the force pass. CSR layout: the neighbours of i are index[start[i] .. start[i+1]).
+struct NeighbourList {
+  std::vector<std::uint32_t> start, index;
+};
+
 template <int D>
 struct Rates {
   std::vector<std::array<double, D * D>> grad_v;  // L[a*D+b] = dv_a/dx_b
   std::vector<double> rho_sum;                    // summation density (if requested)
+  NeighbourList neighbours;                       // of owned material particles
 };
 
 template <int D>
@@ -46,8 +54,12 @@ void compute_rates(const ParticleSet<D>& ps, const CellList<D>& cells, const Ker
   const std::size_t n = ps.n_owned;
   out.grad_v.resize(n);
   if (summation) out.rho_sum.resize(n);
+  auto& nl = out.neighbours;
+  nl.start.resize(n + 1);
+  nl.index.clear();
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   for (std::size_t i = 0; i < n; ++i) {
+    nl.start[i] = static_cast<std::uint32_t>(nl.index.size());
     if (ps.kind[i] != Kind::Material) continue;
     std::array<double, D * D> g{}, m{};
     double rho_sum = 0.0;
@@ -64,6 +76,7 @@ void compute_rates(const ParticleSet<D>& ps, const CellList<D>& cells, const Ker
       const double r = std::sqrt(r2);
       if (summation) rho_sum += ps.mass[j] * kernel.W(r);
       if (j == i) return;
+      nl.index.push_back(static_cast<std::uint32_t>(j));
       const double vf = ps.mass[j] / ps.rho[j] * kernel.F(r);  // V_j F(r): grad_i W = xij F
       for (int a = 0; a < D; ++a) {
         const double dva = ps.v[a][j] - vi[a];
@@ -85,6 +98,7 @@ void compute_rates(const ParticleSet<D>& ps, const CellList<D>& cells, const Ker
     out.grad_v[i] = g;
     if (summation) out.rho_sum[i] = rho_sum;
   }
+  nl.start[n] = static_cast<std::uint32_t>(nl.index.size());
 }
 
 }  // namespace gransph

@@ -112,6 +112,13 @@ class Simulation {
   std::int64_t rebalance_if_needed();
   std::int64_t rebalance_count() const { return rebalances_; }
   const Scene<D>& scene_info() const { return scene_; }
+  /// Material particle-steps done by all ranks since construction (collective): the work
+  /// measure of throughput figures.
+  double material_particle_steps() const {
+    double n = material_steps_;
+    MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_DOUBLE, MPI_SUM, comm_);
+    return n;
+  }
 
  private:
   double stable_dt() const;
@@ -134,6 +141,7 @@ class Simulation {
   std::int64_t rebalances_ = 0;
   double removed_mass_ = 0.0;
   std::int64_t removed_count_ = 0;
+  double material_steps_ = 0.0;
 };
 
 }  // namespace gransph
