@@ -40,3 +40,13 @@ add_test(NAME test_checkpoint_3ranks_oversubscribed
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:test_checkpoint>)
 set_tests_properties(test_checkpoint test_checkpoint_2ranks test_checkpoint_3ranks_oversubscribed
                      PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)
+add_test(NAME test_checkpoint_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_checkpoint_cli.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
+find_program(GRANSPH_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT GRANSPH_SYSTEM_PYTHON)
+  find_program(GRANSPH_SYSTEM_PYTHON python3)
+endif()
+add_test(NAME test_checkpoint_xdmf
+         COMMAND ${GRANSPH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_checkpoint_xdmf.py $<TARGET_FILE:gransph>
+                 ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_checkpoint_cli test_checkpoint_xdmf PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)

@@ -26,24 +26,30 @@ void commit_file(const std::string& tmp, const std::string& final_name) {
 TimeSeries::TimeSeries(const std::string& path, int rank, long resume_step)
     : tmp_(path + ".part"), path_(path) {
   if (rank != 0) return;
-  file_ = std::fopen(tmp_.c_str(), "w");
-  if (!file_) throw InputError("cannot write " + tmp_ + ": " + std::strerror(errno));
-  const char* header =
+  const std::string header =
       "time,step,dt,kinetic_energy,n_material,max_speed,mass,momentum_x,momentum_y,"
       "momentum_z,wall_seconds\n";
-  std::fputs(header, file_);
-  if (resume_step < 0) return;
-  // A restart continues the series: keep the earlier rows (same columns) before the restart step.
-  std::FILE* old = std::fopen(path.c_str(), "r");
-  if (!old) return;
-  char line[4096];
-  if (std::fgets(line, sizeof line, old) && std::string(line) == header) {
-    while (std::fgets(line, sizeof line, old)) {
-      const char* comma = std::strchr(line, ',');
-      if (comma && std::strtol(comma + 1, nullptr, 10) < resume_step) std::fputs(line, file_);
+  // A restart continues the series: keep the earlier rows (same columns) before the restart
+  // step, from the file a killed run left under its temporary name, else the finished one.
+  std::string kept;
+  if (resume_step >= 0) {
+    std::FILE* old = std::fopen(tmp_.c_str(), "r");
+    if (!old) old = std::fopen(path.c_str(), "r");
+    char line[4096];
+    if (old && std::fgets(line, sizeof line, old) && line == header) {
+      while (std::fgets(line, sizeof line, old)) {
+        const std::size_t len = std::strlen(line);
+        const char* comma = std::strchr(line, ',');
+        if (len > 0 && line[len - 1] == '\n' && comma && std::strtol(comma + 1, nullptr, 10) < resume_step)
+          kept += line;
+      }
     }
+    if (old) std::fclose(old);
   }
-  std::fclose(old);
+  file_ = std::fopen(tmp_.c_str(), "w");
+  if (!file_) throw InputError("cannot write " + tmp_ + ": " + std::strerror(errno));
+  std::fputs(header.c_str(), file_);
+  std::fputs(kept.c_str(), file_);
 }
 
 TimeSeries::~TimeSeries() {
