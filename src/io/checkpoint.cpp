@@ -109,8 +109,6 @@ void write_checkpoint(const std::string& path, const Settings& s, const Scene<D>
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   const auto names = h5::field_names<D>();
-  if (names.size() != h5::field_count<D>())
-    throw RunError("checkpoint: the particle arrays and the checkpoint dataset names disagree");
   const std::string tmp = path + ".part";
   const std::uint64_t n = ps.n_owned;
   std::uint64_t offset = 0, total = 0;
@@ -141,6 +139,7 @@ void write_checkpoint(const std::string& path, const Settings& s, const Scene<D>
     attr("n_material_initial", box.n_material);
     attr("n_wall_initial", box.n_wall);
     attr("fill_height", box.fill_height);
+    attr("particle_layout", h5::field_layout<D>());
     attr("n_particles", static_cast<std::int64_t>(total));
     attr("ranks", std::int64_t{size});
     attr("time", clock.time);
@@ -276,9 +275,13 @@ Scene<D> read_checkpoint(const std::string& path, const Settings& s, MPI_Comm co
   if (h.n_particles < 0) fail("attribute 'n_particles' is negative");
   for (int d = 0; d < D; ++d) sc.lo[d] = lo[d], sc.hi[d] = hi[d];
 
-  // This rank's block of particles.
+  // This rank's block of particles: the same arrays as this build has, dataset by dataset.
+  std::string layout;
+  need("particle_layout", layout);
+  if (layout != h5::field_layout<D>())
+    fail("written by a build with other particle arrays (" + layout + "; this build has " +
+         h5::field_layout<D>() + ")");
   const auto names = h5::field_names<D>();
-  if (names.size() != h5::field_count<D>()) fail("this build's particle arrays do not match its checkpoint layout");
   const std::uint64_t total = static_cast<std::uint64_t>(h.n_particles);
   const std::uint64_t first = total * rank / size, last = total * (rank + 1) / size, count = last - first;
   auto& ps = sc.particles;

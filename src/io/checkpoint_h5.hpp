@@ -111,27 +111,53 @@ std::uint64_t field_checksum(const std::vector<std::int64_t>& gid, const std::ve
 }
 
 /// The dataset name of each array visited by ParticleSet::for_each_field, in visiting order.
+/// Arrays are recognised by address, so an array added to the particle set later still gets a
+/// (generic, position-based) name: "field_<k>".
 template <int D>
 std::vector<std::string> field_names() {
   static const char* axes[] = {"x", "y", "z"};
-  std::vector<std::string> names{"gid", "kind"};
-  for (const char* base : {"x_", "v_", "n_"})
-    for (int d = 0; d < D; ++d) names.push_back(std::string(base) + axes[d]);
-  names.push_back("mass");
-  names.push_back("rho");
-  for (const char* c : {"s_xx", "s_yy", "s_zz", "s_xy", "s_yz", "s_zx"}) names.push_back(c);
-  names.push_back("plastic_strain");
-  names.push_back("marker");
+  static const char* comps[] = {"s_xx", "s_yy", "s_zz", "s_xy", "s_yz", "s_zx"};
+  ParticleSet<D> ps;
+  std::vector<std::pair<const void*, std::string>> known{{&ps.gid, "gid"},   {&ps.kind, "kind"},
+                                                         {&ps.mass, "mass"}, {&ps.rho, "rho"},
+                                                         {&ps.plastic_strain, "plastic_strain"},
+                                                         {&ps.marker, "marker"}};
+  for (int d = 0; d < D; ++d) {
+    known.emplace_back(&ps.x[d], std::string("x_") + axes[d]);
+    known.emplace_back(&ps.v[d], std::string("v_") + axes[d]);
+    known.emplace_back(&ps.n[d], std::string("n_") + axes[d]);
+  }
+  for (int c = 0; c < 6; ++c) known.emplace_back(&ps.s[c], comps[c]);
+  std::vector<std::string> names;
+  ps.for_each_field([&](auto& f) {
+    std::string name = "field_" + std::to_string(names.size());
+    for (const auto& [addr, n] : known)
+      if (addr == static_cast<const void*>(&f)) name = n;
+    names.push_back(name);
+  });
   return names;
+}
+
+/// The particle arrays as "name:type" in visiting order, e.g. "gid:i8 kind:u1 x_x:f8 ...": a
+/// checkpoint is readable only by a build with the same layout.
+template <int D>
+std::string field_layout() {
+  ParticleSet<D> ps;
+  const auto names = field_names<D>();
+  std::string out;
+  std::size_t k = 0;
+  ps.for_each_field([&](auto& f) {
+    using T = typename std::decay_t<decltype(f)>::value_type;
+    const char* kind = std::is_floating_point_v<T> ? "f" : std::is_signed_v<T> ? "i" : "u";
+    out += (out.empty() ? "" : " ") + names[k++] + ":" + kind + std::to_string(sizeof(T));
+  });
+  return out;
 }
 
 /// Number of arrays ParticleSet::for_each_field visits.
 template <int D>
 std::size_t field_count() {
-  ParticleSet<D> ps;
-  std::size_t n = 0;
-  ps.for_each_field([&](auto&) { ++n; });
-  return n;
+  return field_names<D>().size();
 }
 
 }  // namespace gransph::h5
