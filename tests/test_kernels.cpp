@@ -69,8 +69,10 @@ double linear_gradient_error(double h_ratio, bool correct) {
     if (ps.gid[i] == centre_id) centre = i;
   CellList<D> cells;
   cells.build(grid, ps);
+  NeighbourList nl;
+  build_neighbour_list(ps, cells, K::support * kernel.h, nl);
   Rates<D> rates;
-  compute_rates(ps, cells, kernel, correct, false, rates);
+  compute_rates(ps, nl, kernel, correct, false, rates);
   double err = 0.0, scale = 0.0;
   for (int a = 0; a < D; ++a)
     for (int b = 0; b < D; ++b) {

@@ -77,6 +77,7 @@ TEST(Parallel, HaloHoldsEveryParticleNearABoundaryExactlyOnce) {
   const auto& grid = sim.grid();
   const auto& dec = sim.decomposition();
   // Expected ghosts: every particle of another rank in a cell adjacent to one of my cells.
+  // Neighbour structure follows the reference positions x_ref (positions at the last rebuild).
   auto cell_of = [&](double x, double y) { return grid.key({grid.coord(0, x), grid.coord(1, y)}); };
   auto near_mine = [&](double x, double y) {
     const auto c = grid.coords(cell_of(x, y));
@@ -95,16 +96,16 @@ TEST(Parallel, HaloHoldsEveryParticleNearABoundaryExactlyOnce) {
   for (double g : mine) ghosts.insert(static_cast<std::int64_t>(g));
   for (auto g : ghosts) EXPECT_EQ(ghosts.count(g), 1u) << "ghost " << g << " duplicated";
   for (std::size_t i = ps.n_owned; i < ps.size(); ++i) {
-    EXPECT_NE(dec.owner(cell_of(ps.x[0][i], ps.x[1][i])), world_rank()) << "ghost of an owned cell";
-    EXPECT_TRUE(near_mine(ps.x[0][i], ps.x[1][i])) << "ghost " << ps.gid[i] << " not near my cells";
+    EXPECT_NE(dec.owner(cell_of(ps.x_ref[0][i], ps.x_ref[1][i])), world_rank()) << "ghost of an owned cell";
+    EXPECT_TRUE(near_mine(ps.x_ref[0][i], ps.x_ref[1][i])) << "ghost " << ps.gid[i] << " not near my cells";
   }
   // Completeness: count, over all ranks, the particles that should be my ghosts.
   std::int64_t expected = 0;
   std::vector<double> all_x, all_y;
   std::vector<int> all_owner;
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
-    all_x.push_back(ps.x[0][i]);
-    all_y.push_back(ps.x[1][i]);
+    all_x.push_back(ps.x_ref[0][i]);
+    all_y.push_back(ps.x_ref[1][i]);
   }
   int n = static_cast<int>(all_x.size()), size = world_size();
   std::vector<int> counts(size), displs(size);
@@ -134,7 +135,7 @@ TEST(Parallel, MigrationKeepsCountAndMass) {
   EXPECT_DOUBLE_EQ(after.mass, before.mass);
   // Every owned particle lies in a cell this rank owns, and ids are unique across ranks.
   for (std::size_t i = 0; i < ps.n_owned; ++i)
-    EXPECT_EQ(sim.decomposition().owner(sim.grid().key({sim.grid().coord(0, ps.x[0][i]), sim.grid().coord(1, ps.x[1][i])})),
+    EXPECT_EQ(sim.decomposition().owner(sim.grid().key({sim.grid().coord(0, ps.x_ref[0][i]), sim.grid().coord(1, ps.x_ref[1][i])})),
               world_rank());
   std::int64_t sum_ids = 0, expect_ids = 0;
   for (std::size_t i = 0; i < ps.n_owned; ++i) sum_ids += ps.gid[i];

@@ -160,6 +160,7 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   r.real("-kernel_h_ratio", "Smoothing length over spacing h/dx (-)", s.h_ratio);
   r.flag("-kernel_gradient_correction", "Correct the velocity gradient so linear fields are exact",
          s.gradient_correction);
+  r.real("-neighbour_skin", "Neighbour-list skin as a fraction of the kernel support (-)", s.neighbour_skin);
   r.choice("-density_method", "Density: continuity|summation", {"continuity", "summation"},
            s.density);
   r.real("-material_density", "Bulk density rho0 (kg/m^3)", s.material.density);
@@ -336,6 +337,8 @@ void validate(const Settings& s) {
     bad("-scene_type", "unknown scene '" + s.scene + "' (expected column|silo)");
   if (!(s.spacing > 0.0)) bad("-particle_spacing", fmt(s.spacing) + " must be > 0");
   if (!(s.h_ratio >= 0.8 && s.h_ratio <= 3.0)) bad("-kernel_h_ratio", fmt(s.h_ratio) + " is outside [0.8, 3]");
+  if (!(s.neighbour_skin >= 0.0 && s.neighbour_skin <= 1.0))
+    bad("-neighbour_skin", fmt(s.neighbour_skin) + " is outside [0, 1]");
   const auto& m = s.material;
   if (!(m.density > 0.0)) bad("-material_density", fmt(m.density) + " must be > 0");
   if (!(m.shear_modulus > 0.0)) bad("-material_shear_modulus", fmt(m.shear_modulus) + " must be > 0");

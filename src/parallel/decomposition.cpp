@@ -47,7 +47,7 @@ std::int64_t Decomposition::partition(const CellGrid<D>& grid, const ParticleSet
   std::vector<int> weight(static_cast<std::size_t>(ncell), 0), total;
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     std::array<int, D> c{};
-    for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x[d][i]);
+    for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][i]);
     weight[static_cast<std::size_t>(grid.key(c))] += particle_work(ps.kind[i]);
   }
   if (rank_ == 0) total.resize(weight.size());
@@ -126,7 +126,7 @@ std::int64_t Decomposition::partition(const CellGrid<D>& grid, const ParticleSet
   std::int64_t moved = 0;
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     std::array<int, D> c{};
-    for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x[d][i]);
+    for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][i]);
     if (next[static_cast<std::size_t>(grid.key(c))] != rank_) ++moved;
   }
   MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_INT64_T, MPI_SUM, comm_);

@@ -65,7 +65,7 @@ void exchange(MPI_Comm comm, const std::vector<int>& send_records, std::size_t r
 template <int D>
 std::int64_t cell_key(const CellGrid<D>& grid, const ParticleSet<D>& ps, std::size_t i) {
   std::array<int, D> c{};
-  for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x[d][i]);
+  for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][i]);
   return grid.key(c);
 }
 

@@ -18,7 +18,7 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
     : settings_(settings),
       comm_(comm),
       scene_(),
-      grid_(scene.lo, scene.hi, Kernel::support * settings.smoothing_length()),
+      grid_(scene.lo, scene.hi, Kernel::support * settings.smoothing_length() * (1.0 + settings.neighbour_skin)),
       decomp_(comm),
       ps_(std::move(scene.particles)),
       kernel_(settings.smoothing_length()),
@@ -53,8 +53,55 @@ double Simulation<Geo, Kernel>::stable_dt() const {
 }
 
 template <class Geo, class Kernel>
-void Simulation<Geo, Kernel>::step() {
+bool Simulation<Geo, Kernel>::moved_beyond_skin() const {
+  const double half_skin = 0.5 * settings_.neighbour_skin * Kernel::support * kernel_.h;
+  int moved = 0;
+  for (std::size_t i = 0; i < ps_.n_owned && !moved; ++i) {
+    if (ps_.kind[i] != Kind::Material) continue;
+    double r2 = 0.0;
+    for (int d = 0; d < D; ++d) {
+      const double dx = ps_.x[d][i] - ps_.x_ref[d][i];
+      r2 += dx * dx;
+    }
+    moved = r2 > half_skin * half_skin;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_INT, MPI_MAX, comm_);
+  return moved != 0;
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::remove_outflow() {
+  if (outflow_level_ <= -1e299) return;
+  std::vector<std::size_t> keep;
+  keep.reserve(ps_.n_owned);
+  double mass = 0.0;
+  std::int64_t count = 0;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    if (ps_.kind[i] == Kind::Material && ps_.x[D - 1][i] < outflow_level_) {
+      mass += ps_.mass[i];
+      ++count;
+    } else {
+      keep.push_back(i);
+    }
+  }
+  if (count > 0) {
+    ps_.permute(0, keep);
+    ps_.resize(keep.size());
+    ps_.n_owned = keep.size();
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &mass, 1, MPI_DOUBLE, MPI_SUM, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, &count, 1, MPI_INT64_T, MPI_SUM, comm_);
+  removed_mass_ += mass;
+  removed_count_ += count;
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   const auto& ev = log_events();
+  ps_.resize(ps_.n_owned);
+  if (reset_reference)
+    for (int d = 0; d < D; ++d) ps_.x_ref[d] = ps_.x[d];
+  remove_outflow();
   {
     LogScope ls(ev.migrate);
     halo_.migrate(ps_, grid_, decomp_);
@@ -70,11 +117,35 @@ void Simulation<Geo, Kernel>::step() {
   {
     LogScope ls(ev.neighbours);
     cells_.build(grid_, ps_);
+    build_neighbour_list(ps_, cells_, Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin),
+                         neighbours_);
+  }
+  lists_valid_ = true;
+  keep_reference_ = false;
+  ++rebuilds_;
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::step() {
+  const auto& ev = log_events();
+  const bool moved = moved_beyond_skin();
+  if (!lists_valid_ || moved) {
+    // A forced rebuild (after a restart, a removal or a repartition) keeps the reference
+    // positions unless they are stale anyway: the lists come out as an uninterrupted run's.
+    rebuild_neighbours(moved || !keep_reference_);
+  } else {
+    LogScope ls(ev.halo);
+    // Ghosts move with their owners: positions and velocities (stress and density were
+    // refreshed after last step's stress update and have not changed since).
+    std::vector<std::vector<double>*> f;
+    for (auto& c : ps_.x) f.push_back(&c);
+    for (auto& c : ps_.v) f.push_back(&c);
+    halo_.update_ghosts(ps_, f, decomp_);
   }
   const double K = settings_.material.bulk_modulus();
   {
     LogScope ls(ev.walls);
-    extrapolate_to_walls(ps_, cells_, kernel_, settings_.wall, settings_.gravity,
+    extrapolate_to_walls(ps_, neighbours_, kernel_, settings_.wall, settings_.gravity,
                          settings_.material.density, K);
   }
   {
@@ -89,7 +160,7 @@ void Simulation<Geo, Kernel>::step() {
   const bool summation = settings_.density == DensityMethod::Summation;
   {
     LogScope ls(ev.rates);
-    compute_rates(ps_, cells_, kernel_, settings_.gradient_correction, summation, rates_);
+    compute_rates(ps_, neighbours_, kernel_, settings_.gradient_correction, summation, rates_);
   }
   {
     LogScope ls(ev.stress);
@@ -119,7 +190,7 @@ void Simulation<Geo, Kernel>::step() {
   }
   {
     LogScope ls(ev.forces);
-    compute_forces(ps_, rates_.neighbours, kernel_,
+    compute_forces(ps_, neighbours_, kernel_,
                    ViscosityParams{settings_.viscosity_alpha, settings_.viscosity_beta,
                                    settings_.material.wave_speed()},
                    forces_);
@@ -231,7 +302,9 @@ std::int64_t Simulation<Geo, Kernel>::rebalance_if_needed() {
   LogScope ls(log_events().rebalance);
   ps_.resize(ps_.n_owned);
   const std::int64_t moved = decomp_.partition(grid_, ps_, true);
-  halo_.migrate(ps_, grid_, decomp_);
+  // Particles move to their new owners at a rebuild from the same reference positions.
+  lists_valid_ = false;
+  keep_reference_ = true;
   ++rebalances_;
   return moved;
 }

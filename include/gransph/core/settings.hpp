@@ -67,6 +67,7 @@ struct Settings {
   KernelType kernel = KernelType::WendlandC2;
   double h_ratio = 1.3;                   // smoothing length h = h_ratio * dx
   bool gradient_correction = true;        // corrected velocity gradient (exact for linear fields)
+  double neighbour_skin = 0.15;           // Verlet-list skin as a fraction of the kernel support
   DensityMethod density = DensityMethod::Continuity;
   MaterialSettings material;
   double viscosity_alpha = 0.1;           // Monaghan artificial viscosity, linear term

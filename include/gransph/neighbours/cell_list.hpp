@@ -1,5 +1,6 @@
 #pragma once
-// Cell list over a rank's particles (owned and ghosts). Particles must be sorted so that each
+// Cell list over a rank's particles (owned and ghosts), by their reference positions x_ref
+// (all neighbour structure follows x_ref; see neighbour_list.hpp). Particles must be sorted so that each
 // cell's particles are contiguous and in global-id order; a neighbour loop then visits
 // candidate cells in a fixed order and, within a cell, particles by global id. The sum over
 // neighbours is therefore the same sequence of additions whichever rank owns a particle.
@@ -25,7 +26,7 @@ class CellList {
     hi_.fill(-1);
     for (std::size_t i = 0; i < n; ++i)
       for (int d = 0; d < D; ++d) {
-        const int c = grid.coord(d, ps.x[d][i]);
+        const int c = grid.coord(d, ps.x_ref[d][i]);
         cell_[i * D + d] = c;
         if (i == 0 || c < lo_[d]) lo_[d] = c;
         if (i == 0 || c > hi_[d]) hi_[d] = c;
@@ -89,7 +90,7 @@ class CellList {
   std::vector<std::uint32_t> begin_, end_;
 };
 
-/// Sort particles [first, last) by (Morton code of their cell, global id). Returns the order
+/// Sort particles [first, last) by (Morton code of the cell of x_ref, global id). Returns the order
 /// applied: new slot k holds the particle that was at first + order[k].
 template <int D>
 std::vector<std::size_t> sort_by_cell(const CellGrid<D>& grid, ParticleSet<D>& ps, std::size_t first, std::size_t last) {
@@ -97,7 +98,7 @@ std::vector<std::size_t> sort_by_cell(const CellGrid<D>& grid, ParticleSet<D>& p
   std::vector<std::pair<std::uint64_t, std::int64_t>> key(n);
   for (std::size_t k = 0; k < n; ++k) {
     std::array<int, D> c{};
-    for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x[d][first + k]);
+    for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][first + k]);
     key[k] = {morton<D>(c), ps.gid[first + k]};
   }
   std::vector<std::size_t> order(n);

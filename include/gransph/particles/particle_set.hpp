@@ -19,6 +19,7 @@ struct ParticleSet {
   std::vector<std::int64_t> gid;
   std::vector<Kind> kind;
   std::array<std::vector<double>, D> x;  // position (m)
+  std::array<std::vector<double>, D> x_ref;  // position at the last neighbour-list rebuild (m)
   std::array<std::vector<double>, D> v;  // velocity (m/s); for walls: the extrapolated ghost velocity
   std::array<std::vector<double>, D> n;  // wall normal into the material (walls only)
   std::vector<double> mass;              // kg (per unit depth in plane strain)
@@ -38,6 +39,7 @@ struct ParticleSet {
     f(gid);
     f(kind);
     for (auto& c : x) f(c);
+    for (auto& c : x_ref) f(c);
     for (auto& c : v) f(c);
     for (auto& c : n) f(c);
     f(mass);
@@ -58,7 +60,7 @@ struct ParticleSet {
     resize(i + 1);
     gid[i] = id;
     kind[i] = k;
-    for (int d = 0; d < D; ++d) x[d][i] = pos[d];
+    for (int d = 0; d < D; ++d) x[d][i] = x_ref[d][i] = pos[d];
     mass[i] = m;
     rho[i] = density;
     marker[i] = mark;

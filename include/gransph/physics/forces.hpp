@@ -52,6 +52,7 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
     for (std::size_t j = 0; j < ps.size(); ++j) dst[j] = src[j] / (ps.rho[j] * ps.rho[j]);
   }
   const double h = kernel.h;
+  const double r2max = Kernel::support * h * Kernel::support * h;
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
     std::array<double, D> xi, vi;
@@ -69,6 +70,7 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
         r2 += xij[d] * xij[d];
         vdotx += vij[d] * xij[d];
       }
+      if (r2 >= r2max) continue;
       const double r = std::sqrt(r2);
       const double F = kernel.F(r);
       const double rho_j = ps.rho[j];

@@ -6,23 +6,15 @@
 #include <cmath>
 #include <vector>
 
-#include "gransph/neighbours/cell_list.hpp"
+#include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
 
 namespace gransph {
-
-/// Neighbours of each owned particle within the kernel support (itself excluded), in the
-/// fixed visiting order of the cell list: found once per step by the rates pass and reused by
-/// the force pass. CSR layout: the neighbours of i are index[start[i] .. start[i+1]).
-struct NeighbourList {
-  std::vector<std::uint32_t> start, index;
-};
 
 template <int D>
 struct Rates {
   std::vector<std::array<double, D * D>> grad_v;  // L[a*D+b] = dv_a/dx_b
   std::vector<double> rho_sum;                    // summation density (if requested)
-  NeighbourList neighbours;                       // of owned material particles
 };
 
 template <int D>
@@ -49,34 +41,29 @@ bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, 
 /// fields (also next to walls and the free surface); where that matrix is near singular (a
 /// particle with too few neighbours) the raw SPH gradient is kept.
 template <int D, class Kernel>
-void compute_rates(const ParticleSet<D>& ps, const CellList<D>& cells, const Kernel& kernel,
+void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
                    bool correct, bool summation, Rates<D>& out) {
   const std::size_t n = ps.n_owned;
   out.grad_v.resize(n);
   if (summation) out.rho_sum.resize(n);
-  auto& nl = out.neighbours;
-  nl.start.resize(n + 1);
-  nl.index.clear();
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   for (std::size_t i = 0; i < n; ++i) {
-    nl.start[i] = static_cast<std::uint32_t>(nl.index.size());
     if (ps.kind[i] != Kind::Material) continue;
     std::array<double, D * D> g{}, m{};
-    double rho_sum = 0.0;
+    double rho_sum = summation ? ps.mass[i] * kernel.W(0.0) : 0.0;
     std::array<double, D> xi, vi;
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
-    cells.for_each_candidate(i, [&](std::size_t j) {
+    for (std::uint32_t q = nl.start[i]; q < nl.start[i + 1]; ++q) {
+      const std::size_t j = nl.index[q];
       std::array<double, D> xij;
       double r2 = 0.0;
       for (int d = 0; d < D; ++d) {
         xij[d] = xi[d] - ps.x[d][j];
         r2 += xij[d] * xij[d];
       }
-      if (r2 >= r2max) return;
+      if (r2 >= r2max) continue;
       const double r = std::sqrt(r2);
       if (summation) rho_sum += ps.mass[j] * kernel.W(r);
-      if (j == i) return;
-      nl.index.push_back(static_cast<std::uint32_t>(j));
       const double vf = ps.mass[j] / ps.rho[j] * kernel.F(r);  // V_j F(r): grad_i W = xij F
       for (int a = 0; a < D; ++a) {
         const double dva = ps.v[a][j] - vi[a];
@@ -86,7 +73,7 @@ void compute_rates(const ParticleSet<D>& ps, const CellList<D>& cells, const Ker
           m[a * D + b] += dxa * xij[b] * vf;
         }
       }
-    });
+    }
     std::array<double, D * D> minv;
     if (correct && invert<D>(m, minv, 0.5)) {
       std::array<double, D * D> c{};
@@ -98,7 +85,6 @@ void compute_rates(const ParticleSet<D>& ps, const CellList<D>& cells, const Ker
     out.grad_v[i] = g;
     if (summation) out.rho_sum[i] = rho_sum;
   }
-  nl.start[n] = static_cast<std::uint32_t>(nl.index.size());
 }
 
 }  // namespace gransph

@@ -12,14 +12,14 @@
 
 #include "gransph/core/settings.hpp"
 #include "gransph/geometry/dimension.hpp"
-#include "gransph/neighbours/cell_list.hpp"
+#include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
 #include "gransph/physics/forces.hpp"
 
 namespace gransph {
 
 template <int D, class Kernel>
-void extrapolate_to_walls(ParticleSet<D>& ps, const CellList<D>& cells, const Kernel& kernel,
+void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
                           WallCondition condition, double gravity, double rho0, double bulk_modulus) {
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   for (std::size_t w = 0; w < ps.n_owned; ++w) {
@@ -27,20 +27,20 @@ void extrapolate_to_walls(ParticleSet<D>& ps, const CellList<D>& cells, const Ke
     double sum_w = 0.0, head = 0.0;
     std::array<double, 6> sig{};
     std::array<double, D> vel{};
-    cells.for_each_candidate(w, [&](std::size_t f) {
-      if (ps.kind[f] != Kind::Material) return;
+    for (std::uint32_t q = nl.start[w]; q < nl.start[w + 1]; ++q) {
+      const std::size_t f = nl.index[q];  // material only
       double r2 = 0.0;
       for (int d = 0; d < D; ++d) {
         const double dx = ps.x[d][w] - ps.x[d][f];
         r2 += dx * dx;
       }
-      if (r2 >= r2max) return;
+      if (r2 >= r2max) continue;
       const double W = kernel.W(std::sqrt(r2));
       sum_w += W;
       for (int c = 0; c < 6; ++c) sig[c] += ps.s[c][f] * W;
       for (int d = 0; d < D; ++d) vel[d] += ps.v[d][f] * W;
       head += ps.rho[f] * gravity * (ps.x[D - 1][f] - ps.x[D - 1][w]) * W;
-    });
+    }
     if (sum_w <= 0.0) {
       for (int c = 0; c < 6; ++c) ps.s[c][w] = 0.0;
       for (int d = 0; d < D; ++d) ps.v[d][w] = 0.0;

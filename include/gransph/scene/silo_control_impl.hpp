@@ -29,10 +29,7 @@ std::string SiloControl<D>::after_step(Sim& sim) {
     PetscPrintf(comm_, "  outlet opened at t = %.4g s (%lld gate particles removed)\n", t,
                 static_cast<long long>(n));
   }
-  const double level = geo_.removal_level();
-  sim.remove_particles([&](const ParticleSet<D>& ps, std::size_t i) {
-    return ps.kind[i] == Kind::Material && ps.x[D - 1][i] < level;
-  });
+  sim.set_outflow_level(geo_.removal_level());
   if (t - last_monitor_time_ < s_.silo.monitor_interval - 1e-12) return {};
   // Monitor: flow rate over the last interval, and the end conditions.
   const auto diag = sim.diagnostics();

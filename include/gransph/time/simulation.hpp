@@ -10,6 +10,7 @@
 #include "gransph/core/settings.hpp"
 #include "gransph/neighbours/cell_grid.hpp"
 #include "gransph/neighbours/cell_list.hpp"
+#include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/parallel/decomposition.hpp"
 #include "gransph/parallel/halo.hpp"
 #include "gransph/physics/constitutive.hpp"
@@ -73,7 +74,16 @@ class Simulation {
     rebalances_ = c.rebalances;
     removed_mass_ = c.removed_mass;
     removed_count_ = c.removed_count;
+    // The particles' x_ref are those of the interrupted run: rebuild the lists from them.
+    lists_valid_ = false;
+    keep_reference_ = true;
   }
+
+  /// Material below this height (vertical axis) is removed, at neighbour-list rebuilds (so the
+  /// removal times do not depend on the decomposition), and tallied.
+  void set_outflow_level(double level) { outflow_level_ = level; }
+  /// Number of neighbour-list rebuilds so far.
+  long rebuild_count() const { return rebuilds_; }
 
   /// Remove the owned particles for which pred(particles, i) is true (e.g. material that has
   /// left through an outlet, or the gate wall of an outlet being opened). Material removed is
@@ -97,6 +107,14 @@ class Simulation {
       ps_.permute(0, keep);
       ps_.resize(keep.size());
       ps_.n_owned = keep.size();
+    }
+    std::int64_t any = removed;
+    MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_INT64_T, MPI_SUM, comm_);
+    if (any > 0) {
+      // Indices changed: rebuild the lists, from the same reference positions, so the result
+      // is as if the removed particles had never been listed.
+      lists_valid_ = false;
+      keep_reference_ = true;
     }
     double m_sum = mass;
     std::int64_t counts[2] = {material, removed};
@@ -123,6 +141,11 @@ class Simulation {
  private:
   double stable_dt() const;
   void check_state() const;
+  /// Has any material particle moved more than half the skin since the last rebuild? (collective)
+  bool moved_beyond_skin() const;
+  /// Migrate, sort, rebuild ghosts and the neighbour lists from x_ref.
+  void rebuild_neighbours(bool reset_reference);
+  void remove_outflow();
 
   Settings settings_;
   MPI_Comm comm_;
@@ -132,6 +155,10 @@ class Simulation {
   Halo<D> halo_;
   ParticleSet<D> ps_;
   CellList<D> cells_;
+  NeighbourList neighbours_;
+  bool lists_valid_ = false, keep_reference_ = false;
+  long rebuilds_ = 0;
+  double outflow_level_ = -1e300;
   Kernel kernel_;
   DruckerPragerMaterial material_;
   Rates<D> rates_;
