@@ -28,12 +28,16 @@ build() {
 # Open MPI refuses root without these; 2 ranks may exceed the cores of a small machine.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
 
+# Debian's python3 carries matplotlib and h5py; prefer it over another python3 on PATH.
+py=python3
+[ -x /usr/bin/python3 ] && py=/usr/bin/python3
+
 case "${1:-}" in
   run)
     install_missing
     build
     mpiexec -n 2 build/gransph -options_file inputs/column-bui2008.opts
-    python3 scripts/plot_column.py out/column-bui2008 --initial 0.2 0.1
+    "$py" scripts/plot_column.py out/column-bui2008 --initial 0.2 0.1
     ;;
   test)
     install_missing

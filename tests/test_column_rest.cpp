@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/kernels.hpp"
@@ -48,6 +49,9 @@ void check_column_at_rest(double spacing, double t_end) {
     worst_k = std::max(worst_k, std::abs(-ps.s[0][i] / sv - k0) / k0);
     ++checked;
   }
+  std::printf("column at rest (%s): %d interior particles, worst |sigma_v/(rho g depth) - 1| = %.4f, "
+              "worst |(sigma_h/sigma_v)/K0 - 1| = %.4f\n",
+              Geo::name, checked, worst_v, worst_k);
   EXPECT_GT(checked, 10);
   EXPECT_LT(worst_v, 0.05) << "vertical stress vs rho g depth";
   EXPECT_LT(worst_k, 0.10) << "horizontal/vertical ratio vs nu/(1-nu)";

@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <memory>
 
+#include <sys/resource.h>
+
 #include "gransph/core/error.hpp"
 #include "gransph/core/log_events.hpp"
 #include "gransph/io/output_dir.hpp"
@@ -150,6 +152,16 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
   const double work = sim.material_particle_steps();
   out.particle_steps_per_core_second = out.wall_seconds > 0.0 ? work / (out.wall_seconds * size) : 0.0;
 
+  out.mean_neighbours = sim.mean_neighbours();
+  {
+    // Peak resident memory of this process over the particles it holds (owned and ghosts),
+    // worst rank. Includes the MPI/PETSc baseline, which dominates small runs.
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    double per = static_cast<double>(ru.ru_maxrss) * 1024.0 / std::max<std::size_t>(1, sim.particles().size());
+    MPI_Allreduce(MPI_IN_PLACE, &per, 1, MPI_DOUBLE, MPI_MAX, comm);
+    out.peak_memory_per_particle = per;
+  }
   if (silo) out.silo = silo->report(sim);
   const auto rows = gather_particles(sim.particles(), comm);
   if (rank == 0) {
@@ -169,12 +181,14 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
       std::fprintf(f, "geometry: %s\nscene: %s\nranks: %d\nsteps: %ld\nsimulated_time_s: %.6g\n"
                    "stop_reason: %s\nwall_seconds: %.3f\nparticle_steps_per_core_second: %.4g\n"
                    "n_material: %lld\nrunout_m: %.5g\nfinal_height_m: %.5g\ninitial_length_m: %.5g\n"
-                   "initial_height_m: %.5g\nkinetic_energy_J: %.6g\nrebalances: %lld\n",
+                   "initial_height_m: %.5g\nkinetic_energy_J: %.6g\nrebalances: %lld\n"
+                   "mean_neighbours: %.4g\npeak_memory_bytes_per_particle: %.4g\nneighbour_rebuilds: %ld\n",
                    Geo::name, s.scene.c_str(), size, sim.step_count(), sim.time(), out.stop_reason.c_str(),
                    out.wall_seconds, out.particle_steps_per_core_second,
                    static_cast<long long>(out.final_state.n_material), out.runout, out.final_height,
                    s.column.length, s.column.height, out.final_state.kinetic_energy,
-                   static_cast<long long>(out.rebalances));
+                   static_cast<long long>(out.rebalances), out.mean_neighbours,
+                   out.peak_memory_per_particle, sim.rebuild_count());
       if (out.silo) {
         const auto& r = *out.silo;
         std::fprintf(f, "initial_mass_kg: %.6g\ndischarged_mass_kg: %.6g\nresidual_mass_kg: %.6g\n"

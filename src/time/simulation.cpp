@@ -286,6 +286,25 @@ Diagnostics Simulation<Geo, Kernel>::diagnostics() const {
 }
 
 template <class Geo, class Kernel>
+double Simulation<Geo, Kernel>::mean_neighbours() const {
+  const double r2max = Kernel::support * kernel_.h * Kernel::support * kernel_.h;
+  double sums[2] = {0.0, 0.0};
+  if (lists_valid_)
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (ps_.kind[i] != Kind::Material) continue;
+      sums[1] += 1.0;
+      for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1]; ++q) {
+        const std::size_t j = neighbours_.index[q];
+        double r2 = 0.0;
+        for (int d = 0; d < D; ++d) r2 += (ps_.x[d][i] - ps_.x[d][j]) * (ps_.x[d][i] - ps_.x[d][j]);
+        sums[0] += r2 < r2max;
+      }
+    }
+  MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);
+  return sums[1] > 0.0 ? sums[0] / sums[1] : 0.0;
+}
+
+template <class Geo, class Kernel>
 double Simulation<Geo, Kernel>::imbalance() const {
   double work = 0.0;
   for (std::size_t i = 0; i < ps_.n_owned; ++i) work += particle_work(ps_.kind[i]);

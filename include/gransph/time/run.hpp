@@ -20,6 +20,8 @@ struct RunSummary {
   double runout = 0.0;        // column: furthest material from the back wall (m)
   double final_height = 0.0;  // column: highest material (m)
   std::int64_t rebalances = 0;
+  double mean_neighbours = 0.0;        // material particles within the kernel support
+  double peak_memory_per_particle = 0.0;  // bytes: max over ranks of peak RSS / particles held
   std::optional<SiloReport> silo;  // silo scenes only
 };
 

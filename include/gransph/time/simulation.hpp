@@ -84,6 +84,8 @@ class Simulation {
   void set_outflow_level(double level) { outflow_level_ = level; }
   /// Number of neighbour-list rebuilds so far.
   long rebuild_count() const { return rebuilds_; }
+  /// Mean number of particles within the kernel support of a material particle (collective).
+  double mean_neighbours() const;
 
   /// Remove the owned particles for which pred(particles, i) is true (e.g. material that has
   /// left through an outlet, or the gate wall of an outlet being opened). Material removed is

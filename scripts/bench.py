@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""Throughput benchmark: fixed 3D and plane-strain cases for a set number of steps.
+
+Prints, per case: material particles, mean neighbours, particle-steps per second per core,
+the share of time per phase (PETSc -log_view events), and peak memory per particle.
+Run it on an otherwise idle machine; compare figures from one run, not across machines.
+
+    scripts/bench.py [--ranks N] [--quick] [--build build]
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+PELLETS = ["-material_density", "2260", "-material_shear_modulus", "2e6", "-material_poisson_ratio",
+           "0.4", "-material_dp_c1", "1.05", "-material_dp_c2", "0"]
+BUI = ["-material_density", "2650", "-material_shear_modulus", "323077", "-material_poisson_ratio", "0.3",
+       "-material_friction_angle", "19.8", "-material_dp_fit", "plane_strain"]
+
+# name, options, steps (full), steps (quick)
+CASES = [
+    ("3D pellets column, Wendland C2 h=1.3dx (default)",
+     ["-scene_dim", "3", "-column_length", "0.8", "-column_height", "0.4", "-column_width", "0.4",
+      "-column_domain_length", "1.2", "-particle_spacing", "0.0085", "-scene_geostatic"] + PELLETS, 20, 5),
+    ("plane strain Bui 2008 column, dx 2 mm, Wendland C2 h=1.2dx",
+     ["-scene_dim", "2", "-column_length", "0.2", "-column_height", "0.1", "-column_domain_length", "0.6",
+      "-particle_spacing", "0.002", "-kernel_h_ratio", "1.2", "-scene_geostatic"] + BUI, 400, 100),
+    ("plane strain Bui 2008 column, dx 2 mm, cubic spline h=1.2dx",
+     ["-scene_dim", "2", "-column_length", "0.2", "-column_height", "0.1", "-column_domain_length", "0.6",
+      "-particle_spacing", "0.002", "-kernel_type", "cubic", "-kernel_h_ratio", "1.2", "-scene_geostatic"] + BUI,
+     400, 100),
+    ("3D pellets column, thesis settings: quintic h=2dx",
+     ["-scene_dim", "3", "-column_length", "0.4", "-column_height", "0.2", "-column_width", "0.2",
+      "-column_domain_length", "0.6", "-particle_spacing", "0.01", "-kernel_type", "quintic",
+      "-kernel_h_ratio", "2.0", "-scene_geostatic"] + PELLETS, 5, 2),
+]
+
+EVENTS = ["NeighbourSearch", "HaloExchange", "Migration", "WallExtrapolate", "RatesLoop", "StressPlastic",
+          "ForceLoop", "Integrate", "Rebalance"]
+
+
+def run_case(exe, ranks, opts, steps, work):
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    cmd = ["mpiexec", "-n", str(ranks), exe, "-scene_type", "column", "-wall_condition", "free_slip",
+           "-time_max_steps", str(steps), "-output_dir", work, "-output_progress_every", "100000",
+           "-output_series_every", "100000", "-log_view"] + opts
+    out = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit("case failed:\n" + out.stdout[-2000:] + out.stderr[-2000:])
+    summary = {}
+    with open(os.path.join(work, "summary.txt")) as f:
+        for line in f:
+            k, _, v = line.partition(":")
+            summary[k.strip()] = v.strip()
+    times = {}
+    total = None
+    for line in out.stdout.splitlines():
+        m = re.match(r"Time \(sec\):\s+([0-9.e+-]+)", line)
+        if m:
+            total = float(m.group(1))
+        parts = line.split()
+        if parts and parts[0] in EVENTS and len(parts) > 3:
+            times[parts[0]] = float(parts[3])
+    return summary, times, total
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--ranks", type=int, default=1)
+    ap.add_argument("--quick", action="store_true", help="fewer steps (a smoke run, not a measurement)")
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    a = ap.parse_args()
+    exe = os.path.join(a.build, "gransph")
+    print(f"gransph benchmark, {a.ranks} rank(s)")
+    print(f"{'case':58s} {'particles':>9s} {'neigh':>6s} {'p-steps/s/core':>15s} {'B/particle':>10s}  phase shares")
+    for name, opts, steps, quick in CASES:
+        with tempfile.TemporaryDirectory() as work:
+            s, times, total = run_case(exe, a.ranks, opts, quick if a.quick else steps, work)
+        step_time = sum(times.values()) or 1.0
+        shares = " ".join(f"{k}={100 * v / step_time:.0f}%" for k, v in sorted(times.items(), key=lambda kv: -kv[1])
+                          if v / step_time >= 0.01)
+        print(f"{name:58s} {int(s['n_material']):9d} {float(s['mean_neighbours']):6.1f} "
+              f"{float(s['particle_steps_per_core_second']):15.4g} {float(s['peak_memory_bytes_per_particle']):10.0f}  {shares}")
+
+
+if __name__ == "__main__":
+    main()
