@@ -40,4 +40,12 @@ check -column_domain_length -column_domain_length 0.1
 check -time_cfl -time_cfl 2
 check -particle_spacing -particle_spacing 0.08
 check "does/not/exist.opts" -options_file "$work/does/not/exist.opts"
+silo() { check "$1" -scene_type silo -scene_dim 3 -silo_diameter 4.2 -silo_height 7 -silo_fill_height 6.4 \
+  -silo_outlet_width 0.48 -particle_spacing 0.1 "${@:2}"; }
+silo -silo_outlet_width -silo_outlet_width 5.0
+silo -silo_hopper_half_angle -silo_bottom hopper -silo_hopper_half_angle 90
+silo -silo_valve_opening -silo_valve_opening 0.6
+silo -silo_fill_height -silo_fill_height 7.5
+silo -silo_outlet_offset -silo_bottom hopper -silo_outlet_offset 0.5
+silo -silo_outlet_shape -silo_outlet_shape slot
 exit $fail

@@ -1,22 +1,65 @@
 #include "gransph/scene/silo_control.hpp"
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "gransph/core/error.hpp"
 
 namespace gransph {
 
+namespace {
+
+/// Open a CSV for writing; on a restart keep the rows of the old file whose first column (time)
+/// is before resume_time.
+std::FILE* open_csv(const std::string& path, const char* header, double resume_time) {
+  std::vector<std::string> keep;
+  if (resume_time >= 0.0)
+    if (std::FILE* old = std::fopen(path.c_str(), "r")) {
+      char line[1024];
+      if (std::fgets(line, sizeof line, old))
+        while (std::fgets(line, sizeof line, old))
+          if (std::strtod(line, nullptr) < resume_time) keep.emplace_back(line);
+      std::fclose(old);
+    }
+  std::FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw RunError("cannot write " + path + ": " + std::strerror(errno));
+  std::fputs(header, f);
+  for (const auto& l : keep) std::fputs(l.c_str(), f);
+  return f;
+}
+
+}  // namespace
+
 template <int D>
-SiloControl<D>::SiloControl(const Settings& s, MPI_Comm comm)
+SiloControl<D>::SiloControl(const Settings& s, MPI_Comm comm, double resume_time)
     : s_(s), comm_(comm), geo_(s.silo, s.spacing, s.effective_wall_layers() * s.spacing) {
   MPI_Comm_rank(comm, &rank_);
   if (rank_ != 0 || !s.write_output) return;
-  series_ = std::fopen((s.output_dir + "/silo.csv").c_str(), "w");
-  wall_ = std::fopen((s.output_dir + "/silo_wall.csv").c_str(), "w");
-  if (!series_ || !wall_) throw RunError("cannot write silo diagnostics in " + s.output_dir + ": " + std::strerror(errno));
-  std::fprintf(series_, "time,discharged_mass,flow_rate,mass_in_silo,n_material\n");
-  std::fprintf(wall_, "time,kind,height,normal_stress,count\n");
+  series_ = open_csv(s.output_dir + "/silo.csv", "time,discharged_mass,flow_rate,mass_in_silo,n_material\n",
+                     resume_time);
+  wall_ = open_csv(s.output_dir + "/silo_wall.csv", "time,kind,height,normal_stress,count\n", resume_time);
+}
+
+template <int D>
+std::vector<double> SiloControl<D>::state() const {
+  return {opened_ ? 1.0 : 0.0, initial_mass_,      last_monitor_time_, last_discharged_,
+          peak_rate_,          stopped_since_,     last_outflow_time_, next_particles_time_};
+}
+
+template <int D>
+void SiloControl<D>::restore(const std::vector<double>& v) {
+  if (v.size() != 8) throw InputError("checkpoint: the silo state stored in it has " + std::to_string(v.size()) +
+                                      " values, expected 8 (not a silo checkpoint?)");
+  opened_ = v[0] != 0.0;
+  initial_mass_ = v[1];
+  last_monitor_time_ = v[2];
+  last_discharged_ = v[3];
+  peak_rate_ = v[4];
+  stopped_since_ = v[5];
+  last_outflow_time_ = v[6];
+  next_particles_time_ = v[7];
 }
 
 template <int D>

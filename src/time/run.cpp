@@ -72,7 +72,9 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
   }
   std::unique_ptr<SiloControl<D>> silo;
   if (s.scene == "silo") {
-    silo = std::make_unique<SiloControl<D>>(s, comm);
+    silo = std::make_unique<SiloControl<D>>(s, comm, restarting ? sim.time() : -1.0);
+    if (restarting) silo->restore(resumed.extras.scene_state);
+    sim.set_outflow_level(silo->geometry().removal_level());
     PetscPrintf(comm, "  silo: outlet opens at t = %g s; open area %g m^%d; Beverloo W = %g kg/s%s\n",
                 s.silo.open_time, silo->geometry().open_area(), D - 1,
                 silo->geometry().beverloo(s.material.density, s.gravity), D == 2 ? " per m" : "");
@@ -90,7 +92,7 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
   };
   auto write_checkpoint_now = [&] {
     LogScope ls(log_events().io);
-    checkpoints.write(sim, CheckpointExtras{peak_ke, {}});
+    checkpoints.write(sim, CheckpointExtras{peak_ke, silo ? silo->state() : std::vector<double>{}});
   };
   if (snapshots.due(sim.time())) write_snapshot_now();
   const auto tstep = std::chrono::steady_clock::now();

@@ -99,9 +99,12 @@ template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   const auto& ev = log_events();
   ps_.resize(ps_.n_owned);
-  if (reset_reference)
+  // Outflow leaves only at rebuilds due to motion: their steps are the same on any rank count
+  // and across restarts, unlike forced rebuilds (after a restart, removal or repartition).
+  if (reset_reference) {
     for (int d = 0; d < D; ++d) ps_.x_ref[d] = ps_.x[d];
-  remove_outflow();
+    remove_outflow();
+  }
   {
     LogScope ls(ev.migrate);
     halo_.migrate(ps_, grid_, decomp_);

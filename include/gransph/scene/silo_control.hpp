@@ -24,7 +24,8 @@ struct SiloReport {
 template <int D>
 class SiloControl {
  public:
-  SiloControl(const Settings& s, MPI_Comm comm);
+  /// With resume_time >= 0 (a restart), the diagnostics files keep their rows before that time.
+  SiloControl(const Settings& s, MPI_Comm comm, double resume_time = -1.0);
   ~SiloControl();
   SiloControl(const SiloControl&) = delete;
   SiloControl& operator=(const SiloControl&) = delete;
@@ -39,6 +40,10 @@ class SiloControl {
   SiloReport report(Sim& sim);
 
   const SiloGeometry<D>& geometry() const { return geo_; }
+
+  /// The controller's state, for checkpoints (the same on every rank), and its restoration.
+  std::vector<double> state() const;
+  void restore(const std::vector<double>& state);
 
  private:
   void monitor(double time, double discharged, double in_silo, const ParticleSet<D>& ps, double support);

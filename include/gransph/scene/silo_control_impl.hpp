@@ -29,7 +29,6 @@ std::string SiloControl<D>::after_step(Sim& sim) {
     PetscPrintf(comm_, "  outlet opened at t = %.4g s (%lld gate particles removed)\n", t,
                 static_cast<long long>(n));
   }
-  sim.set_outflow_level(geo_.removal_level());
   if (t - last_monitor_time_ < s_.silo.monitor_interval - 1e-12) return {};
   // Monitor: flow rate over the last interval, and the end conditions.
   const auto diag = sim.diagnostics();

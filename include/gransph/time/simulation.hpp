@@ -79,8 +79,9 @@ class Simulation {
     keep_reference_ = true;
   }
 
-  /// Material below this height (vertical axis) is removed, at neighbour-list rebuilds (so the
-  /// removal times do not depend on the decomposition), and tallied.
+  /// Material below this height (vertical axis) is removed, at neighbour-list rebuilds due to
+  /// motion (so the removal times do not depend on the decomposition or on restarts), and
+  /// tallied. Set it before the first step.
   void set_outflow_level(double level) { outflow_level_ = level; }
   /// Number of neighbour-list rebuilds so far.
   long rebuild_count() const { return rebuilds_; }
