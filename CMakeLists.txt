@@ -45,6 +45,7 @@ add_library(gransph_lib
   src/scene/column.cpp
   src/scene/silo.cpp
   src/scene/silo_control.cpp
+  src/scene/model.cpp
   src/parallel/decomposition.cpp
   src/parallel/halo.cpp
   src/io/time_series.cpp
@@ -54,6 +55,7 @@ add_library(gransph_lib
   src/io/snapshot.cpp
   src/time/simulation.cpp
   src/time/run.cpp
+  src/time/relaxation.cpp
 )
 target_include_directories(gransph_lib PUBLIC include ${METIS_INCLUDE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(gransph_lib PUBLIC GRANSPH_VERSION="${PROJECT_VERSION}" GRANSPH_GIT="${GRANSPH_GIT}")

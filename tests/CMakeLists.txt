@@ -11,11 +11,16 @@ function(gransph_test name)
   target_link_libraries(${name} PRIVATE gransph_test_main)
 endfunction()
 
-foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest)
+foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric)
   gransph_test(${t})
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 endforeach()
+
+# Dynamic relaxation: frictionless column, Janssen silo, no drift, tricks, non-convergence.
+gransph_test(test_relaxation)
+add_test(NAME test_relaxation COMMAND test_relaxation)
+set_tests_properties(test_relaxation PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 
 gransph_test(test_parallel)
 add_test(NAME test_parallel_2ranks

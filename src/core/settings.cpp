@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gransph/core/error.hpp"
+#include "gransph/scene/model.hpp"
 
 namespace gransph {
 
@@ -81,7 +82,8 @@ bool is_petsc_option(const std::string& name) {
                                    "version", "no_signal_handler", "fp_trap", "petsc",
                                    "check_pointer", "viewer", "objects_dump", "memory_view",
                                    "saws", "skip_petscrc", "start_in_debugger", "debugger",
-                                   "stop_for_debugger", "nox", "display", "history"};
+                                   "stop_for_debugger", "nox", "display", "history",
+                                   "relax_ts_"};  // the relaxation TS reads its own options
   for (const char* p : prefixes)
     if (name.rfind(p, 0) == 0) return true;
   return false;
@@ -151,7 +153,9 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   long dim = s.dim;
   r.integer("-scene_dim", "Dimension: 2 (plane strain) or 3", dim);
   s.dim = static_cast<int>(dim);
-  r.text("-scene_type", "Scene to build: column", s.scene);
+  r.text("-scene_type", "Scene to build: column|silo", s.scene);
+  r.choice("-model", "3D scenes: auto|3d|half|quarter|axisymmetric (auto: the cheapest the scene allows)",
+           {"auto", "3d", "half", "quarter", "axisymmetric"}, s.model);
   r.flag("-scene_geostatic", "Start from the elastic at-rest stress sigma_h = nu/(1-nu) sigma_v",
          s.geostatic);
   r.real("-particle_spacing", "Initial particle spacing dx (m)", s.spacing);
@@ -241,6 +245,17 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   r.flag("-checkpoint_at_end", "Write a checkpoint when the run ends", s.checkpoint_at_end);
   r.real("-snapshot_every_time", "Simulated time between ParaView (HDF5 + XDMF) snapshots, 0 = off (s)",
          s.snapshot_every_time);
+  auto& x = s.relax;
+  r.flag("-relax", "Relax to the state at rest (outlet closed) before the run; PETSc TS under -relax_ts_*",
+         x.enabled);
+  r.choice("-relax_damping", "Relaxation damping: viscous|kinetic", {"viscous", "kinetic"}, x.damping);
+  r.real("-relax_damping_rate", "Viscous relaxation damping rate, 0 = critical for the bed's first mode (1/s)",
+         x.damping_rate);
+  r.real("-relax_viscosity_alpha", "Artificial viscosity alpha during relaxation, < 0 = as the run (-)",
+         x.viscosity_alpha);
+  r.real("-relax_force_rtol", "Converged when |F_unbalanced|/|m g| is below this (-)", x.force_rtol);
+  r.real("-relax_ke_rtol", "and kinetic energy / (M g H) is below this (-)", x.ke_rtol);
+  r.integer("-relax_monitor_every", "Iterations between relaxation monitor lines, 0 = none", x.monitor_every);
   PetscOptionsEnd();
   return 0;
 }
@@ -367,7 +382,12 @@ void validate(const Settings& s) {
     bad("-checkpoint_every_wall_minutes", fmt(s.checkpoint_every_wall_minutes) + " must be >= 0");
   if (s.checkpoint_keep < 0) bad("-checkpoint_keep", "must be >= 0");
   if (!(s.snapshot_every_time >= 0.0)) bad("-snapshot_every_time", fmt(s.snapshot_every_time) + " must be >= 0");
+  if (!(s.relax.damping_rate >= 0.0)) bad("-relax_damping_rate", fmt(s.relax.damping_rate) + " must be >= 0");
+  if (!(s.relax.force_rtol > 0.0)) bad("-relax_force_rtol", fmt(s.relax.force_rtol) + " must be > 0");
+  if (!(s.relax.ke_rtol > 0.0)) bad("-relax_ke_rtol", fmt(s.relax.ke_rtol) + " must be > 0");
+  if (s.relax.monitor_every < 0) bad("-relax_monitor_every", "must be >= 0");
   if (s.scene == "silo") validate_silo(s);
+  if (s.dim == 3) choose_model(s);  // a forced model the scene is not symmetric enough for
   if (s.scene != "column") return;
   const auto& c = s.column;
   if (!(c.length > 0.0)) bad("-column_length", fmt(c.length) + " must be > 0");

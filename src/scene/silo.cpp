@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <numbers>
+#include <vector>
+
+#include "gransph/scene/model.hpp"
 
 namespace gransph {
 
 template <int D>
-SiloGeometry<D>::SiloGeometry(const SiloSettings& s, double spacing, double wall_depth)
+SiloGeometry<D>::SiloGeometry(const SiloSettings& s, double spacing, double wall_depth, bool axisymmetric)
     : s_(s),
+      axisymmetric_(axisymmetric),
       half_width_(0.5 * s.diameter),
       half_depth_(0.5 * s.depth),
       outlet_half_(0.5 * s.outlet_width) {
@@ -76,10 +80,10 @@ template <int D>
 double SiloGeometry<D>::open_area() const {
   const double r = outlet_half_;
   const double w = s_.valve_opening > 0.0 ? s_.valve_opening : 2.0 * r;
-  if constexpr (D == 2) {
+  if (D == 2 && !axisymmetric_) {
     return w;
   } else {
-    if (s_.outlet == OutletShape::Slot) return w * s_.depth;
+    if (D == 3 && s_.outlet == OutletShape::Slot) return w * s_.depth;
     // Circular segment of the part of the circle with x > r - w.
     const double c = r - w;  // chord position
     const double theta = 2.0 * std::acos(std::clamp(c / r, -1.0, 1.0));
@@ -94,7 +98,7 @@ double SiloGeometry<D>::beverloo(double rho, double g) const {
   // with C' = 1.03 (the slot form of the same law). A part-open circle uses the hydraulic
   // diameter 4A/P of the open segment.
   const double C = 0.58, k = 1.5, d = s_.grain_diameter;
-  if (D == 2 || s_.outlet == OutletShape::Slot) {
+  if ((D == 2 && !axisymmetric_) || s_.outlet == OutletShape::Slot) {
     const double w = s_.valve_opening > 0.0 ? s_.valve_opening : s_.outlet_width;
     const double l = D == 2 ? 1.0 : s_.depth;
     const double e = std::max(0.0, w - k * d);
@@ -117,7 +121,10 @@ Scene<D> build_silo(const Settings& s, int rank) {
   const double dx = s.spacing;
   const int layers = s.effective_wall_layers();
   const double depth = layers * dx;
-  const SiloGeometry<D> geo(s.silo, dx, depth);
+  // A 2D build of a 3D scene is its axisymmetric model; mirror planes keep only x_a > 0.
+  const bool axisymmetric = D == 2 && s.dim == 3;
+  const std::vector<int> mirrors = s.dim == 3 ? choose_model(s).mirror_axes : std::vector<int>{};
+  const SiloGeometry<D> geo(s.silo, dx, depth, axisymmetric);
   const auto& o = s.silo;
   constexpr int up = D - 1;
   // Lattice bounds: the container plus its wall shell.
@@ -147,8 +154,13 @@ Scene<D> build_silo(const Settings& s, int rank) {
       std::array<double, D> p{};
       for (int d = 0; d < D; ++d) p[d] = (k[d] + 0.5) * dx;
       const double phi = geo.distance(p);
-      if (phi < 0.0 && p[up] < o.fill_height) {
-        ps.push_back(id++, Kind::Material, p, mass, rho0, p[up]);
+      bool kept = true;
+      for (int a : mirrors) kept = kept && p[a] > 0.0;
+      // A ring's mass in the axisymmetric model: rho0 2 pi r dr dz.
+      const double m = axisymmetric ? mass * 2.0 * std::numbers::pi * p[0] : mass;
+      if (!kept) {
+      } else if (phi < 0.0 && p[up] < o.fill_height) {
+        ps.push_back(id++, Kind::Material, p, m, rho0, p[up]);
         if (s.geostatic) {
           const double sv = -rho0 * s.gravity * (o.fill_height - p[up]);
           for (int c = 0; c < 3; ++c) ps.s[c].back() = k0 * sv;
@@ -158,7 +170,7 @@ Scene<D> build_silo(const Settings& s, int rank) {
       } else if (phi >= 0.0 && phi < depth) {
         // Wall shell, including the gate across the outlet (removed when it opens) and the
         // slide-valve plate over the part of the outlet that stays closed.
-        ps.push_back(id++, Kind::Wall, p, mass, rho0, 0.0);
+        ps.push_back(id++, Kind::Wall, p, m, rho0, 0.0);
         std::array<double, D> n{};
         double nn = 0.0;
         for (int d = 0; d < D; ++d) {

@@ -19,8 +19,10 @@
 #include "gransph/io/time_series.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/scene/column.hpp"
+#include "gransph/scene/model.hpp"
 #include "gransph/scene/silo.hpp"
 #include "gransph/scene/silo_control.hpp"
+#include "gransph/time/relaxation.hpp"
 
 namespace gransph {
 
@@ -54,6 +56,17 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
               s.material.density, s.material.shear_modulus, s.material.poisson_ratio,
               s.material.bulk_modulus(), s.material.dp_c1, s.material.dp_c2, s.material.wave_speed());
 
+  if (s.relax.enabled && !restarting) {
+    // Dynamic relaxation to the state at rest (outlet closed) replaces the damped settling; the
+    // run's clock then starts at the relaxed state.
+    relax(sim, s, comm);
+    auto c = sim.clock();
+    c.time = 0.0;
+    c.step = 0;
+    sim.restore_clock(c);
+  } else if (s.relax.enabled) {
+    PetscPrintf(comm, "  relaxation skipped: the run continues from a checkpoint\n");
+  }
   if (restarting) {
     sim.restore_clock(resumed.clock);
     PetscPrintf(comm, "  restarted from %s: step %ld, t = %.9g s (written by gransph %s (%s) on %lld rank(s))\n",
@@ -236,7 +249,10 @@ RunSummary run_simulation(const Settings& settings, MPI_Comm comm) {
   Settings s = settings;
   // A silo settles (damped) with its outlet closed, then discharges undamped.
   if (s.scene == "silo") s.damping_end = std::min(s.damping_end, s.silo.open_time);
-  return s.dim == 2 ? dispatch_kernel<PlaneStrain>(s, comm) : dispatch_kernel<ThreeD>(s, comm);
+  if (s.dim == 2) return dispatch_kernel<PlaneStrain>(s, comm);
+  const ModelChoice model = choose_model(s);
+  PetscPrintf(comm, "model: %s (%s)\n", to_string(model.model), model.reason.c_str());
+  return model.model == Model::Axisymmetric ? dispatch_kernel<Axisymmetric>(s, comm) : dispatch_kernel<ThreeD>(s, comm);
 }
 
 }  // namespace gransph

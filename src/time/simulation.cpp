@@ -10,19 +10,40 @@
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/physics/walls.hpp"
+#include "gransph/scene/model.hpp"
 
 namespace gransph {
+
+namespace {
+
+std::vector<int> mirror_axes(const Settings& s) {
+  return s.dim == 3 ? choose_model(s).mirror_axes : std::vector<int>{};
+}
+
+/// The global grid, shifted so that every symmetry plane x_a = 0 is a cell boundary: mirror
+/// images then never share a cell with real particles.
+template <int D>
+CellGrid<D> make_grid(std::array<double, D> lo, const std::array<double, D>& hi, double cell,
+                      const std::vector<int>& axes) {
+  for (int a : axes) lo[a] = -std::ceil(std::max(-lo[a], cell) / cell) * cell;
+  return CellGrid<D>(lo, hi, cell);
+}
+
+}  // namespace
 
 template <class Geo, class Kernel>
 Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MPI_Comm comm)
     : settings_(settings),
       comm_(comm),
       scene_(),
-      grid_(scene.lo, scene.hi, Kernel::support * settings.smoothing_length() * (1.0 + settings.neighbour_skin)),
+      grid_(make_grid<D>(scene.lo, scene.hi,
+                         Kernel::support * settings.smoothing_length() * (1.0 + settings.neighbour_skin),
+                         mirror_axes(settings))),
       decomp_(comm),
       ps_(std::move(scene.particles)),
       kernel_(settings.smoothing_length()),
       material_(settings.material) {
+  mirrors_ = MirrorGhosts<D>(mirror_axes(settings));
   scene_.lo = scene.lo;
   scene_.hi = scene.hi;
   scene_.n_material = scene.n_material;
@@ -119,6 +140,7 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   }
   {
     LogScope ls(ev.neighbours);
+    mirrors_.build(ps_, grid_, Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin));
     cells_.build(grid_, ps_);
     build_neighbour_list(ps_, cells_, Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin),
                          neighbours_);
@@ -126,6 +148,25 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   lists_valid_ = true;
   keep_reference_ = false;
   ++rebuilds_;
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::refresh_ghosts(const std::vector<std::vector<double>*>& fields) {
+  halo_.update_ghosts(ps_, fields, decomp_);
+  mirrors_.refresh(ps_, fields);
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::add_hoop_forces() {
+  if constexpr (Geo::axisymmetric) {
+    // The pair terms are the divergence of 2 pi r sigma over 2 pi r rho; what remains of the
+    // cylindrical equilibrium is -sigma_tt / (rho r) radially, here with the discrete hoop
+    // factor (see Rates::hoop) in place of 1/(rho r).
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (ps_.kind[i] != Kind::Material) continue;
+      forces_.a[0][i] -= ps_.s[2][i] * rates_.hoop[i];
+    }
+  }
 }
 
 template <class Geo, class Kernel>
@@ -143,7 +184,7 @@ void Simulation<Geo, Kernel>::step() {
     std::vector<std::vector<double>*> f;
     for (auto& c : ps_.x) f.push_back(&c);
     for (auto& c : ps_.v) f.push_back(&c);
-    halo_.update_ghosts(ps_, f, decomp_);
+    refresh_ghosts(f);
   }
   const double K = settings_.material.bulk_modulus();
   {
@@ -157,13 +198,13 @@ void Simulation<Geo, Kernel>::step() {
     for (auto& c : ps_.v) f.push_back(&c);
     for (auto& c : ps_.s) f.push_back(&c);
     f.push_back(&ps_.rho);
-    halo_.update_ghosts(ps_, f, decomp_);
+    refresh_ghosts(f);
   }
   dt_ = stable_dt();
   const bool summation = settings_.density == DensityMethod::Summation;
   {
     LogScope ls(ev.rates);
-    compute_rates(ps_, neighbours_, kernel_, settings_.gradient_correction, summation, rates_);
+    compute_rates<Geo>(ps_, neighbours_, kernel_, settings_.gradient_correction, summation, rates_);
   }
   {
     LogScope ls(ev.stress);
@@ -177,6 +218,10 @@ void Simulation<Geo, Kernel>::step() {
         div += g[a * D + a];
         for (int b = 0; b < D; ++b) L[a][b] = g[a * D + b];
       }
+      if constexpr (Geo::axisymmetric) {
+        L[2][2] = ps_.v[0][i] * ps_.rho[i] * rates_.hoop[i];  // hoop strain rate, v_r / r off the axis
+        div += L[2][2];
+      }
       ps_.rho[i] = summation ? rates_.rho_sum[i] : ps_.rho[i] * (1.0 - div * dt_);
       double s[6];
       for (int c = 0; c < 6; ++c) s[c] = ps_.s[c][i];
@@ -189,11 +234,11 @@ void Simulation<Geo, Kernel>::step() {
     std::vector<std::vector<double>*> f;
     for (auto& c : ps_.s) f.push_back(&c);
     f.push_back(&ps_.rho);
-    halo_.update_ghosts(ps_, f, decomp_);
+    refresh_ghosts(f);
   }
   {
     LogScope ls(ev.forces);
-    compute_forces(ps_, neighbours_, kernel_,
+    compute_forces<Geo>(ps_, neighbours_, kernel_,
                    ViscosityParams{settings_.viscosity_alpha, settings_.viscosity_beta,
                                    settings_.material.wave_speed()},
                    forces_);
@@ -206,6 +251,7 @@ void Simulation<Geo, Kernel>::step() {
       forces_.a[D - 1][i] -= settings_.gravity;
       for (int d = 0; d < D; ++d) forces_.a[d][i] -= damping * ps_.v[d][i];
     }
+    add_hoop_forces();
     if (settings_.wall == WallCondition::Coulomb) apply_wall_friction(ps_, forces_, settings_.wall_friction, dt_);
     double amax2 = 0.0;
     for (std::size_t i = 0; i < ps_.n_owned; ++i) {
@@ -216,6 +262,7 @@ void Simulation<Geo, Kernel>::step() {
         ps_.v[d][i] += forces_.a[d][i] * dt_;
         ps_.x[d][i] += ps_.v[d][i] * dt_;
       }
+      if (mirrors_.active()) MirrorGhosts<D>::reflect_into_domain(ps_, i, mirrors_.axes());
       amax2 = std::max(amax2, a2);
     }
     max_accel_ = std::sqrt(amax2);
@@ -337,5 +384,8 @@ template class Simulation<PlaneStrain, QuinticSpline<2>>;
 template class Simulation<ThreeD, WendlandC2<3>>;
 template class Simulation<ThreeD, CubicSpline<3>>;
 template class Simulation<ThreeD, QuinticSpline<3>>;
+template class Simulation<Axisymmetric, WendlandC2<2>>;
+template class Simulation<Axisymmetric, CubicSpline<2>>;
+template class Simulation<Axisymmetric, QuinticSpline<2>>;
 
 }  // namespace gransph

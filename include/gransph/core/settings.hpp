@@ -32,6 +32,7 @@ struct ColumnSettings {
 };
 
 enum class SiloShape { Cylinder, Box };
+enum class Model { Auto, ThreeD, Half, Quarter, Axisymmetric };
 enum class SiloBottom { Flat, Hopper };
 enum class OutletShape { Circle, Slot };
 
@@ -59,9 +60,25 @@ struct SiloSettings {
   double particles_interval = 0.0; // s: particle files for cross-sections; 0 = none
 };
 
+enum class RelaxDamping { Viscous, Kinetic };
+
+/// Dynamic relaxation to the state at rest before the run proper (doc/relaxation.md). The
+/// pseudo-time solve is a PETSc TS under the prefix relax_ (-relax_ts_max_steps, ...).
+struct RelaxSettings {
+  bool enabled = false;                   // relax to equilibrium (outlet closed), then run
+  RelaxDamping damping = RelaxDamping::Viscous;
+  double damping_rate = 0.0;              // 1/s, viscous; 0: 2 omega_1 of the bed (critical)
+  double viscosity_alpha = -1.0;          // artificial viscosity during relaxation; < 0: as the run
+  double force_rtol = 1e-3;               // converged: |F_unbalanced| / |m g| below this
+  double ke_rtol = 1e-10;                 // and kinetic energy / (M g H) below this
+  long max_steps = 100000;                // default of -relax_ts_max_steps
+  long monitor_every = 100;               // monitor line every this many iterations; 0: none
+};
+
 struct Settings {
   int dim = 2;                            // 2: plane strain, 3: three-dimensional
   std::string scene = "column";          // column | silo
+  Model model = Model::Auto;              // 3D scenes: auto | 3d | half | quarter | axisymmetric
   bool geostatic = false;                 // start from the elastic at-rest stress (K0 = nu/(1-nu))
   double spacing = 0.005;                 // m, initial particle spacing dx
   KernelType kernel = KernelType::WendlandC2;
@@ -99,6 +116,7 @@ struct Settings {
   double snapshot_every_time = 0.0;       // s simulated between ParaView snapshots; 0: off
   ColumnSettings column;
   SiloSettings silo;
+  RelaxSettings relax;
 
   double smoothing_length() const { return h_ratio * spacing; }
   int effective_wall_layers() const;

@@ -1,8 +1,11 @@
 #pragma once
 // The dimension/geometry policy the engine is templated on. Each policy names its spatial
-// dimension; the physics asks it for geometric terms, so plane strain, 3D and (later) the
-// axisymmetric form share one code path.
+// dimension and supplies the geometric terms of the pair loops and the stress update, so plane
+// strain, 3D and the axisymmetric form share one code path.
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <numbers>
 
 namespace gransph {
 
@@ -10,13 +13,54 @@ namespace gransph {
 /// but the out-of-plane stress sigma_zz is carried.
 struct PlaneStrain {
   static constexpr int dim = 2;
+  static constexpr bool axisymmetric = false;
   static constexpr const char* name = "plane strain";
+  /// Mass a neighbour contributes to kernel interpolations: its own in Cartesian geometry.
+  static double pair_mass(double m, double) { return m; }
+  /// Volume of neighbour j in the velocity gradient of particle i: m_j / rho_j.
+  static double gradient_volume(double mj, double rho_j, double, double) { return mj / rho_j; }
+  /// Circumference factor of a particle and of a pair in the momentum equation: 1 here.
+  static double ring(double) { return 1.0; }
+  static double pair_ring(double, double) { return 1.0; }
 };
 
 /// Three-dimensional Cartesian: (x, y, z), z vertical.
 struct ThreeD {
   static constexpr int dim = 3;
+  static constexpr bool axisymmetric = false;
   static constexpr const char* name = "3D";
+  static double pair_mass(double m, double) { return m; }
+  static double gradient_volume(double mj, double rho_j, double, double) { return mj / rho_j; }
+  static double ring(double) { return 1.0; }
+  static double pair_ring(double, double) { return 1.0; }
+};
+
+/// 2D axisymmetric: particles are rings in the (r, z) half-plane, r = x >= 0, z = y vertical;
+/// a particle's mass is that of its ring, m = rho0 2 pi r dr dz. Summation density is a planar
+/// SPH sum with each ring's mass per unit circumference, m / (2 pi r), so it gives the true
+/// density with no 1/r of the particle itself (the thesis's spike on the axis). The velocity
+/// gradient uses the volumes m_j / (2 pi r_i rho_i), the hoop strain rate v_r / r is added. The
+/// momentum equation is the divergence of 2 pi r sigma over the ring density eta = 2 pi r rho
+/// in the symmetric SPH form with the ring masses, minus sigma_tt / (rho r) radially:
+///   dv_i/dt = sum_j m_j (sigma_i/(2 pi r_i rho_i^2) + sigma_j/(2 pi r_j rho_j^2)) grad W - sigma_tt/(rho r) e_r,
+/// whose pair terms are equal and opposite. (Planar masses in the momentum equation as well
+/// made the pair forces unequal by r_i/r_j and a column at rest unstable near the axis.)
+/// The out-of-plane stress component (index 2) is the hoop stress sigma_tt.
+struct Axisymmetric {
+  static constexpr int dim = 2;
+  static constexpr bool axisymmetric = true;
+  static constexpr const char* name = "axisymmetric";
+  static double pair_mass(double m, double r) { return m / (2.0 * std::numbers::pi * std::abs(r)); }
+  static double ring(double r) { return 2.0 * std::numbers::pi * std::abs(r); }
+  /// m_j / (2 pi r_i rho_i): the velocity gradient that is the adjoint of the momentum
+  /// equation's divergence, so stress power and kinetic energy balance (with the neighbour's
+  /// own ring volume the two differ by r_j / r_i, which near the axis is far from 1).
+  static double gradient_volume(double mj, double, double rho_i, double r_i) {
+    return mj / (2.0 * std::numbers::pi * std::abs(r_i) * rho_i);
+  }
+  static double pair_ring(double ri, double rj) { return std::numbers::pi * (std::abs(ri) + std::abs(rj)); }
+  /// 1/r regularised within `r_min` of the axis (particles there move with the axis' mirror).
+  static double inverse_radius(double r, double r_min) { return 1.0 / std::max(std::abs(r), r_min); }
 };
 
 template <int D>

@@ -25,7 +25,7 @@ struct Forces {
   std::array<std::vector<double>, D * (D + 1) / 2> s_over_rho2;  // sigma/rho^2 of every particle
 };
 
-template <int D, class Kernel>
+template <class Geo, class Kernel, int D = Geo::dim>
 void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
                     const ViscosityParams& visc, Forces<D>& out) {
   const std::size_t n = ps.n_owned;
@@ -49,7 +49,7 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
     auto& dst = out.s_over_rho2[k];
     dst.resize(ps.size());
     const auto& src = ps.s[comp[k]];
-    for (std::size_t j = 0; j < ps.size(); ++j) dst[j] = src[j] / (ps.rho[j] * ps.rho[j]);
+    for (std::size_t j = 0; j < ps.size(); ++j) dst[j] = src[j] / (ps.rho[j] * ps.rho[j] * Geo::ring(ps.x[0][j]));
   }
   const double h = kernel.h;
   const double r2max = Kernel::support * h * Kernel::support * h;
@@ -79,7 +79,11 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
         const double mu = h * vdotx / (r2 + 0.01 * h * h);
         pi_ij = (-visc.alpha * visc.sound_speed * mu + visc.beta * mu * mu) / (0.5 * (ps.rho[i] + rho_j));
       }
+      // Stress term with the particles' own masses (rings in axisymmetry: sigma/rho^2 was
+      // divided by 2 pi r above), so every pair acts equally and oppositely; the viscous term
+      // with the pair's mean ring.
       const double mF = ps.mass[j] * F;
+      pi_ij /= Geo::pair_ring(ps.x[0][i], ps.x[0][j]);
       const bool wall = ps.kind[j] == Kind::Wall;
       for (int a = 0; a < D; ++a) {
         double t = -pi_ij * xij[a];

@@ -15,6 +15,11 @@ template <int D>
 struct Rates {
   std::vector<std::array<double, D * D>> grad_v;  // L[a*D+b] = dv_a/dx_b
   std::vector<double> rho_sum;                    // summation density (if requested)
+  // Axisymmetric only: the discrete hoop factor B_i = sum_j m_j (1/(2 pi r_i rho_i^2) +
+  // 1/(2 pi r_j rho_j^2)) dW/dr, which is 1/(rho r) away from the axis. The hoop force
+  // -sigma_tt B_i and hoop strain rate rho_i B_i v_r built on it balance a uniform stress
+  // exactly and are each other's adjoint, right up to the axis.
+  std::vector<double> hoop;
 };
 
 template <int D>
@@ -40,17 +45,20 @@ bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, 
 /// the inverse of the discrete gradient of position, which makes it exact for linear velocity
 /// fields (also next to walls and the free surface); where that matrix is near singular (a
 /// particle with too few neighbours) the raw SPH gradient is kept.
-template <int D, class Kernel>
+template <class Geo, class Kernel, int D = Geo::dim>
 void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
                    bool correct, bool summation, Rates<D>& out) {
   const std::size_t n = ps.n_owned;
   out.grad_v.resize(n);
   if (summation) out.rho_sum.resize(n);
+  if constexpr (Geo::axisymmetric) out.hoop.resize(n);
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
     std::array<double, D * D> g{}, m{};
-    double rho_sum = summation ? ps.mass[i] * kernel.W(0.0) : 0.0;
+    double rho_sum = summation ? Geo::pair_mass(ps.mass[i], ps.x[0][i]) * kernel.W(0.0) : 0.0;
+    double hoop = 0.0;
+    const double hoop_i = 1.0 / (Geo::ring(ps.x[0][i]) * ps.rho[i] * ps.rho[i]);
     std::array<double, D> xi, vi;
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
     for (std::uint32_t q = nl.start[i]; q < nl.start[i + 1]; ++q) {
@@ -63,8 +71,11 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
       }
       if (r2 >= r2max) continue;
       const double r = std::sqrt(r2);
-      if (summation) rho_sum += ps.mass[j] * kernel.W(r);
-      const double vf = ps.mass[j] / ps.rho[j] * kernel.F(r);  // V_j F(r): grad_i W = xij F
+      if (summation) rho_sum += Geo::pair_mass(ps.mass[j], ps.x[0][j]) * kernel.W(r);
+      const double F = kernel.F(r);
+      const double vf = Geo::gradient_volume(ps.mass[j], ps.rho[j], ps.rho[i], ps.x[0][i]) * F;
+      if constexpr (Geo::axisymmetric)
+        hoop += ps.mass[j] * (hoop_i + 1.0 / (Geo::ring(ps.x[0][j]) * ps.rho[j] * ps.rho[j])) * xij[0] * F;  // V_j F(r): grad_i W = xij F
       for (int a = 0; a < D; ++a) {
         const double dva = ps.v[a][j] - vi[a];
         const double dxa = -xij[a];
@@ -84,6 +95,7 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
     }
     out.grad_v[i] = g;
     if (summation) out.rho_sum[i] = rho_sum;
+    if constexpr (Geo::axisymmetric) out.hoop[i] = hoop;
   }
 }
 

@@ -14,7 +14,9 @@ namespace gransph {
 template <int D>
 class SiloGeometry {
  public:
-  SiloGeometry(const SiloSettings& s, double spacing, double wall_depth);
+  /// `axisymmetric`: a 2D geometry that stands for the rotationally symmetric 3D silo (areas
+  /// and the Beverloo law are those of the 3D silo, x is the radius).
+  SiloGeometry(const SiloSettings& s, double spacing, double wall_depth, bool axisymmetric = false);
 
   /// Approximate signed distance to the container surface: < 0 inside, > 0 outside. The
   /// outlet is not a hole here (see in_outlet).
@@ -38,6 +40,7 @@ class SiloGeometry {
   /// Horizontal distance from the silo axis (cylinder), or the box-norm distance.
   double radial(const std::array<double, D>& p) const;
   SiloSettings s_;
+  bool axisymmetric_ = false;
   double half_width_, half_depth_, outlet_half_, tan_angle_ = 0.0, cos_angle_ = 1.0, hopper_height_ = 0.0;
   double removal_depth_;
 };

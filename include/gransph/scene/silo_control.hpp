@@ -52,6 +52,7 @@ class SiloControl {
   MPI_Comm comm_;
   int rank_ = 0;
   SiloGeometry<D> geo_;
+  double factor_ = 1.0;  // full silo over simulated part (mirror planes)
   bool opened_ = false;
   double initial_mass_ = -1.0;
   double last_monitor_time_ = -1e300, last_discharged_ = 0.0;

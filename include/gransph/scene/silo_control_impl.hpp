@@ -17,7 +17,7 @@ std::string SiloControl<D>::after_step(Sim& sim) {
   const double t = sim.time();
   if (initial_mass_ < 0.0) {
     const auto d = sim.diagnostics();
-    initial_mass_ = d.mass + sim.clock().removed_mass;
+    initial_mass_ = factor_ * (d.mass + sim.clock().removed_mass);
   }
   if (!opened_ && t >= s_.silo.open_time) {
     const auto n = sim.remove_particles([&](const ParticleSet<D>& ps, std::size_t i) {
@@ -32,7 +32,7 @@ std::string SiloControl<D>::after_step(Sim& sim) {
   if (t - last_monitor_time_ < s_.silo.monitor_interval - 1e-12) return {};
   // Monitor: flow rate over the last interval, and the end conditions.
   const auto diag = sim.diagnostics();
-  const double discharged = sim.clock().removed_mass;
+  const double discharged = factor_ * sim.clock().removed_mass;
   const double dt = last_monitor_time_ > -1e299 ? t - last_monitor_time_ : 0.0;
   const double rate = dt > 0.0 ? (discharged - last_discharged_) / dt : 0.0;
   if (discharged > last_discharged_) last_outflow_time_ = t;
@@ -41,7 +41,7 @@ std::string SiloControl<D>::after_step(Sim& sim) {
   peak_rate_ = std::max(peak_rate_, rate);
   monitor(t, discharged, diag.mass, sim.particles(), sim.grid().cell_size);
   if (series_)
-    std::fprintf(series_, "%.6e,%.9e,%.6e,%.9e,%lld\n", t, discharged, rate, diag.mass,
+    std::fprintf(series_, "%.6e,%.9e,%.6e,%.9e,%lld\n", t, discharged, rate, factor_ * diag.mass,
                  static_cast<long long>(diag.n_material));
   if (s_.silo.particles_interval > 0.0 && t >= next_particles_time_ && s_.write_output) {
     const auto rows = gather_particles(sim.particles(), comm_);
@@ -71,8 +71,8 @@ SiloReport SiloControl<D>::report(Sim& sim) {
   SiloReport r;
   const auto diag = sim.diagnostics();
   r.initial_mass = initial_mass_;
-  r.discharged_mass = sim.clock().removed_mass;
-  r.residual_mass = diag.mass;
+  r.discharged_mass = factor_ * sim.clock().removed_mass;
+  r.residual_mass = factor_ * diag.mass;
   r.open_time = s_.silo.open_time;
   r.discharge_time = std::max(0.0, last_outflow_time_ - s_.silo.open_time);
   r.peak_flow_rate = peak_rate_;

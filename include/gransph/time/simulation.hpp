@@ -10,6 +10,7 @@
 #include "gransph/core/settings.hpp"
 #include "gransph/neighbours/cell_grid.hpp"
 #include "gransph/neighbours/cell_list.hpp"
+#include "gransph/neighbours/mirror_ghosts.hpp"
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/parallel/decomposition.hpp"
 #include "gransph/parallel/halo.hpp"
@@ -83,6 +84,17 @@ class Simulation {
   /// motion (so the removal times do not depend on the decomposition or on restarts), and
   /// tallied. Set it before the first step.
   void set_outflow_level(double level) { outflow_level_ = level; }
+  /// Pseudo-time controls for dynamic relaxation (time/relaxation.hpp): viscous damping rate
+  /// (1/s, applied from the next step on, with no end time) and artificial-viscosity alpha.
+  void set_damping(double rate) {
+    settings_.damping = rate;
+    settings_.damping_end = 1e300;
+  }
+  void set_viscosity_alpha(double alpha) { settings_.viscosity_alpha = alpha; }
+  const Settings& settings() const { return settings_; }
+  /// Accelerations of the owned particles in the last step (damping and wall friction
+  /// included), in the current storage order; zero-length before the first step.
+  const std::array<std::vector<double>, D>& last_acceleration() const { return forces_.a; }
   /// Number of neighbour-list rebuilds so far.
   long rebuild_count() const { return rebuilds_; }
   /// Mean number of particles within the kernel support of a material particle (collective).
@@ -149,6 +161,10 @@ class Simulation {
   /// Migrate, sort, rebuild ghosts and the neighbour lists from x_ref.
   void rebuild_neighbours(bool reset_reference);
   void remove_outflow();
+  /// Refresh ghost fields from their owners (MPI) and mirror images from their sources.
+  void refresh_ghosts(const std::vector<std::vector<double>*>& fields);
+  /// Add the geometric (hoop) terms of an axisymmetric model to the accelerations.
+  void add_hoop_forces();
 
   Settings settings_;
   MPI_Comm comm_;
@@ -158,6 +174,7 @@ class Simulation {
   Halo<D> halo_;
   ParticleSet<D> ps_;
   CellList<D> cells_;
+  MirrorGhosts<D> mirrors_;
   NeighbourList neighbours_;
   bool lists_valid_ = false, keep_reference_ = false;
   long rebuilds_ = 0;

@@ -1,0 +1,117 @@
+#pragma once
+// Mirror ghosts across symmetry planes x_a = 0 (the axis of an axisymmetric model, the mirror
+// planes of a half or quarter 3D model). Every particle (owned or MPI ghost) within one list
+// radius of a plane gets a mirror image: position and vector components along the plane's
+// normal reflected, the shear stress components with one index along the normal negated. A
+// particle near two planes (a quarter model's corner) also gets its double mirror. Mirrors sit
+// after the MPI ghosts, sorted by cell and (encoded) id like them, and are refreshed from their
+// sources whenever the ghosts are.
+#include <algorithm>
+#include <cstdint>
+#include <numeric>
+#include <vector>
+
+#include "gransph/geometry/dimension.hpp"
+#include "gransph/neighbours/cell_list.hpp"
+#include "gransph/particles/particle_set.hpp"
+
+namespace gransph {
+
+template <int D>
+class MirrorGhosts {
+ public:
+  explicit MirrorGhosts(std::vector<int> axes = {}) : axes_(std::move(axes)) {}
+  bool active() const { return !axes_.empty(); }
+  const std::vector<int>& axes() const { return axes_; }
+
+  /// Append mirrors of particles [0, size) within `radius` of a plane (by x_ref), then sort them.
+  void build(ParticleSet<D>& ps, const CellGrid<D>& grid, double radius) {
+    source_.clear();
+    mask_.clear();
+    first_ = ps.size();
+    if (!active()) return;
+    const std::size_t n = ps.size();
+    const int combos = 1 << axes_.size();
+    for (std::size_t k = 0; k < n; ++k)
+      for (int m = 1; m < combos; ++m) {
+        bool near = true;
+        for (std::size_t b = 0; b < axes_.size(); ++b)
+          if ((m >> b) & 1) near = near && ps.x_ref[axes_[b]][k] > 0.0 && ps.x_ref[axes_[b]][k] < radius;
+        if (!near) continue;
+        source_.push_back(k);
+        mask_.push_back(axis_mask(m));
+      }
+    ps.resize(first_ + source_.size());
+    for (std::size_t q = 0; q < source_.size(); ++q) copy_reflected(ps, source_[q], first_ + q, mask_[q]);
+    const auto order = sort_by_cell(grid, ps, first_, ps.size());
+    std::vector<std::size_t> src(order.size());
+    std::vector<int> msk(order.size());
+    for (std::size_t q = 0; q < order.size(); ++q) src[q] = source_[order[q]], msk[q] = mask_[order[q]];
+    source_ = std::move(src);
+    mask_ = std::move(msk);
+  }
+
+  /// Recompute the given fields of every mirror from its source.
+  void refresh(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields) const {
+    for (auto* f : fields) {
+      for (std::size_t q = 0; q < source_.size(); ++q) {
+        const double sign = field_sign(ps, f, mask_[q]);
+        (*f)[first_ + q] = sign * (*f)[source_[q]];
+      }
+    }
+  }
+
+  /// Reflect an owned particle that crossed a plane back into the half-space.
+  static void reflect_into_domain(ParticleSet<D>& ps, std::size_t i, const std::vector<int>& axes) {
+    for (int a : axes)
+      if (ps.x[a][i] < 0.0) {
+        ps.x[a][i] = -ps.x[a][i];
+        ps.v[a][i] = -ps.v[a][i];
+      }
+  }
+
+ private:
+  // Bit a of the returned mask: the mirror is reflected across the plane normal to axis a.
+  int axis_mask(int combo) const {
+    int m = 0;
+    for (std::size_t b = 0; b < axes_.size(); ++b)
+      if ((combo >> b) & 1) m |= 1 << axes_[b];
+    return m;
+  }
+  static int shear_sign(int c, int mask) {
+    // Component c of [xx yy zz xy yz zx]: negated if exactly one of its indices is reflected.
+    static const int ia[6] = {0, 1, 2, 0, 1, 2}, ib[6] = {0, 1, 2, 1, 2, 0};
+    const bool ra = (mask >> ia[c]) & 1, rb = (mask >> ib[c]) & 1;
+    return ra != rb ? -1 : 1;
+  }
+  static double field_sign(const ParticleSet<D>& ps, const std::vector<double>* f, int mask) {
+    for (int a = 0; a < D; ++a) {
+      if ((mask >> a) & 1) {
+        if (f == &ps.x[a] || f == &ps.x_ref[a] || f == &ps.v[a] || f == &ps.n[a]) return -1.0;
+      }
+    }
+    for (int c = 3; c < 6; ++c)
+      if (f == &ps.s[c]) return shear_sign(c, mask);
+    return 1.0;
+  }
+  void copy_reflected(ParticleSet<D>& ps, std::size_t from, std::size_t to, int mask) const {
+    ps.for_each_field([&](auto& field) { field[to] = field[from]; });
+    for (int a = 0; a < D; ++a)
+      if ((mask >> a) & 1) {
+        ps.x[a][to] = -ps.x[a][to];
+        ps.x_ref[a][to] = -ps.x_ref[a][to];
+        ps.v[a][to] = -ps.v[a][to];
+        ps.n[a][to] = -ps.n[a][to];
+      }
+    for (int c = 3; c < 6; ++c) ps.s[c][to] *= shear_sign(c, mask);
+    // A distinct negative id per (mask, particle): deterministic order within a cell.
+    ps.gid[to] = -1 - ((static_cast<std::int64_t>(mask) << 48) + ps.gid[from]);
+  }
+
+  std::vector<int> axes_;
+  std::size_t first_ = 0;
+  std::vector<std::size_t> source_;
+  std::vector<int> mask_;
+};
+
+}  // namespace gransph

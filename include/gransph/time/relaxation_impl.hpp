@@ -1,0 +1,265 @@
+#pragma once
+// The relaxation driver (template on the simulation type; see relaxation.hpp).
+#include <petscts.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "gransph/core/error.hpp"
+#include "gransph/io/output_dir.hpp"
+#include "gransph/particles/particle_set.hpp"
+
+namespace gransph {
+
+/// The material's stress at the end of relaxation, for profiles (scripts/plot_janssen.py): one
+/// row per particle in global-id order, written by rank 0. Collective.
+template <int D>
+void write_relaxed_state(const ParticleSet<D>& ps, const std::string& path, MPI_Comm comm) {
+  constexpr int cols = 1 + D + 1 + 6;
+  std::vector<double> mine;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    mine.push_back(static_cast<double>(ps.gid[i]));
+    for (int d = 0; d < D; ++d) mine.push_back(ps.x[d][i]);
+    mine.push_back(ps.marker[i]);
+    for (int c = 0; c < 6; ++c) mine.push_back(ps.s[c][i]);
+  }
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
+  int n = static_cast<int>(mine.size());
+  std::vector<int> counts(size), displs(size);
+  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
+  std::vector<double> all;
+  if (rank == 0) {
+    int off = 0;
+    for (int r = 0; r < size; ++r) displs[r] = off, off += counts[r];
+    all.resize(off);
+  }
+  MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm);
+  if (rank != 0) return;
+  std::vector<std::size_t> order(all.size() / cols);
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return all[a * cols] < all[b * cols]; });
+  const std::string tmp = path + ".part";
+  std::FILE* f = std::fopen(tmp.c_str(), "w");
+  if (!f) throw RunError("cannot write " + tmp);
+  // Engine axes: the last one is vertical (y in plane strain, z in 3D); tension positive (Pa).
+  std::fprintf(f, D == 2 ? "gid,x,y,marker,s_xx,s_yy,s_zz,s_xy,s_yz,s_zx\n"
+                         : "gid,x,y,z,marker,s_xx,s_yy,s_zz,s_xy,s_yz,s_zx\n");
+  for (std::size_t k : order) {
+    const double* r = &all[k * cols];
+    std::fprintf(f, "%lld", static_cast<long long>(r[0]));
+    for (int c = 1; c < cols; ++c) std::fprintf(f, ",%.9g", r[c]);
+    std::fprintf(f, "\n");
+  }
+  std::fclose(f);
+  commit_file(tmp, path);
+}
+
+template <class Sim>
+RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
+  constexpr int D = Sim::D;
+  const auto& rs = s.relax;
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  const auto t0 = std::chrono::steady_clock::now();
+  const char* sph = relax_detail::sph_ts_type();
+  using relax_detail::ok;
+
+  // Scales: |m g| over the material, and M g H for the kinetic energy.
+  const auto& ps0 = sim.particles();
+  std::vector<double> terms;
+  std::int64_t max_gid = -1;
+  for (std::size_t i = 0; i < ps0.n_owned; ++i) {
+    max_gid = std::max(max_gid, ps0.gid[i]);
+    if (ps0.kind[i] == Kind::Material) terms.push_back(ps0.mass[i] * ps0.mass[i] * s.gravity * s.gravity);
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &max_gid, 1, MPI_INT64_T, MPI_MAX, comm);
+  const double mg_norm = std::sqrt(exact_global_sum(terms.data(), terms.size(), comm));
+  terms.clear();
+  for (std::size_t i = 0; i < ps0.n_owned; ++i)
+    if (ps0.kind[i] == Kind::Material) terms.push_back(ps0.mass[i]);
+  const double H = sim.scene_info().fill_height;
+  const double energy_scale = exact_global_sum(terms.data(), terms.size(), comm) * s.gravity * H;
+  if (!(mg_norm > 0.0) || !(energy_scale > 0.0))
+    throw RunError("relaxation: the scene has no weight (no material, or -gravity 0): nothing to relax");
+
+  RelaxationResult res;
+  const bool kinetic = rs.damping == RelaxDamping::Kinetic;
+  res.damping = kinetic ? "kinetic" : "viscous";
+  // Critical viscous damping of the bed's first (quarter-wave) mode: omega_1 = pi c / (2 H).
+  res.damping_rate = kinetic ? 0.0 : rs.damping_rate > 0.0 ? rs.damping_rate : std::numbers::pi * s.material.wave_speed() / H;
+  sim.set_damping(res.damping_rate);
+  if (rs.viscosity_alpha >= 0.0) sim.set_viscosity_alpha(rs.viscosity_alpha);
+
+  // The unknowns in distributed Vecs, indexed by global id (so the layout survives migration
+  // and is the same on any rank count): velocities (the TS solution) and unbalanced forces.
+  ::Vec U = nullptr, R = nullptr;
+  const PetscInt n_global = static_cast<PetscInt>((max_gid + 1) * D);
+  ok(VecCreateMPI(comm, PETSC_DECIDE, n_global, &U), "VecCreateMPI");
+  ok(VecDuplicate(U, &R), "VecDuplicate");
+  ok(VecSet(U, 0.0), "VecSet");
+  ok(VecSet(R, 0.0), "VecSet");
+  std::vector<PetscInt> idx;
+  std::vector<PetscScalar> vals, fvals;
+
+  struct HistoryRow {
+    long it;
+    double t, dt, ratio, ke;
+  };
+  std::vector<HistoryRow> history;
+  double ke_prev = 0.0, ratio = 1.0, ke = 0.0;
+  long resets = 0;
+  std::vector<double> f2, e2;
+  relax_detail::StepHook hook;
+  hook.step = [&]() -> double {
+    sim.step();
+    const double dt = sim.last_dt();
+    auto& ps = sim.particles();
+    const auto& a = sim.last_acceleration();
+    const double c = res.damping_rate;
+    f2.clear();
+    e2.clear();
+    idx.clear();
+    vals.clear();
+    fvals.clear();
+    for (std::size_t i = 0; i < ps.n_owned; ++i) {
+      if (ps.kind[i] != Kind::Material) continue;
+      double ff = 0.0, vv = 0.0;
+      for (int d = 0; d < D; ++d) {
+        const double v = ps.v[d][i];
+        // The step applied a = a_unbalanced - c v_old, and v = v_old + a dt.
+        const double fu = ps.mass[i] * (a[d][i] + c * (v - a[d][i] * dt));
+        ff += fu * fu;
+        vv += v * v;
+        idx.push_back(static_cast<PetscInt>(ps.gid[i] * D + d));
+        vals.push_back(v);
+        fvals.push_back(fu);
+      }
+      f2.push_back(ff);
+      e2.push_back(0.5 * ps.mass[i] * vv);
+    }
+    ratio = std::sqrt(exact_global_sum(f2.data(), f2.size(), comm)) / mg_norm;
+    ke = exact_global_sum(e2.data(), e2.size(), comm);
+    ok(VecSetValues(U, static_cast<PetscInt>(idx.size()), idx.data(), vals.data(), INSERT_VALUES), "VecSetValues");
+    ok(VecSetValues(R, static_cast<PetscInt>(idx.size()), idx.data(), fvals.data(), INSERT_VALUES), "VecSetValues");
+    ok(VecAssemblyBegin(U), "VecAssemblyBegin");
+    ok(VecAssemblyEnd(U), "VecAssemblyEnd");
+    ok(VecAssemblyBegin(R), "VecAssemblyBegin");
+    ok(VecAssemblyEnd(R), "VecAssemblyEnd");
+    history.push_back({static_cast<long>(history.size()) + 1, sim.time(), dt, ratio, ke});
+    if (kinetic) {
+      // Kinetic damping: at a peak of the kinetic energy, stop every particle.
+      if (ke < ke_prev) {
+        for (std::size_t i = 0; i < ps.n_owned; ++i)
+          if (ps.kind[i] == Kind::Material)
+            for (int d = 0; d < D; ++d) ps.v[d][i] = 0.0;
+        ke_prev = 0.0;
+        ++resets;
+      } else {
+        ke_prev = ke;
+      }
+    }
+    return dt;
+  };
+  hook.converged = [&] { return ratio < rs.force_rtol && ke / energy_scale < rs.ke_rtol; };
+  hook.monitor = [&](long step, bool final) {
+    if (step == 0 || history.empty()) return;
+    const bool due = rs.monitor_every > 0 && (step == 1 || step % rs.monitor_every == 0);
+    if (!due && !(final && rs.monitor_every > 0)) return;
+    const auto& h = history.back();
+    PetscPrintf(comm, "%6ld RELAX pseudo-time %.6e dt %.3e |F_unbalanced|/|m g| %.6e KE %.6e J (KE/MgH %.3e)\n",
+                h.it, h.t, h.dt, h.ratio, h.ke, h.ke / energy_scale);
+  };
+
+  TS ts = nullptr;
+  ok(TSCreate(comm, &ts), "TSCreate");
+  ok(TSSetOptionsPrefix(ts, "relax_"), "TSSetOptionsPrefix");
+  ok(TSSetType(ts, sph), "TSSetType");
+  ok(TSSetApplicationContext(ts, &hook), "TSSetApplicationContext");
+  ok(TSSetSolution(ts, U), "TSSetSolution");
+  ok(TSSetTime(ts, sim.time()), "TSSetTime");
+  ok(TSSetTimeStep(ts, sim.last_dt() > 0.0 ? sim.last_dt() : 1e-6), "TSSetTimeStep");
+  ok(TSSetMaxSteps(ts, static_cast<PetscInt>(rs.max_steps)), "TSSetMaxSteps");
+  ok(TSSetMaxTime(ts, 1e300), "TSSetMaxTime");
+  ok(TSSetExactFinalTime(ts, TS_EXACTFINALTIME_STEPOVER), "TSSetExactFinalTime");
+  ok(TSSetPostStep(ts, relax_detail::post_step), "TSSetPostStep");
+  ok(TSMonitorSet(ts, relax_detail::monitor, &hook, nullptr), "TSMonitorSet");
+  ok(TSSetFromOptions(ts), "TSSetFromOptions");
+  TSType type = nullptr;
+  ok(TSGetType(ts, &type), "TSGetType");
+  if (std::string(type) != sph) {
+    TSDestroy(&ts);
+    VecDestroy(&U);
+    VecDestroy(&R);
+    throw InputError(std::string("option -relax_ts_type: '") + type +
+                     "' cannot step the SPH equations (their stress update is an incremental return map, "
+                     "not a right-hand side); use 'sph'");
+  }
+  PetscInt max_steps = 0;
+  ok(TSGetMaxSteps(ts, &max_steps), "TSGetMaxSteps");
+  PetscPrintf(comm, "  relaxation: TS '%s', %s damping%s, converged when |F_unbalanced|/|m g| < %g and KE/MgH < %g, "
+              "at most %ld iterations\n",
+              type, res.damping.c_str(),
+              kinetic ? " (velocities zeroed at kinetic-energy peaks)"
+                      : (" rate " + std::to_string(res.damping_rate) + " 1/s").c_str(),
+              rs.force_rtol, rs.ke_rtol, static_cast<long>(max_steps));
+
+  PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
+  const PetscErrorCode e = TSSolve(ts, U);
+  PetscPopErrorHandler();
+  TSConvergedReason reason = TS_CONVERGED_ITERATING;
+  PetscInt steps = 0;
+  TSGetConvergedReason(ts, &reason);
+  TSGetStepNumber(ts, &steps);
+  TSDestroy(&ts);
+  VecDestroy(&U);
+  VecDestroy(&R);
+  sim.set_damping(0.0);
+  sim.set_viscosity_alpha(s.viscosity_alpha);
+  if (hook.error) std::rethrow_exception(hook.error);
+  if (e) throw RunError("relaxation: PETSc TSSolve failed (error " + std::to_string(e) + ")");
+
+  res.iterations = static_cast<long>(steps);
+  res.pseudo_time = history.empty() ? 0.0 : history.back().t;
+  res.force_ratio = ratio;
+  res.kinetic_energy = ke;
+  res.ke_ratio = ke / energy_scale;
+  res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  if (s.write_output && rank == 0) {
+    ensure_directory(s.output_dir);
+    const std::string tmp = s.output_dir + "/relaxation.csv.part";
+    if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+      std::fprintf(f, "iteration,pseudo_time,dt,force_ratio,kinetic_energy,ke_ratio\n");
+      for (const auto& h : history)
+        std::fprintf(f, "%ld,%.9e,%.6e,%.6e,%.6e,%.6e\n", h.it, h.t, h.dt, h.ratio, h.ke, h.ke / energy_scale);
+      std::fclose(f);
+      commit_file(tmp, s.output_dir + "/relaxation.csv");
+    }
+  }
+  if (s.write_output) write_relaxed_state(sim.particles(), s.output_dir + "/relaxed_state.csv", comm);
+  char buf[512];
+  if (reason != TS_CONVERGED_USER) {
+    std::snprintf(buf, sizeof buf,
+                  "relaxation did not converge in %ld iterations (TS reason %s): |F_unbalanced|/|m g| = %.3e "
+                  "(tolerance %.3g), KE/MgH = %.3e (tolerance %.3g); raise -relax_ts_max_steps or check the scene",
+                  res.iterations, TSConvergedReasons[reason], res.force_ratio, rs.force_rtol, res.ke_ratio,
+                  rs.ke_rtol);
+    throw RunError(buf);
+  }
+  PetscPrintf(comm, "  relaxation converged in %ld iterations, pseudo-time %.4g s, wall %.2f s: "
+              "|F_unbalanced|/|m g| = %.3e, KE = %.3e J (KE/MgH %.3e)%s\n",
+              res.iterations, res.pseudo_time, res.wall_seconds, res.force_ratio, res.kinetic_energy, res.ke_ratio,
+              kinetic ? (", " + std::to_string(resets) + " kinetic-energy resets").c_str() : "");
+  return res;
+}
+
+}  // namespace gransph

@@ -1,0 +1,89 @@
+// The axisymmetric model: a column of pellets at rest in a cylinder with frictionless walls.
+// Density is flat across the axis (no spike at r -> 0, thesis Figs. 13, 16), and the stress
+// is the confined elastic state, as in the plane-strain and 3D column tests.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+
+#include "gransph/geometry/dimension.hpp"
+#include "gransph/physics/kernels.hpp"
+#include "gransph/scene/model.hpp"
+#include "gransph/scene/silo.hpp"
+#include "gransph/time/simulation.hpp"
+
+using namespace gransph;
+
+namespace {
+
+Settings cylinder_at_rest(DensityMethod density) {
+  Settings s;  // thesis pellets
+  s.dim = 3;
+  s.scene = "silo";
+  s.spacing = 0.025;
+  s.density = density;
+  s.silo.diameter = 1.0;
+  s.silo.height = 1.2;
+  s.silo.fill_height = 1.0;
+  s.silo.outlet_width = 0.2;
+  s.silo.open_time = 100.0;  // stays closed
+  s.wall = WallCondition::FreeSlip;
+  s.damping = 150.0;
+  s.write_output = false;
+  return s;
+}
+
+void check(DensityMethod density, double rho_tolerance, bool check_stress) {
+  const Settings s = cylinder_at_rest(density);
+  ASSERT_EQ(choose_model(s).model, Model::Axisymmetric);
+  Simulation<Axisymmetric, WendlandC2<2>> sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);
+  while (sim.time() < 0.3) sim.step();
+  const auto& ps = sim.particles();
+  const double H = s.silo.fill_height, g = s.gravity, rho0 = s.material.density;
+  const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
+  const double support = 2.0 * s.smoothing_length();
+  std::map<int, std::pair<double, int>> by_column;  // radial column -> (sum rho, count)
+  double worst_v = 0.0, worst_k = 0.0;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    const double z0 = ps.marker[i];
+    if (z0 < 0.3 * H || z0 > 0.7 * H) continue;
+    auto& c = by_column[static_cast<int>(ps.x[0][i] / s.spacing)];
+    c.first += ps.rho[i];
+    c.second += 1;
+    if (ps.x[0][i] > 0.5 * s.silo.diameter - support) continue;
+    const double sv = -ps.s[1][i], expected = rho0 * g * (H - z0);
+    worst_v = std::max(worst_v, std::abs(sv / expected - 1.0));
+    worst_k = std::max(worst_k, std::abs(-ps.s[0][i] / sv / k0 - 1.0));
+    worst_k = std::max(worst_k, std::abs(-ps.s[2][i] / sv / k0 - 1.0));  // hoop stress too
+  }
+  double lo = 1e300, hi = -1e300, axis = 0.0;
+  for (const auto& [col, c] : by_column) {
+    const double rho = c.first / c.second / rho0;
+    lo = std::min(lo, rho);
+    hi = std::max(hi, rho);
+    if (col == 0) axis = rho;
+  }
+  std::printf("axisymmetric column at rest (%s density): rho/rho0 from %.5f to %.5f over %zu radial "
+              "columns, %.5f at the axis; worst sigma_v error %.4f, worst K0 error %.4f\n",
+              density == DensityMethod::Summation ? "summation" : "continuity", lo, hi, by_column.size(), axis,
+              worst_v, worst_k);
+  EXPECT_EQ(by_column.size(), 20u);
+  EXPECT_LT(hi / lo - 1.0, 0.01) << "density not flat across the axis";
+  EXPECT_LT(std::abs(axis - 1.0), rho_tolerance);
+  if (check_stress) {
+    EXPECT_LT(worst_v, 0.05);
+    EXPECT_LT(worst_k, 0.10);
+  }
+  EXPECT_LT(sim.diagnostics().max_speed, 1e-3);
+}
+
+}  // namespace
+
+TEST(Axisymmetric, ColumnAtRestContinuityDensityFlatToTheAxis) { check(DensityMethod::Continuity, 0.01, true); }
+
+// Summation density carries the lattice sum of the kernel (1.1% above 1 for Wendland C2 at
+// h = 1.3 dx, the same everywhere, which also offsets the stress by a few per cent); what is
+// tested here is that it is flat up to the axis.
+TEST(Axisymmetric, ColumnAtRestSummationDensityFlatToTheAxis) { check(DensityMethod::Summation, 0.015, false); }
