@@ -10,7 +10,9 @@ for f in "$src"/inputs/*.opts "$src"/inputs/*.yaml; do
   [ -e "$f" ] || continue
   name=$(basename "$f")
   case "$f" in *.yaml) flag=-options_file_yaml ;; *) flag=-options_file ;; esac
-  if mpiexec -n 2 --oversubscribe "$exe" $flag "$f" -time_max_steps 20 -output_dir "$work/$name" \
+  # Cluster-size inputs name smaller settings for this check in a "# smoke test:" line.
+  extra=$(sed -n 's/^# smoke test: //p' "$f")
+  if mpiexec -n 2 --oversubscribe "$exe" $flag "$f" -time_max_steps 20 -output_dir "$work/$name" $extra \
        > "$work/$name.log" 2>&1 \
      && [ -s "$work/$name/series.csv" ] && [ -s "$work/$name/particles_final.csv" ] \
      && [ -s "$work/$name/summary.txt" ]; then

@@ -35,7 +35,9 @@ Settings cylinder_at_rest(DensityMethod density) {
 }
 
 void check(DensityMethod density, double rho_tolerance, bool check_stress) {
-  const Settings s = cylinder_at_rest(density);
+  Settings s = cylinder_at_rest(density);
+  ASSERT_EQ(choose_model(s).model, Model::Quarter);  // auto; the axisymmetric model is asked for below
+  s.model = Model::Axisymmetric;
   ASSERT_EQ(choose_model(s).model, Model::Axisymmetric);
   Simulation<Axisymmetric, WendlandC2<2>> sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);
   while (sim.time() < 0.3) sim.step();

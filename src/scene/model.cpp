@@ -36,7 +36,10 @@ ModelChoice choose_model(const Settings& s) {
                                        : "a box silo is not rotationally symmetric";
   }
   Model m = s.model;
-  if (m == Model::Auto) m = axi ? Model::Axisymmetric : quarter ? Model::Quarter : half ? Model::Half : Model::ThreeD;
+  // Auto prefers the exact mirror-plane models: the axisymmetric model is right for a bed at rest
+  // but not yet for discharge (rings moving inward thin out near the axis and the flow arrests,
+  // doc/models.md), so it is chosen only when asked for.
+  if (m == Model::Auto) m = quarter ? Model::Quarter : half ? Model::Half : Model::ThreeD;
   auto refuse = [&](const char* what) {
     throw InputError(std::string("option -model: ") + what + " is not allowed here: " + why_not);
   };

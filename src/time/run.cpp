@@ -89,8 +89,8 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
     if (restarting) silo->restore(resumed.extras.scene_state);
     sim.set_outflow_level(silo->geometry().removal_level());
     PetscPrintf(comm, "  silo: outlet opens at t = %g s; open area %g m^%d; Beverloo W = %g kg/s%s\n",
-                s.silo.open_time, silo->geometry().open_area(), D - 1,
-                silo->geometry().beverloo(s.material.density, s.gravity), D == 2 ? " per m" : "");
+                s.silo.open_time, silo->geometry().open_area(), s.dim - 1,
+                silo->geometry().beverloo(s.material.density, s.gravity), s.dim == 2 ? " per m" : "");
   }
 
   RunSummary out;

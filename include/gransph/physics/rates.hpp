@@ -2,6 +2,7 @@
 // Pass 1 over neighbour pairs: velocity gradient (thesis eqs. 3.2.30-31), continuity density
 // rate (3.2.28) and, optionally, summation density (3.2.29). Gather form: each owned material
 // particle sums over its neighbours, so there is no write conflict and the order is fixed.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -95,7 +96,12 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
     }
     out.grad_v[i] = g;
     if (summation) out.rho_sum[i] = rho_sum;
-    if constexpr (Geo::axisymmetric) out.hoop[i] = hoop;
+    if constexpr (Geo::axisymmetric) {
+      // A particle with an incomplete neighbourhood (free surface, a falling stream) gets a
+      // poor discrete factor; keep it within a band around 1/(rho r).
+      const double analytic = 1.0 / (ps.rho[i] * std::max(std::abs(ps.x[0][i]), 0.1 * kernel.h));
+      out.hoop[i] = std::clamp(hoop, 0.25 * analytic, 1.5 * analytic);
+    }
   }
 }
 
