@@ -21,6 +21,13 @@ endforeach()
 gransph_test(test_relaxation)
 add_test(NAME test_relaxation COMMAND test_relaxation)
 set_tests_properties(test_relaxation PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
+gransph_test(test_relaxation_parallel)
+add_test(NAME test_relaxation_parallel_2ranks
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:test_relaxation_parallel>)
+add_test(NAME test_relaxation_parallel_3ranks_oversubscribed
+         COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:test_relaxation_parallel>)
+set_tests_properties(test_relaxation_parallel_2ranks test_relaxation_parallel_3ranks_oversubscribed
+                     PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)
 
 gransph_test(test_parallel)
 add_test(NAME test_parallel_2ranks

@@ -1,0 +1,119 @@
+#!/usr/bin/env python3
+"""Vertical stress of a relaxed silo against Janssen and EN 1991-4.
+
+Reads relaxed_state.csv (written by a run with -relax), bins the material by initial height
+(one layer per bin), and compares the mean vertical stress of each layer with
+    sigma_v(z) = gamma (A/U) / (mu K) (1 - exp(-mu K z / (A/U)))
+with K the measured mean ratio of wall-normal stress (material within one kernel support of the
+wall) to the layer's mean vertical stress, A/U = D/4 (cylinder) or W/2 (plane-strain slot), z
+the depth below the fill level. Also plotted: the hydrostatic line and the EN 1991-4 Table E.1
+values for iron ore pellets (gamma = 19-22 kN/m^3, K_m = 0.52, mu_m = 0.49-0.59).
+
+Prints the measured K and the worst deviation below one diameter of depth (down to two supports
+above the floor), and writes a PNG.
+
+  scripts/plot_janssen.py out/silo-relaxed --diameter 0.4 --fill 1.2 --mu 0.49 --spacing 0.02
+"""
+import argparse
+import csv
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+
+
+def janssen(z, gamma, au, mu, k):
+    return gamma * au / (mu * k) * (1.0 - math.exp(-mu * k * z / au))
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run_dir")
+    ap.add_argument("--diameter", type=float, required=True, help="silo diameter or slot width (m)")
+    ap.add_argument("--fill", type=float, required=True, help="fill height (m)")
+    ap.add_argument("--mu", type=float, required=True, help="wall friction coefficient of the run")
+    ap.add_argument("--spacing", type=float, required=True, help="particle spacing (m): layer thickness")
+    ap.add_argument("--density", type=float, default=2260.0)
+    ap.add_argument("--gravity", type=float, default=9.81)
+    ap.add_argument("--h-ratio", type=float, default=1.3, help="h/dx (support = 2 h)")
+    ap.add_argument("-o", "--output", default=None)
+    a = ap.parse_args()
+    with open(os.path.join(a.run_dir, "relaxed_state.csv"), newline="") as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        sys.exit("no particles in relaxed_state.csv")
+    three_d = "z" in rows[0]
+    up = "z" if three_d else "y"
+    sv_key = "s_zz" if three_d else "s_yy"
+    R = 0.5 * a.diameter
+    support = 2.0 * a.h_ratio * a.spacing
+    n = int(round(a.fill / a.spacing))
+    sv = [0.0] * n
+    cnt = [0] * n
+    sh = [0.0] * n
+    cnt_w = [0] * n
+    for r in rows:
+        k = min(n - 1, max(0, int(float(r["marker"]) / a.spacing)))
+        sv[k] += -float(r[sv_key])
+        cnt[k] += 1
+        x = float(r["x"])
+        if three_d:
+            y = float(r["y"])
+            rad = math.hypot(x, y)
+            nx, ny = (x / rad, y / rad) if rad > 0 else (1.0, 0.0)
+            sn = (nx * nx * float(r["s_xx"]) + ny * ny * float(r["s_yy"]) + 2 * nx * ny * float(r["s_xy"]))
+        else:
+            rad = abs(x)
+            sn = float(r["s_xx"])
+        if rad > R - support:
+            sh[k] += -sn
+            cnt_w[k] += 1
+    gamma = a.density * a.gravity
+    au = a.diameter / 4.0 if three_d else a.diameter / 2.0
+    layers = []
+    for k in range(n):
+        if cnt[k] == 0:
+            continue
+        z = a.fill - (k + 0.5) * a.spacing
+        layers.append((z, sv[k] / cnt[k], (sh[k] / cnt_w[k]) / (sv[k] / cnt[k]) if cnt_w[k] and sv[k] > 0 else None,
+                       (k + 0.5) * a.spacing))
+    window = [l for l in layers if l[0] >= a.diameter and l[3] >= 2.0 * support and l[2] is not None]
+    if not window:
+        sys.exit("no layers below one diameter of depth: is the fill taller than the diameter?")
+    K = sum(l[2] for l in window) / len(window)
+    worst = max(abs(l[1] / janssen(l[0], gamma, au, a.mu, K) - 1.0) for l in window)
+    zmax = max(l[0] for l in layers)
+    print(f"{'3D cylinder' if three_d else 'plane-strain slot'}: A/U = {au:.4g} m, mu = {a.mu}, measured K = {K:.3f}")
+    print(f"worst |sigma_v / Janssen - 1| below one diameter of depth: {worst:.3f}")
+    deep = max(window, key=lambda l: l[0])
+    print(f"deepest layer compared, z = {deep[0]:.3f} m: SPH {deep[1]:.4g} Pa, "
+          f"Janssen {janssen(deep[0], gamma, au, a.mu, K):.4g} Pa, hydrostatic {gamma * deep[0]:.4g} Pa")
+
+    zs = [zmax * i / 200 for i in range(201)]
+    fig, ax = plt.subplots(figsize=(5.5, 6.5))
+    ax.plot([l[1] / 1e3 for l in layers], [l[0] for l in layers], "o", ms=3, label="SPH, relaxed (layer mean)")
+    ax.plot([janssen(z, gamma, au, a.mu, K) / 1e3 for z in zs], zs, "-",
+            label=f"Janssen, $\\mu$ = {a.mu}, measured K = {K:.2f}")
+    ax.plot([gamma * z / 1e3 for z in zs], zs, ":", color="grey", label="hydrostatic $\\rho g z$")
+    lo = [min(janssen(z, g * 1e3, au, m, 0.52) for g in (19, 22) for m in (0.49, 0.59)) / 1e3 for z in zs]
+    hi = [max(janssen(z, g * 1e3, au, m, 0.52) for g in (19, 22) for m in (0.49, 0.59)) / 1e3 for z in zs]
+    ax.fill_betweenx(zs, lo, hi, color="tab:orange", alpha=0.25,
+                     label="EN 1991-4 pellets: $\\gamma$ 19-22 kN/m$^3$,\n$K_m$ 0.52, $\\mu_m$ 0.49-0.59")
+    ax.axhline(a.diameter, color="k", lw=0.5, ls="--")
+    ax.invert_yaxis()
+    ax.set_xlabel("mean vertical stress $\\sigma_v$ (kPa)")
+    ax.set_ylabel("depth below the fill level z (m)")
+    ax.set_title(("3D cylinder" if three_d else "plane-strain slot") + f", D = {a.diameter} m")
+    ax.legend(fontsize=8, loc="lower left")
+    fig.tight_layout()
+    out = a.output or os.path.join(a.run_dir, "janssen.png")
+    fig.savefig(out, dpi=120)
+    print("wrote", out)
+
+
+if __name__ == "__main__":
+    main()
