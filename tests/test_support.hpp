@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gransph/core/settings.hpp"
+#include "gransph/io/particle_output.hpp"
 #include "gransph/scene/column.hpp"
 #include "gransph/time/simulation.hpp"
 
@@ -51,24 +52,8 @@ std::vector<double> gathered_state(const ParticleSet<D>& ps, MPI_Comm comm) {
     for (int c = 0; c < 6; ++c) mine.push_back(ps.s[c][i]);
     mine.push_back(ps.plastic_strain[i]);
   }
-  int rank = 0, size = 1;
-  MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
-  int n = static_cast<int>(mine.size());
-  std::vector<int> counts(size), displs(size);
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-  std::vector<double> all;
-  if (rank == 0) {
-    int off = 0;
-    for (int r = 0; r < size; ++r) displs[r] = off, off += counts[r];
-    all.resize(off);
-  }
-  MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm);
-  std::vector<std::vector<double>> rows;
-  for (std::size_t k = 0; k + cols <= all.size(); k += cols) rows.emplace_back(all.begin() + k, all.begin() + k + cols);
-  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
   std::vector<double> flat;
-  for (const auto& r : rows) flat.insert(flat.end(), r.begin(), r.end());
+  for (const auto& r : gather_rows(mine, cols, comm)) flat.insert(flat.end(), r.begin(), r.end());
   return flat;
 }
 

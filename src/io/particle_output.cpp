@@ -13,9 +13,8 @@ namespace gransph {
 
 template <int D>
 std::vector<std::vector<double>> gather_particles(const ParticleSet<D>& ps, MPI_Comm comm) {
-  int rank = 0, size = 1;
+  int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
   const int cols = 8 + 2 * D;
   std::vector<double> mine;
   mine.reserve(ps.n_owned * cols);
@@ -33,6 +32,13 @@ std::vector<std::vector<double>> gather_particles(const ParticleSet<D>& ps, MPI_
     mine.push_back(ps.marker[i]);
     mine.push_back(rank);
   }
+  return gather_rows(mine, cols, comm);
+}
+
+std::vector<std::vector<double>> gather_rows(const std::vector<double>& mine, int cols, MPI_Comm comm) {
+  int rank = 0, size = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &size);
   int n = static_cast<int>(mine.size());
   std::vector<int> counts(size), displs(size);
   MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);

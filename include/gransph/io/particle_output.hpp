@@ -10,6 +10,10 @@
 
 namespace gransph {
 
+/// Gather per-rank rows of `cols` doubles (flattened in `mine`) to rank 0, sorted by their first
+/// column (a global id); other ranks get an empty result.
+std::vector<std::vector<double>> gather_rows(const std::vector<double>& mine, int cols, MPI_Comm comm);
+
 /// Gather the owned particles of all ranks to rank 0 as rows of doubles:
 /// gid, kind, x[D], v[D], rho, p, q (von Mises), plastic_strain, marker, rank.
 template <int D>
