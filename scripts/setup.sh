@@ -36,8 +36,8 @@ case "${1:-}" in
   run)
     install_missing
     build
-    mpiexec -n 2 build/gransph -options_file inputs/column-bui2008.opts
-    "$py" scripts/plot_column.py out/column-bui2008 --initial 0.2 0.1
+    mpiexec -n 2 build/gransph -options_file inputs/thesis-silo-3d.opts
+    "$py" scripts/plot_silo.py out/thesis-silo-3d
     ;;
   test)
     install_missing
