@@ -89,6 +89,16 @@ def main():
     zmax = max(l[0] for l in layers)
     print(f"{'3D cylinder' if three_d else 'plane-strain slot'}: A/U = {au:.4g} m, mu = {a.mu}, measured K = {K:.3f}")
     print(f"worst |sigma_v / Janssen - 1| below one diameter of depth: {worst:.3f}")
+    # Effective wall friction from the layer balance: the wall carries tau_w = (A/U)(gamma - dsigma_v/dz)
+    # against the wall-normal stress sigma_n = K sigma_v; Coulomb's law allows tau_w <= mu sigma_n.
+    by_z = sorted(window)
+    mus = []
+    for lo_l, mid, hi_l in zip(by_z, by_z[1:], by_z[2:]):
+        dsdz = (hi_l[1] - lo_l[1]) / (hi_l[0] - lo_l[0])
+        mus.append(au * (gamma - dsdz) / (mid[2] * mid[1]))
+    if mus:
+        print(f"effective wall friction tau_w/sigma_n below one diameter: mean {sum(mus) / len(mus):.3f}, "
+              f"max {max(mus):.3f} (the run's mu = {a.mu})")
     deep = max(window, key=lambda l: l[0])
     print(f"deepest layer compared, z = {deep[0]:.3f} m: SPH {deep[1]:.4g} Pa, "
           f"Janssen {janssen(deep[0], gamma, au, a.mu, K):.4g} Pa, hydrostatic {gamma * deep[0]:.4g} Pa")

@@ -28,6 +28,14 @@ add_test(NAME test_relaxation_parallel_3ranks_oversubscribed
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 3 --oversubscribe $<TARGET_FILE:test_relaxation_parallel>)
 set_tests_properties(test_relaxation_parallel_2ranks test_relaxation_parallel_3ranks_oversubscribed
                      PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)
+add_test(NAME test_relaxation_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_relaxation_cli.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_relaxation_cli PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)
+
+# Dynamic relaxation: frictionless column, Janssen silo, no drift, tricks, non-convergence.
+gransph_test(test_relaxation)
+add_test(NAME test_relaxation COMMAND test_relaxation)
+set_tests_properties(test_relaxation PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 
 gransph_test(test_parallel)
 add_test(NAME test_parallel_2ranks

@@ -193,13 +193,30 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
   ok(TSSetPostStep(ts, relax_detail::post_step), "TSSetPostStep");
   ok(TSMonitorSet(ts, relax_detail::monitor, &hook, nullptr), "TSMonitorSet");
   ok(TSSetFromOptions(ts), "TSSetFromOptions");
-  TSType type = nullptr;
-  ok(TSGetType(ts, &type), "TSGetType");
-  if (std::string(type) != sph) {
+  TSType type_name = nullptr;
+  ok(TSGetType(ts, &type_name), "TSGetType");
+  const std::string type = type_name;
+  ok(TSSetUp(ts), "TSSetUp");
+  // A misspelt -relax_ts_* option must not be ignored silently (the options reader leaves that
+  // prefix to PETSc): anything under it that the TS has not read by now is an error.
+  std::string unused;
+  {
+    PetscInt n = 0;
+    char** names = nullptr;
+    char** values = nullptr;
+    PetscOptionsLeftGet(nullptr, &n, &names, &values);
+    for (PetscInt i = 0; i < n && unused.empty(); ++i) {
+      const std::string name = names[i];
+      if (name.rfind("relax_ts_", 0) == 0 && name.rfind("relax_ts_view", 0) != 0) unused = name;
+    }
+    PetscOptionsLeftRestore(nullptr, &n, &names, &values);
+  }
+  if (type != sph || !unused.empty()) {
     TSDestroy(&ts);
     VecDestroy(&U);
     VecDestroy(&R);
-    throw InputError(std::string("option -relax_ts_type: '") + type +
+    if (!unused.empty()) throw InputError("unknown option -" + unused + " (not an option of the relaxation TS); see -help");
+    throw InputError("option -relax_ts_type: '" + type +
                      "' cannot step the SPH equations (their stress update is an incremental return map, "
                      "not a right-hand side); use 'sph'");
   }
@@ -207,7 +224,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
   ok(TSGetMaxSteps(ts, &max_steps), "TSGetMaxSteps");
   PetscPrintf(comm, "  relaxation: TS '%s', %s damping%s, converged when |F_unbalanced|/|m g| < %g and KE/MgH < %g, "
               "at most %ld iterations\n",
-              type, res.damping.c_str(),
+              type.c_str(), res.damping.c_str(),
               kinetic ? " (velocities zeroed at kinetic-energy peaks)"
                       : (" rate " + std::to_string(res.damping_rate) + " 1/s").c_str(),
               rs.force_rtol, rs.ke_rtol, static_cast<long>(max_steps));
