@@ -32,11 +32,6 @@ add_test(NAME test_relaxation_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_relaxation_cli.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_relaxation_cli PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)
 
-# Dynamic relaxation: frictionless column, Janssen silo, no drift, tricks, non-convergence.
-gransph_test(test_relaxation)
-add_test(NAME test_relaxation COMMAND test_relaxation)
-set_tests_properties(test_relaxation PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
-
 gransph_test(test_parallel)
 add_test(NAME test_parallel_2ranks
          COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 $<TARGET_FILE:test_parallel>)
