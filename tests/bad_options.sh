@@ -37,7 +37,7 @@ check -kernel_type -kernel_type gaussian
 check -wall_condition -wall_condition sticky
 check -scene_dim -scene_dim 4
 check -column_domain_length -column_domain_length 0.1
-check -time_cfl -time_cfl 2
+check -time_cfl -time_cfl 20
 check -particle_spacing -particle_spacing 0.08
 check "does/not/exist.opts" -options_file "$work/does/not/exist.opts"
 silo() { check "$1" -scene_type silo -scene_dim 3 -silo_diameter 4.2 -silo_height 7 -silo_fill_height 6.4 \

@@ -367,7 +367,9 @@ void validate(const Settings& s) {
   if (!(s.wall_friction >= 0.0)) bad("-wall_friction", fmt(s.wall_friction) + " must be >= 0");
   if (s.wall_layers < 0) bad("-wall_layers", "must be >= 0");
   if (!(s.time_end > 0.0)) bad("-time_end", fmt(s.time_end) + " must be > 0");
-  if (!(s.cfl > 0.0 && s.cfl <= 1.0)) bad("-time_cfl", fmt(s.cfl) + " is outside (0, 1]");
+  // Above 1 the explicit step is unstable; allowed (with a warning) so that blow-up detection
+  // can be exercised, but no further.
+  if (!(s.cfl > 0.0 && s.cfl <= 10.0)) bad("-time_cfl", fmt(s.cfl) + " is outside (0, 10]");
   if (s.max_steps < 1) bad("-time_max_steps", "must be >= 1");
   if (!(s.damping >= 0.0)) bad("-time_damping", fmt(s.damping) + " must be >= 0");
   if (!(s.rest_ratio > 0.0 && s.rest_ratio < 1.0)) bad("-stop_rest_ratio", fmt(s.rest_ratio) + " is outside (0, 1)");

@@ -67,6 +67,8 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
   } else if (s.relax.enabled) {
     PetscPrintf(comm, "  relaxation skipped: the run continues from a checkpoint\n");
   }
+  if (s.cfl > 1.0)
+    PetscPrintf(comm, "  warning: -time_cfl %g is above 1: the explicit step is expected to be unstable\n", s.cfl);
   if (restarting) {
     sim.restore_clock(resumed.clock);
     PetscPrintf(comm, "  restarted from %s: step %ld, t = %.9g s (written by gransph %s (%s) on %lld rank(s))\n",
