@@ -25,8 +25,9 @@ SMALL = ["-options_file", os.path.join(ROOT, "inputs", "column-bui2008.opts"), "
 
 
 def run(exe, ranks, opts, steps, work):
-    cmd = ["mpiexec", "-n", str(ranks), exe, "-time_max_steps", str(steps), "-output_dir", work,
-           "-output_progress_every", "100000", "-output_series_every", "100000", "-log_view"] + opts
+    # The case's options first: later options (these overrides) win over an -options_file.
+    cmd = ["mpiexec", "-n", str(ranks), exe] + opts + ["-time_max_steps", str(steps), "-output_dir", work,
+           "-output_progress_every", "100000", "-output_series_every", "100000", "-log_view"]
     out = subprocess.run(cmd, env=ENV, capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit(out.stdout[-2000:] + out.stderr[-2000:])
