@@ -13,6 +13,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/io/output_dir.hpp"
+#include "gransph/io/particle_output.hpp"
 #include "gransph/particles/particle_set.hpp"
 
 namespace gransph {
@@ -30,31 +31,17 @@ void write_relaxed_state(const ParticleSet<D>& ps, const std::string& path, MPI_
     mine.push_back(ps.marker[i]);
     for (int c = 0; c < 6; ++c) mine.push_back(ps.s[c][i]);
   }
-  int rank = 0, size = 1;
+  const auto rows = gather_rows(mine, cols, comm);  // rank 0 only, in global-id order
+  int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  MPI_Comm_size(comm, &size);
-  int n = static_cast<int>(mine.size());
-  std::vector<int> counts(size), displs(size);
-  MPI_Gather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm);
-  std::vector<double> all;
-  if (rank == 0) {
-    int off = 0;
-    for (int r = 0; r < size; ++r) displs[r] = off, off += counts[r];
-    all.resize(off);
-  }
-  MPI_Gatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, 0, comm);
   if (rank != 0) return;
-  std::vector<std::size_t> order(all.size() / cols);
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(), [&](auto a, auto b) { return all[a * cols] < all[b * cols]; });
   const std::string tmp = path + ".part";
   std::FILE* f = std::fopen(tmp.c_str(), "w");
   if (!f) throw RunError("cannot write " + tmp);
   // Engine axes: the last one is vertical (y in plane strain, z in 3D); tension positive (Pa).
   std::fprintf(f, D == 2 ? "gid,x,y,marker,s_xx,s_yy,s_zz,s_xy,s_yz,s_zx\n"
                          : "gid,x,y,z,marker,s_xx,s_yy,s_zz,s_xy,s_yz,s_zx\n");
-  for (std::size_t k : order) {
-    const double* r = &all[k * cols];
+  for (const auto& r : rows) {
     std::fprintf(f, "%lld", static_cast<long long>(r[0]));
     for (int c = 1; c < cols; ++c) std::fprintf(f, ",%.9g", r[c]);
     std::fprintf(f, "\n");
