@@ -17,8 +17,10 @@ struct PlaneStrain {
   static constexpr const char* name = "plane strain";
   /// Mass a neighbour contributes to kernel interpolations: its own in Cartesian geometry.
   static double pair_mass(double m, double) { return m; }
-  /// Volume of neighbour j in the velocity gradient of particle i: m_j / rho_j.
-  static double gradient_volume(double mj, double rho_j, double, double) { return mj / rho_j; }
+  /// Volume of neighbour j in the velocity gradient of particle i, as a per-neighbour part
+  /// (here m_j / rho_j) times a per-particle part (here 1), so the pair loop only multiplies.
+  static double gradient_weight(double mj, double rho_j) { return mj / rho_j; }
+  static double gradient_scale(double, double) { return 1.0; }
   /// Circumference factor of a particle and of a pair in the momentum equation: 1 here.
   static double ring(double) { return 1.0; }
   static double pair_ring(double, double) { return 1.0; }
@@ -30,7 +32,8 @@ struct ThreeD {
   static constexpr bool axisymmetric = false;
   static constexpr const char* name = "3D";
   static double pair_mass(double m, double) { return m; }
-  static double gradient_volume(double mj, double rho_j, double, double) { return mj / rho_j; }
+  static double gradient_weight(double mj, double rho_j) { return mj / rho_j; }
+  static double gradient_scale(double, double) { return 1.0; }
   static double ring(double) { return 1.0; }
   static double pair_ring(double, double) { return 1.0; }
 };
@@ -52,12 +55,11 @@ struct Axisymmetric {
   static constexpr const char* name = "axisymmetric";
   static double pair_mass(double m, double r) { return m / (2.0 * std::numbers::pi * std::abs(r)); }
   static double ring(double r) { return 2.0 * std::numbers::pi * std::abs(r); }
-  /// m_j / (2 pi r_i rho_i): the velocity gradient that is the adjoint of the momentum
+  /// Volumes m_j / (2 pi r_i rho_i): the velocity gradient that is the adjoint of the momentum
   /// equation's divergence, so stress power and kinetic energy balance (with the neighbour's
   /// own ring volume the two differ by r_j / r_i, which near the axis is far from 1).
-  static double gradient_volume(double mj, double, double rho_i, double r_i) {
-    return mj / (2.0 * std::numbers::pi * std::abs(r_i) * rho_i);
-  }
+  static double gradient_weight(double mj, double) { return mj; }
+  static double gradient_scale(double rho_i, double r_i) { return 1.0 / (2.0 * std::numbers::pi * std::abs(r_i) * rho_i); }
   static double pair_ring(double ri, double rj) { return std::numbers::pi * (std::abs(ri) + std::abs(rj)); }
   /// 1/r regularised within `r_min` of the axis (particles there move with the axis' mirror).
   static double inverse_radius(double r, double r_min) { return 1.0 / std::max(std::abs(r), r_min); }

@@ -21,6 +21,7 @@ struct Rates {
   // -sigma_tt B_i and hoop strain rate rho_i B_i v_r built on it balance a uniform stress
   // exactly and are each other's adjoint, right up to the axis.
   std::vector<double> hoop;
+  std::vector<double> weight;  // per-neighbour part of the gradient volumes (scratch)
 };
 
 template <int D>
@@ -54,8 +55,12 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
   if (summation) out.rho_sum.resize(n);
   if constexpr (Geo::axisymmetric) out.hoop.resize(n);
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
+  // The neighbours' volumes once per particle (owned and ghosts): no division in the pair loop.
+  out.weight.resize(ps.size());
+  for (std::size_t j = 0; j < ps.size(); ++j) out.weight[j] = Geo::gradient_weight(ps.mass[j], ps.rho[j]);
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
+    const double scale_i = Geo::gradient_scale(ps.rho[i], ps.x[0][i]);
     std::array<double, D * D> g{}, m{};
     double rho_sum = summation ? Geo::pair_mass(ps.mass[i], ps.x[0][i]) * kernel.W(0.0) : 0.0;
     double hoop = 0.0;
@@ -74,7 +79,7 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
       const double r = std::sqrt(r2);
       if (summation) rho_sum += Geo::pair_mass(ps.mass[j], ps.x[0][j]) * kernel.W(r);
       const double F = kernel.F(r);
-      const double vf = Geo::gradient_volume(ps.mass[j], ps.rho[j], ps.rho[i], ps.x[0][i]) * F;
+      const double vf = out.weight[j] * scale_i * F;
       if constexpr (Geo::axisymmetric)
         hoop += ps.mass[j] * (hoop_i + 1.0 / (Geo::ring(ps.x[0][j]) * ps.rho[j] * ps.rho[j])) * xij[0] * F;  // V_j F(r): grad_i W = xij F
       for (int a = 0; a < D; ++a) {
