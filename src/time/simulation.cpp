@@ -44,6 +44,12 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
       kernel_(settings.smoothing_length()),
       material_(settings.material) {
   mirrors_ = MirrorGhosts<D>(mirror_axes(settings));
+  // The fields each ghost refresh carries (the arrays are members of ps_: their addresses hold).
+  for (auto& c : ps_.x) moving_fields_.push_back(&c);
+  for (auto& c : ps_.v) moving_fields_.push_back(&c), wall_fields_.push_back(&c);
+  for (auto& c : ps_.s) wall_fields_.push_back(&c), stress_fields_.push_back(&c);
+  wall_fields_.push_back(&ps_.rho);
+  stress_fields_.push_back(&ps_.rho);
   scene_.lo = scene.lo;
   scene_.hi = scene.hi;
   scene_.n_material = scene.n_material;
@@ -181,10 +187,7 @@ void Simulation<Geo, Kernel>::step() {
     LogScope ls(ev.halo);
     // Ghosts move with their owners: positions and velocities (stress and density were
     // refreshed after last step's stress update and have not changed since).
-    std::vector<std::vector<double>*> f;
-    for (auto& c : ps_.x) f.push_back(&c);
-    for (auto& c : ps_.v) f.push_back(&c);
-    refresh_ghosts(f);
+    refresh_ghosts(moving_fields_);
   }
   const double K = settings_.material.bulk_modulus();
   {
@@ -194,11 +197,7 @@ void Simulation<Geo, Kernel>::step() {
   }
   {
     LogScope ls(ev.halo);
-    std::vector<std::vector<double>*> f;
-    for (auto& c : ps_.v) f.push_back(&c);
-    for (auto& c : ps_.s) f.push_back(&c);
-    f.push_back(&ps_.rho);
-    refresh_ghosts(f);
+    refresh_ghosts(wall_fields_);
   }
   dt_ = stable_dt();
   const bool summation = settings_.density == DensityMethod::Summation;
@@ -231,10 +230,7 @@ void Simulation<Geo, Kernel>::step() {
   }
   {
     LogScope ls(ev.halo);
-    std::vector<std::vector<double>*> f;
-    for (auto& c : ps_.s) f.push_back(&c);
-    f.push_back(&ps_.rho);
-    refresh_ghosts(f);
+    refresh_ghosts(stress_fields_);
   }
   {
     LogScope ls(ev.forces);

@@ -51,6 +51,9 @@ class Simulation {
 
   /// Takes the scene's particles (they may all sit on one rank) and distributes them.
   Simulation(const Settings& settings, Scene<D> scene, MPI_Comm comm);
+  // Holds pointers into its own particle arrays (the ghost-refresh field lists): not copyable.
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   /// Advance one time step. Throws RunError on blow-up (non-finite state, particle leaving
   /// the domain), naming the step and the particle.
@@ -176,6 +179,9 @@ class Simulation {
   CellList<D> cells_;
   MirrorGhosts<D> mirrors_;
   NeighbourList neighbours_;
+  // Ghost refreshes: positions and velocities between rebuilds; wall state after the walls'
+  // extrapolation; stress and density after the stress update.
+  std::vector<std::vector<double>*> moving_fields_, wall_fields_, stress_fields_;
   bool lists_valid_ = false, keep_reference_ = false;
   long rebuilds_ = 0;
   double outflow_level_ = -1e300;
