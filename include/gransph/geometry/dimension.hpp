@@ -61,12 +61,7 @@ struct Axisymmetric {
   static double gradient_weight(double mj, double) { return mj; }
   static double gradient_scale(double rho_i, double r_i) { return 1.0 / (2.0 * std::numbers::pi * std::abs(r_i) * rho_i); }
   static double pair_ring(double ri, double rj) { return std::numbers::pi * (std::abs(ri) + std::abs(rj)); }
-  /// 1/r regularised within `r_min` of the axis (particles there move with the axis' mirror).
-  static double inverse_radius(double r, double r_min) { return 1.0 / std::max(std::abs(r), r_min); }
 };
-
-template <int D>
-using Vec = std::array<double, D>;
 
 /// Index of the symmetric tensor component (a, b) in the 6-component storage
 /// [xx, yy, zz, xy, yz, zx]; stress is always stored in full 3D form.
