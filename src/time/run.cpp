@@ -90,6 +90,7 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
     silo = std::make_unique<SiloControl<D>>(s, comm, restarting ? sim.time() : -1.0);
     if (restarting) silo->restore(resumed.extras.scene_state);
     sim.set_outflow_level(silo->geometry().removal_level());
+    sim.set_outlet_level(0.0);
     PetscPrintf(comm, "  silo: outlet opens at t = %g s; open area %g m^%d; Beverloo W = %g kg/s%s\n",
                 s.silo.open_time, silo->geometry().open_area(), s.dim - 1,
                 silo->geometry().beverloo(s.material.density, s.gravity), s.dim == 2 ? " per m" : "");

@@ -123,6 +123,27 @@ void Simulation<Geo, Kernel>::remove_outflow() {
 }
 
 template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::remove_escaped_outflow() {
+  if (outlet_level_ <= -1e299) return;
+  bool any = false;
+  for (std::size_t i = 0; i < ps_.n_owned && !any; ++i) {
+    if (ps_.kind[i] != Kind::Material || ps_.x[D - 1][i] >= outlet_level_) continue;
+    std::array<double, D> p;
+    for (int d = 0; d < D; ++d) p[d] = ps_.x[d][i];
+    any = !grid_.contains(p);
+  }
+  int flag = any;
+  MPI_Allreduce(MPI_IN_PLACE, &flag, 1, MPI_INT, MPI_MAX, comm_);
+  if (!flag) return;
+  remove_particles([&](const ParticleSet<D>& ps, std::size_t i) {
+    if (ps.kind[i] != Kind::Material || ps.x[D - 1][i] >= outlet_level_) return false;
+    std::array<double, D> p;
+    for (int d = 0; d < D; ++d) p[d] = ps.x[d][i];
+    return !grid_.contains(p);
+  });
+}
+
+template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   const auto& ev = log_events();
   ps_.resize(ps_.n_owned);
@@ -266,6 +287,7 @@ void Simulation<Geo, Kernel>::step() {
   }
   time_ += dt_;
   ++step_;
+  remove_escaped_outflow();
   check_state();
 }
 

@@ -87,6 +87,10 @@ class Simulation {
   /// motion (so the removal times do not depend on the decomposition or on restarts), and
   /// tallied. Set it before the first step.
   void set_outflow_level(double level) { outflow_level_ = level; }
+  /// Material below this height (the outlet) has left the silo: if it leaves the domain box on
+  /// its way down (a grain thrown sideways from the falling stream) it is removed as outflow at
+  /// once instead of ending the run.
+  void set_outlet_level(double level) { outlet_level_ = level; }
   /// Pseudo-time controls for dynamic relaxation (time/relaxation.hpp): viscous damping rate
   /// (1/s, applied from the next step on, with no end time) and artificial-viscosity alpha.
   void set_damping(double rate) {
@@ -164,6 +168,7 @@ class Simulation {
   /// Migrate, sort, rebuild ghosts and the neighbour lists from x_ref.
   void rebuild_neighbours(bool reset_reference);
   void remove_outflow();
+  void remove_escaped_outflow();
   /// Refresh ghost fields from their owners (MPI) and mirror images from their sources.
   void refresh_ghosts(const std::vector<std::vector<double>*>& fields);
   /// Add the geometric (hoop) terms of an axisymmetric model to the accelerations.
@@ -185,6 +190,7 @@ class Simulation {
   bool lists_valid_ = false, keep_reference_ = false;
   long rebuilds_ = 0;
   double outflow_level_ = -1e300;
+  double outlet_level_ = -1e300;
   Kernel kernel_;
   DruckerPragerMaterial material_;
   Rates<D> rates_;
