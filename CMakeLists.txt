@@ -43,6 +43,7 @@ add_library(gransph_lib
   src/core/settings.cpp
   src/core/log_events.cpp
   src/scene/column.cpp
+  src/scene/rings.cpp
   src/scene/silo.cpp
   src/scene/silo_control.cpp
   src/scene/model.cpp

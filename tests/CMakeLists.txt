@@ -11,7 +11,8 @@ function(gransph_test name)
   target_link_libraries(${name} PRIVATE gransph_test_main)
 endfunction()
 
-foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric)
+foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric
+        test_stability)
   gransph_test(${t})
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")

@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# Every input in inputs/ parses and runs a few steps (on 2 ranks), writing its outputs.
+# Every input in inputs/ (and its subfolders) parses and runs a few steps (on 2 ranks), writing its outputs.
 set -u
 exe=$1
 src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 fail=0
-for f in "$src"/inputs/*.opts "$src"/inputs/*.yaml; do
+for f in "$src"/inputs/*.opts "$src"/inputs/*.yaml "$src"/inputs/*/*.opts; do
   [ -e "$f" ] || continue
   name=$(basename "$f")
   case "$f" in *.yaml) flag=-options_file_yaml ;; *) flag=-options_file ;; esac

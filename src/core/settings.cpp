@@ -153,7 +153,7 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   long dim = s.dim;
   r.integer("-scene_dim", "Dimension: 2 (plane strain) or 3", dim);
   s.dim = static_cast<int>(dim);
-  r.text("-scene_type", "Scene to build: column|silo", s.scene);
+  r.text("-scene_type", "Scene to build: column|silo|rings", s.scene);
   r.choice("-model", "3D scenes: auto|3d|half|quarter|axisymmetric (auto: the cheapest the scene allows)",
            {"auto", "3d", "half", "quarter", "axisymmetric"}, s.model);
   r.flag("-scene_geostatic", "Start from the elastic at-rest stress sigma_h = nu/(1-nu) sigma_v",
@@ -165,8 +165,11 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   r.flag("-kernel_gradient_correction", "Correct the velocity gradient so linear fields are exact",
          s.gradient_correction);
   r.real("-neighbour_skin", "Neighbour-list skin as a fraction of the kernel support (-)", s.neighbour_skin);
-  r.choice("-density_method", "Density: continuity|summation", {"continuity", "summation"},
+  r.choice("-density_method", "Density: continuity|summation|normalised_summation (Shepard-corrected)",
+           {"continuity", "summation", "normalised_summation"},
            s.density);
+  r.choice("-material_model", "Constitutive model: drucker_prager|elastic", {"drucker_prager", "elastic"},
+           s.material.model);
   r.real("-material_density", "Bulk density rho0 (kg/m^3)", s.material.density);
   r.real("-material_shear_modulus", "Shear modulus G (Pa)", s.material.shear_modulus);
   r.real("-material_poisson_ratio", "Poisson's ratio nu (-)", s.material.poisson_ratio);
@@ -183,6 +186,12 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
            {"compression", "plane_strain"}, fit);
   r.real("-viscosity_alpha", "Artificial viscosity linear coefficient (-)", s.viscosity_alpha);
   r.real("-viscosity_beta", "Artificial viscosity quadratic coefficient (-)", s.viscosity_beta);
+  r.real("-artificial_stress", "Monaghan artificial stress epsilon, < 0 = 0.5 if the material carries tension, else 0 (-)",
+         s.artificial_stress);
+  r.integer("-artificial_stress_exponent", "Exponent n of the artificial-stress weight (W(r)/W(dx))^n (-)",
+         s.artificial_stress_exponent);
+  r.integer("-stress_filter_every", "Shepard-filter the stress (pressure noise) every this many steps, 0 = off",
+            s.stress_filter_every);
   r.real("-gravity", "Gravitational acceleration, along -(vertical axis) (m/s^2)", s.gravity);
   r.choice("-wall_condition", "Wall condition: no_slip|free_slip|coulomb",
            {"no_slip", "free_slip", "coulomb"}, s.wall);
@@ -214,6 +223,10 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   r.real("-column_domain_length", "Floor length from the back wall (m)", s.column.domain_length);
   r.flag("-column_right_wall", "Confine the column with a second wall (column at rest)",
          s.column.right_wall);
+  r.real("-rings_inner_radius", "Rings scene: inner radius of each ring (m)", s.rings.inner_radius);
+  r.real("-rings_outer_radius", "Rings scene: outer radius of each ring (m)", s.rings.outer_radius);
+  r.real("-rings_gap", "Rings scene: gap between the rings, 0 = one kernel support (m)", s.rings.gap);
+  r.real("-rings_speed", "Rings scene: speed of each ring, 0 = 0.059 sqrt(K/rho0) (m/s)", s.rings.speed);
   auto& o = s.silo;
   r.choice("-silo_shape", "Silo cross-section: cylinder|box", {"cylinder", "box"}, o.shape);
   r.real("-silo_diameter", "Silo diameter, or box/channel width along x (m)", o.diameter);
@@ -348,8 +361,8 @@ void validate_silo(const Settings& s) {
 
 void validate(const Settings& s) {
   if (s.dim != 2 && s.dim != 3) bad("-scene_dim", std::to_string(s.dim) + " is not 2 or 3");
-  if (s.scene != "column" && s.scene != "silo")
-    bad("-scene_type", "unknown scene '" + s.scene + "' (expected column|silo)");
+  if (s.scene != "column" && s.scene != "silo" && s.scene != "rings")
+    bad("-scene_type", "unknown scene '" + s.scene + "' (expected column|silo|rings)");
   if (!(s.spacing > 0.0)) bad("-particle_spacing", fmt(s.spacing) + " must be > 0");
   if (!(s.h_ratio >= 0.8 && s.h_ratio <= 3.0)) bad("-kernel_h_ratio", fmt(s.h_ratio) + " is outside [0.8, 3]");
   if (!(s.neighbour_skin >= 0.0 && s.neighbour_skin <= 1.0))
@@ -363,6 +376,10 @@ void validate(const Settings& s) {
   if (!(m.dp_c2 >= 0.0)) bad("-material_dp_c2", fmt(m.dp_c2) + " must be >= 0");
   if (!(s.viscosity_alpha >= 0.0)) bad("-viscosity_alpha", fmt(s.viscosity_alpha) + " must be >= 0");
   if (!(s.viscosity_beta >= 0.0)) bad("-viscosity_beta", fmt(s.viscosity_beta) + " must be >= 0");
+  if (s.artificial_stress_exponent < 1 || s.artificial_stress_exponent > 8)
+    bad("-artificial_stress_exponent", std::to_string(s.artificial_stress_exponent) + " is outside [1, 8]");
+  if (s.artificial_stress > 1.0) bad("-artificial_stress", fmt(s.artificial_stress) + " is above 1");
+  if (s.stress_filter_every < 0) bad("-stress_filter_every", "must be >= 0");
   if (!(s.gravity >= 0.0)) bad("-gravity", fmt(s.gravity) + " must be >= 0");
   if (!(s.wall_friction >= 0.0)) bad("-wall_friction", fmt(s.wall_friction) + " must be >= 0");
   if (s.wall_layers < 0) bad("-wall_layers", "must be >= 0");
@@ -390,6 +407,16 @@ void validate(const Settings& s) {
   if (s.relax.monitor_every < 0) bad("-relax_monitor_every", "must be >= 0");
   if (s.scene == "silo") validate_silo(s);
   if (s.dim == 3) choose_model(s);  // a forced model the scene is not symmetric enough for
+  if (s.scene == "rings") {
+    const auto& g = s.rings;
+    if (s.dim != 2) bad("-scene_dim", "the rings scene is plane strain (-scene_dim 2)");
+    if (!(g.inner_radius >= 0.0)) bad("-rings_inner_radius", fmt(g.inner_radius) + " must be >= 0");
+    if (!(g.outer_radius > g.inner_radius + 2.0 * s.spacing))
+      bad("-rings_outer_radius", fmt(g.outer_radius) + " leaves fewer than two particles across the ring");
+    if (!(g.gap >= 0.0)) bad("-rings_gap", fmt(g.gap) + " must be >= 0");
+    if (!(g.speed >= 0.0)) bad("-rings_speed", fmt(g.speed) + " must be >= 0");
+    return;
+  }
   if (s.scene != "column") return;
   const auto& c = s.column;
   if (!(c.length > 0.0)) bad("-column_length", fmt(c.length) + " must be > 0");

@@ -28,7 +28,7 @@ TimeSeries::TimeSeries(const std::string& path, int rank, long resume_step)
   if (rank != 0) return;
   const std::string header =
       "time,step,dt,kinetic_energy,n_material,max_speed,mass,momentum_x,momentum_y,"
-      "momentum_z,wall_seconds\n";
+      "momentum_z,wall_seconds,pressure_noise\n";
   // A restart continues the series: keep the earlier rows (same columns) before the restart
   // step, from the file a killed run left under its temporary name, else the finished one.
   std::string kept;
@@ -60,9 +60,9 @@ TimeSeries::~TimeSeries() {
 
 void TimeSeries::write(const Diagnostics& d, double wall) {
   if (!file_) return;
-  std::fprintf(file_, "%.9e,%ld,%.6e,%.9e,%lld,%.6e,%.12e,%.9e,%.9e,%.9e,%.3f\n", d.time, d.step,
+  std::fprintf(file_, "%.9e,%ld,%.6e,%.9e,%lld,%.6e,%.12e,%.9e,%.9e,%.9e,%.3f,%.6e\n", d.time, d.step,
                d.dt, d.kinetic_energy, static_cast<long long>(d.n_material), d.max_speed, d.mass,
-               d.momentum[0], d.momentum[1], d.momentum[2], wall);
+               d.momentum[0], d.momentum[1], d.momentum[2], wall, d.pressure_noise);
   std::fflush(file_);
 }
 

@@ -20,6 +20,7 @@
 #include "gransph/physics/kernels.hpp"
 #include "gransph/scene/column.hpp"
 #include "gransph/scene/model.hpp"
+#include "gransph/scene/rings.hpp"
 #include "gransph/scene/silo.hpp"
 #include "gransph/scene/silo_control.hpp"
 #include "gransph/time/relaxation.hpp"
@@ -30,6 +31,13 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+template <int D>
+Scene<D> build_scene(const Settings& s, int rank) {
+  if (s.scene == "silo") return build_silo<D>(s, rank);
+  if (s.scene == "rings") return build_rings<D>(s, rank);
+  return build_column<D>(s, rank);
 }
 
 template <class Geo, class Kernel>
@@ -43,7 +51,7 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
   const std::string restart_file = s.restart.empty() ? "" : resolve_restart(s.restart, s.output_dir);
   const bool restarting = !restart_file.empty();
   CheckpointHeader resumed;
-  Simulation<Geo, Kernel> sim(s, restarting ? read_checkpoint<D>(restart_file, s, comm, resumed) : s.scene == "silo" ? build_silo<D>(s, rank) : build_column<D>(s, rank), comm);
+  Simulation<Geo, Kernel> sim(s, restarting ? read_checkpoint<D>(restart_file, s, comm, resumed) : build_scene<D>(s, rank), comm);
   const auto& scene = sim.scene_info();
   PetscPrintf(comm,
               "gransph %s (%s): %s %s scene, %lld material + %lld wall particles, dx = %g m, "
@@ -55,6 +63,10 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
               "wave speed %g m/s\n",
               s.material.density, s.material.shear_modulus, s.material.poisson_ratio,
               s.material.bulk_modulus(), s.material.dp_c1, s.material.dp_c2, s.material.wave_speed());
+  if (s.material.model == MaterialModel::Elastic) PetscPrintf(comm, "  material model: elastic (no yield)\n");
+  if (s.effective_artificial_stress() > 0.0)
+    PetscPrintf(comm, "  artificial stress: epsilon = %g, n = %ld\n", s.effective_artificial_stress(),
+                s.artificial_stress_exponent);
 
   if (s.relax.enabled && !restarting) {
     // Dynamic relaxation to the state at rest (outlet closed) replaces the damped settling; the

@@ -6,17 +6,21 @@
 namespace gransph {
 
 enum class KernelType { WendlandC2, CubicSpline, Quintic };
-enum class DensityMethod { Continuity, Summation };
+enum class DensityMethod { Continuity, Summation, NormalisedSummation };
 enum class WallCondition { NoSlip, FreeSlip, Coulomb };
 enum class DruckerPragerFit { Compression, PlaneStrain };
+enum class MaterialModel { DruckerPrager, Elastic };
 
 struct MaterialSettings {
+  MaterialModel model = MaterialModel::DruckerPrager;  // elastic: no yield, no tension cut-off
   double density = 2260.0;        // kg/m^3, bulk density rho0
   double shear_modulus = 2.0e6;   // Pa, G
   double poisson_ratio = 0.4;     // nu
   double dp_c1 = 1.05;            // q = c1 p + c2 (q: von Mises stress, p: pressure)
   double dp_c2 = 0.0;             // Pa
 
+  /// Whether the material can carry tensile stress (where SPH's tensile instability lives).
+  bool carries_tension() const { return model == MaterialModel::Elastic || dp_c2 > 0.0; }
   double young_modulus() const { return 2.0 * shear_modulus * (1.0 + poisson_ratio); }
   double bulk_modulus() const { return young_modulus() / (3.0 * (1.0 - 2.0 * poisson_ratio)); }
   /// P-wave speed sqrt((K + 4G/3)/rho): the fastest elastic signal, sets the time step.
@@ -60,6 +64,14 @@ struct SiloSettings {
   double particles_interval = 0.0; // s: particle files for cross-sections; 0 = none
 };
 
+/// Two elastic rings moving at each other (plane strain): the tensile-instability benchmark.
+struct RingsSettings {
+  double inner_radius = 0.03;  // m
+  double outer_radius = 0.04;  // m
+  double gap = 0.0;            // m between the rings' outer edges; 0: one kernel support
+  double speed = 0.0;          // m/s of each ring towards the other; 0: 0.059 sqrt(K/rho0)
+};
+
 enum class RelaxDamping { Viscous, Kinetic };
 
 /// Dynamic relaxation to the state at rest before the run proper (doc/relaxation.md). The
@@ -77,7 +89,7 @@ struct RelaxSettings {
 
 struct Settings {
   int dim = 2;                            // 2: plane strain, 3: three-dimensional
-  std::string scene = "column";          // column | silo
+  std::string scene = "column";          // column | silo | rings
   Model model = Model::Auto;              // 3D scenes: auto | 3d | half | quarter | axisymmetric
   bool geostatic = false;                 // start from the elastic at-rest stress (K0 = nu/(1-nu))
   double spacing = 0.005;                 // m, initial particle spacing dx
@@ -89,6 +101,10 @@ struct Settings {
   MaterialSettings material;
   double viscosity_alpha = 0.1;           // Monaghan artificial viscosity, linear term
   double viscosity_beta = 0.0;            // quadratic term
+  double artificial_stress = -1.0;        // Monaghan artificial stress epsilon; < 0: auto
+                                          // (0.5 where the material carries tension, else 0)
+  long artificial_stress_exponent = 4;    // n in f = (W(r)/W(dx))^n
+  long stress_filter_every = 0;           // Shepard-filter the stress every this many steps; 0: off
   double gravity = 9.81;                  // m/s^2, acts along -(last axis)
   WallCondition wall = WallCondition::FreeSlip;
   double wall_friction = 0.0;             // Coulomb coefficient mu_w
@@ -117,8 +133,12 @@ struct Settings {
   ColumnSettings column;
   SiloSettings silo;
   RelaxSettings relax;
+  RingsSettings rings;
 
   double smoothing_length() const { return h_ratio * spacing; }
+  double effective_artificial_stress() const {
+    return artificial_stress >= 0.0 ? artificial_stress : material.carries_tension() ? 0.5 : 0.0;
+  }
   int effective_wall_layers() const;
 };
 

@@ -2,7 +2,8 @@
 // Elastic-perfectly-plastic granular law: Jaumann-rate hypoelasticity (thesis eq. 3.2.18),
 // pressure from the volumetric strain rate (3.2.23-25), Drucker-Prager yield q = c1 p + c2 with
 // the radial return of the deviatoric stress (3.2.26-27) and a tension cut-off at the apex.
-// One particle at a time, no neighbours.
+// One particle at a time, no neighbours. With -material_model elastic the yield and the
+// cut-off are skipped (linear Jaumann elasticity, for the tensile-instability benchmarks).
 #include <cmath>
 
 #include "gransph/core/settings.hpp"
@@ -11,9 +12,11 @@ namespace gransph {
 
 struct DruckerPragerMaterial {
   double G, K, c1, c2;
+  bool elastic;
 
   explicit DruckerPragerMaterial(const MaterialSettings& m)
-      : G(m.shear_modulus), K(m.bulk_modulus()), c1(m.dp_c1), c2(m.dp_c2) {}
+      : G(m.shear_modulus), K(m.bulk_modulus()), c1(m.dp_c1), c2(m.dp_c2),
+        elastic(m.model == MaterialModel::Elastic) {}
 
   /// Pressure at the cone apex, below which the material cannot carry load (tension cut-off).
   double apex_pressure() const { return c1 > 0.0 ? -c2 / c1 : -1e300; }
@@ -41,7 +44,7 @@ struct DruckerPragerMaterial {
     for (int a = 0; a < 3; ++a)
       for (int b = 0; b < 3; ++b) t[a][b] += dt * rate[a][b];
     p -= K * ev * dt;
-    const double dplastic = return_to_yield(t, p);
+    const double dplastic = elastic ? 0.0 : return_to_yield(t, p);
     s[0] = t[0][0] - p;
     s[1] = t[1][1] - p;
     s[2] = t[2][2] - p;

@@ -1,6 +1,7 @@
 #pragma once
 // Pass 2 over neighbour pairs: acceleration from the divergence of the full stress tensor
-// (thesis eq. 3.2.28, symmetric form) plus Monaghan artificial viscosity. The part contributed
+// (thesis eq. 3.2.28, symmetric form) plus Monaghan artificial viscosity and, where enabled,
+// Monaghan artificial stress (physics/artificial_stress.hpp). The part contributed
 // by wall particles is also returned separately: the wall's normal force sets the Coulomb
 // friction limit.
 #include <array>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "gransph/geometry/dimension.hpp"
+#include "gransph/physics/artificial_stress.hpp"
 #include "gransph/particles/particle_set.hpp"
 #include "gransph/physics/rates.hpp"
 
@@ -17,17 +19,24 @@ struct ViscosityParams {
   double alpha, beta, sound_speed;
 };
 
+struct ArtificialStressParams {
+  double epsilon = 0.0;  // 0: off
+  long exponent = 4;
+  double spacing = 0.0;  // dx, where the weight f = W(r)/W(dx) is one
+};
+
 template <int D>
 struct Forces {
   std::array<std::vector<double>, D> a;       // total pair acceleration
   std::array<std::vector<double>, D> a_wall;  // contribution of wall particles
   std::array<std::vector<double>, D> n_wall;  // kernel-weighted wall normal seen by a particle
   std::array<std::vector<double>, D * (D + 1) / 2> s_over_rho2;  // sigma/rho^2 of every particle
+  std::array<std::vector<double>, D * (D + 1) / 2> r_art;        // artificial stress, if on
 };
 
-template <class Geo, class Kernel, int D = Geo::dim>
-void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
-                    const ViscosityParams& visc, Forces<D>& out) {
+template <bool kArtificialStress, class Geo, class Kernel, int D = Geo::dim>
+void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
+                         const ViscosityParams& visc, const ArtificialStressParams& art, Forces<D>& out) {
   const std::size_t n = ps.n_owned;
   for (int d = 0; d < D; ++d) {
     out.a[d].assign(n, 0.0);
@@ -51,6 +60,16 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
     const auto& src = ps.s[comp[k]];
     for (std::size_t j = 0; j < ps.size(); ++j) dst[j] = src[j] / (ps.rho[j] * ps.rho[j] * Geo::ring(ps.x[0][j]));
   }
+  const double inv_w_dx = kArtificialStress ? 1.0 / kernel.W(art.spacing) : 0.0;
+  if constexpr (kArtificialStress) {
+    for (auto& r : out.r_art) r.resize(ps.size());
+    for (std::size_t j = 0; j < ps.size(); ++j) {
+      double sj[nc], rj[nc];
+      for (int k = 0; k < nc; ++k) sj[k] = out.s_over_rho2[k][j];
+      artificial_stress_tensor<D>(sj, art.epsilon, rj);
+      for (int k = 0; k < nc; ++k) out.r_art[k][j] = rj[k];
+    }
+  }
   const double h = kernel.h;
   const double r2max = Kernel::support * h * Kernel::support * h;
   for (std::size_t i = 0; i < n; ++i) {
@@ -58,7 +77,10 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
     std::array<double, D> xi, vi;
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
     double si[nc];
+    double ri[nc] = {};
     for (int k = 0; k < nc; ++k) si[k] = out.s_over_rho2[k][i];
+    if constexpr (kArtificialStress)
+      for (int k = 0; k < nc; ++k) ri[k] = out.r_art[k][i];
     std::array<double, D> acc{}, accw{}, nw{};
     for (std::uint32_t q = nl.start[i]; q < nl.start[i + 1]; ++q) {
       const std::size_t j = nl.index[q];
@@ -85,11 +107,18 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
       const double mF = ps.mass[j] * F;
       pi_ij /= Geo::pair_ring(ps.x[0][i], ps.x[0][j]);
       const bool wall = ps.kind[j] == Kind::Wall;
+      double fn = 0.0;
+      if constexpr (kArtificialStress) {
+        const double f = kernel.W(r) * inv_w_dx;
+        fn = 1.0;
+        for (long e = 0; e < art.exponent; ++e) fn *= f;
+      }
       for (int a = 0; a < D; ++a) {
         double t = -pi_ij * xij[a];
         for (int b = 0; b < D; ++b) {
           const int k = tidx(a, b);
           t += (si[k] + out.s_over_rho2[k][j]) * xij[b];
+          if constexpr (kArtificialStress) t += fn * (ri[k] + out.r_art[k][j]) * xij[b];
         }
         acc[a] += mF * t;
         if (wall) accw[a] += mF * t;
@@ -105,6 +134,15 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
       out.n_wall[d][i] = nw[d];
     }
   }
+}
+
+template <class Geo, class Kernel, int D = Geo::dim>
+void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
+                    const ViscosityParams& visc, const ArtificialStressParams& art, Forces<D>& out) {
+  if (art.epsilon > 0.0)
+    compute_forces_with<true, Geo>(ps, nl, kernel, visc, art, out);
+  else
+    compute_forces_with<false, Geo>(ps, nl, kernel, visc, art, out);
 }
 
 }  // namespace gransph

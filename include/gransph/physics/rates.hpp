@@ -1,6 +1,8 @@
 #pragma once
 // Pass 1 over neighbour pairs: velocity gradient (thesis eqs. 3.2.30-31), continuity density
-// rate (3.2.28) and, optionally, summation density (3.2.29). Gather form: each owned material
+// rate (3.2.28) and, optionally, summation density (3.2.29), plain or normalised by the kernel's
+// discrete partition of unity sum_j (m_j/rho_j) W_ij (a Shepard correction, which removes most
+// of the deficiency where the support is truncated, at a free surface). Gather form: each owned material
 // particle sums over its neighbours, so there is no write conflict and the order is fixed.
 #include <algorithm>
 #include <array>
@@ -49,7 +51,7 @@ bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, 
 /// particle with too few neighbours) the raw SPH gradient is kept.
 template <class Geo, class Kernel, int D = Geo::dim>
 void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
-                   bool correct, bool summation, Rates<D>& out) {
+                   bool correct, bool summation, Rates<D>& out, bool normalise = false) {
   const std::size_t n = ps.n_owned;
   out.grad_v.resize(n);
   if (summation) out.rho_sum.resize(n);
@@ -63,6 +65,7 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
     const double scale_i = Geo::gradient_scale(ps.rho[i], ps.x[0][i]);
     std::array<double, D * D> g{}, m{};
     double rho_sum = summation ? Geo::pair_mass(ps.mass[i], ps.x[0][i]) * kernel.W(0.0) : 0.0;
+    double unity = summation ? rho_sum / ps.rho[i] : 0.0;
     double hoop = 0.0;
     const double hoop_i = 1.0 / (Geo::ring(ps.x[0][i]) * ps.rho[i] * ps.rho[i]);
     std::array<double, D> xi, vi;
@@ -77,7 +80,11 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
       }
       if (r2 >= r2max) continue;
       const double r = std::sqrt(r2);
-      if (summation) rho_sum += Geo::pair_mass(ps.mass[j], ps.x[0][j]) * kernel.W(r);
+      if (summation) {
+        const double mw = Geo::pair_mass(ps.mass[j], ps.x[0][j]) * kernel.W(r);
+        rho_sum += mw;
+        unity += mw / ps.rho[j];
+      }
       const double F = kernel.F(r);
       const double vf = out.weight[j] * scale_i * F;
       if constexpr (Geo::axisymmetric)
@@ -100,7 +107,7 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
       g = c;
     }
     out.grad_v[i] = g;
-    if (summation) out.rho_sum[i] = rho_sum;
+    if (summation) out.rho_sum[i] = normalise ? rho_sum / unity : rho_sum;
     if constexpr (Geo::axisymmetric) {
       // A particle with an incomplete neighbourhood (free surface, a falling stream) gets a
       // poor discrete factor; keep it within a band around 1/(rho r).

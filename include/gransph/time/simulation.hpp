@@ -17,6 +17,7 @@
 #include "gransph/physics/constitutive.hpp"
 #include "gransph/physics/forces.hpp"
 #include "gransph/physics/rates.hpp"
+#include "gransph/physics/stress_filter.hpp"
 #include "gransph/scene/scene.hpp"
 
 namespace gransph {
@@ -42,6 +43,9 @@ struct Diagnostics {
   double mass = 0.0;               // material mass (kg, per metre depth in plane strain)
   std::int64_t n_material = 0, n_total = 0;
   double max_speed = 0.0;
+  // RMS of p_i minus its Shepard average over interior material particles (Pa), measured at the
+  // last step that ended on a multiple of -output_series_every (stability diagnostic).
+  double pressure_noise = 0.0;
 };
 
 template <class Geo, class Kernel>
@@ -162,7 +166,10 @@ class Simulation {
 
  private:
   double stable_dt() const;
-  void check_state() const;
+  void check_state();
+  /// Kinetic energy minus the gravitational energy released since the particles' initial
+  /// heights (markers), and the elastic energy stored in the stress (collective).
+  void energy_terms(double& ke_minus_released, double& elastic) const;
   /// Has any material particle moved more than half the skin since the last rebuild? (collective)
   bool moved_beyond_skin() const;
   /// Migrate, sort, rebuild ghosts and the neighbour lists from x_ref.
@@ -173,6 +180,8 @@ class Simulation {
   void refresh_ghosts(const std::vector<std::vector<double>*>& fields);
   /// Add the geometric (hoop) terms of an axisymmetric model to the accelerations.
   void add_hoop_forces();
+  /// Stress filter and pressure-noise measurement, after the stress update (ghosts current).
+  void filter_and_measure_stress();
 
   Settings settings_;
   MPI_Comm comm_;
@@ -195,6 +204,11 @@ class Simulation {
   DruckerPragerMaterial material_;
   Rates<D> rates_;
   Forces<D> forces_;
+  ShepardAverage<D> shepard_;
+  double pressure_noise_ = 0.0;
+  // Energy the run can ever turn into motion: kinetic plus elastic at the start (gravity's
+  // share is counted as it is released); negative until measured.
+  double energy_budget_ = -1.0;
   double time_ = 0.0, dt_ = 0.0, max_accel_ = 0.0;
   long step_ = 0;
   std::int64_t rebalances_ = 0;

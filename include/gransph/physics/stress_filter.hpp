@@ -1,0 +1,51 @@
+#pragma once
+// Shepard (zeroth-order) kernel average of the stress over the material neighbourhood:
+//   s~_i = sum_j s_j V_j W_ij / sum_j V_j W_ij   (j material, i included),
+// used two ways: every few steps as a filter that removes the particle-to-particle pressure
+// noise SPH stress integration builds up (-stress_filter_every), and as the reference from
+// which that noise is measured (pressure_noise). Walls are left out, so a particle next to a
+// wall is averaged over the material only.
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "gransph/neighbours/neighbour_list.hpp"
+#include "gransph/particles/particle_set.hpp"
+
+namespace gransph {
+
+template <int D>
+struct ShepardAverage {
+  std::array<std::vector<double>, 6> s;  // averaged stress of the owned particles
+  std::vector<double> completeness;      // sum_j V_j W_ij: 1 with a full material neighbourhood
+};
+
+template <class Geo, class Kernel, int D = Geo::dim>
+void shepard_average_stress(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
+                            ShepardAverage<D>& out) {
+  const std::size_t n = ps.n_owned;
+  for (auto& c : out.s) c.assign(n, 0.0);
+  out.completeness.assign(n, 0.0);
+  const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
+  const double w0 = kernel.W(0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    double vi = Geo::pair_mass(ps.mass[i], ps.x[0][i]) / ps.rho[i] * w0;
+    double sum[6], weight = vi;
+    for (int c = 0; c < 6; ++c) sum[c] = vi * ps.s[c][i];
+    for (std::uint32_t q = nl.start[i]; q < nl.start[i + 1]; ++q) {
+      const std::size_t j = nl.index[q];
+      if (ps.kind[j] != Kind::Material) continue;
+      double r2 = 0.0;
+      for (int d = 0; d < D; ++d) r2 += (ps.x[d][i] - ps.x[d][j]) * (ps.x[d][i] - ps.x[d][j]);
+      if (r2 >= r2max) continue;
+      const double w = Geo::pair_mass(ps.mass[j], ps.x[0][j]) / ps.rho[j] * kernel.W(std::sqrt(r2));
+      weight += w;
+      for (int c = 0; c < 6; ++c) sum[c] += w * ps.s[c][j];
+    }
+    for (int c = 0; c < 6; ++c) out.s[c][i] = sum[c] / weight;
+    out.completeness[i] = weight;
+  }
+}
+
+}  // namespace gransph

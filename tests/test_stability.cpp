@@ -1,0 +1,131 @@
+// Stability where SPH fails, with the remedy off and on (doc/stability.md):
+//  - the principal-axis decomposition behind the artificial stress is exact;
+//  - tensile instability: two elastic rings colliding (Gray, Monaghan & Swift 2001) fracture and
+//    clump without artificial stress (pairs closer than 0.3 dx, the rings stick with little
+//    rebound) and bounce back intact with it (no pair closer than 0.3 dx, every particle near
+//    its ring, rebound at more than 40% of the impact speed).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "gransph/geometry/dimension.hpp"
+#include "gransph/physics/artificial_stress.hpp"
+#include "gransph/physics/kernels.hpp"
+#include "gransph/scene/rings.hpp"
+#include "gransph/time/simulation.hpp"
+
+using namespace gransph;
+
+namespace {
+
+TEST(ArtificialStress, PrincipalDecompositionIsExact) {
+  // A 3D tensor with known eigenvalues 3, -1, 0.5 in a rotated frame.
+  const double c = std::cos(0.4), s = std::sin(0.4), c2 = std::cos(1.1), s2 = std::sin(1.1);
+  const double q[3][3] = {{c, -s * c2, s * s2}, {s, c * c2, -c * s2}, {0.0, s2, c2}};  // orthonormal
+  const double lam[3] = {3.0, -1.0, 0.5};
+  double a[3][3], packed[6], r[6];
+  int k = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      a[i][j] = 0.0;
+      for (int e = 0; e < 3; ++e) a[i][j] += q[i][e] * lam[e] * q[j][e];
+    }
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) packed[k++] = a[i][j];
+  artificial_stress_tensor<3>(packed, 0.5, r);
+  // Expected: -0.5 * (3 q0 q0^T + 0.5 q2 q2^T); the compressive direction contributes nothing.
+  k = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      const double expected = -0.5 * (3.0 * q[i][0] * q[j][0] + 0.5 * q[i][2] * q[j][2]);
+      EXPECT_NEAR(r[k++], expected, 1e-12) << "component " << i << j;
+    }
+  // Pure compression gets no artificial stress; 2D uniaxial tension gets -eps sigma.
+  const double compression[3] = {-2.0, 0.3, -1.0}, tension[3] = {4.0, 0.0, 0.0};
+  double r2[3];
+  artificial_stress_tensor<2>(compression, 0.3, r2);
+  for (double v : r2) EXPECT_EQ(v, 0.0);
+  artificial_stress_tensor<2>(tension, 0.3, r2);
+  EXPECT_NEAR(r2[0], -1.2, 1e-14);
+  EXPECT_NEAR(r2[1], 0.0, 1e-14);
+  EXPECT_NEAR(r2[2], 0.0, 1e-14);
+}
+
+Settings rubber_rings(double artificial_stress) {
+  Settings s;  // as inputs/stability/rings.opts, at a test-sized spacing
+  s.dim = 2;
+  s.scene = "rings";
+  s.spacing = 0.002;
+  s.material.model = MaterialModel::Elastic;
+  s.material.density = 1.0;
+  s.material.shear_modulus = 3.5714e6;
+  s.material.poisson_ratio = 0.4;
+  s.viscosity_alpha = 1.0;
+  s.gravity = 0.0;
+  s.artificial_stress = artificial_stress;
+  s.write_output = false;
+  return s;
+}
+
+struct RingsOutcome {
+  double min_separation = 1e30;  // smallest pair distance over the run (in dx)
+  double max_spread = 0.0;       // farthest particle from its ring's centre at the end (in outer radii)
+  double left_velocity = 0.0;    // mean x velocity of the ring that started on the left (m/s)
+};
+
+RingsOutcome collide(const Settings& s, double t_end) {
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_rings<2>(s, 0), MPI_COMM_SELF);
+  RingsOutcome out;
+  auto closest_pair = [&] {
+    const auto& ps = sim.particles();
+    double best = 1e30;
+    for (std::size_t i = 0; i < ps.n_owned; ++i)
+      for (std::size_t j = i + 1; j < ps.n_owned; ++j) {
+        const double dx = ps.x[0][i] - ps.x[0][j], dy = ps.x[1][i] - ps.x[1][j];
+        best = std::min(best, dx * dx + dy * dy);
+      }
+    return std::sqrt(best) / s.spacing;
+  };
+  long steps = 0;
+  while (sim.time() < t_end) {
+    sim.step();
+    if (++steps % 100 == 0) out.min_separation = std::min(out.min_separation, closest_pair());
+  }
+  const auto& ps = sim.particles();
+  // The ring a particle belongs to is known from its id: the left ring is built first.
+  const std::size_t per_ring = ps.n_owned / 2;
+  double centre[2][2] = {}, velocity[2] = {};
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    const int ring = ps.gid[i] < static_cast<std::int64_t>(per_ring) ? 0 : 1;
+    centre[ring][0] += ps.x[0][i] / per_ring;
+    centre[ring][1] += ps.x[1][i] / per_ring;
+    velocity[ring] += ps.v[0][i] / per_ring;
+  }
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    const int ring = ps.gid[i] < static_cast<std::int64_t>(per_ring) ? 0 : 1;
+    const double r = std::hypot(ps.x[0][i] - centre[ring][0], ps.x[1][i] - centre[ring][1]);
+    out.max_spread = std::max(out.max_spread, r / s.rings.outer_radius);
+  }
+  out.left_velocity = velocity[0];
+  return out;
+}
+
+TEST(TensileInstability, RingsBounceIntactOnlyWithArtificialStress) {
+  const double t_end = 4e-4;  // collision, rebound and separation
+  const RingsOutcome with = collide(rubber_rings(-1.0), t_end);
+  const RingsOutcome without = collide(rubber_rings(0.0), t_end);
+  std::printf("rings with artificial stress: min separation %.3f dx, spread %.2f R, left ring u = %.1f m/s\n",
+              with.min_separation, with.max_spread, with.left_velocity);
+  std::printf("rings without:                min separation %.3f dx, spread %.2f R, left ring u = %.1f m/s\n",
+              without.min_separation, without.max_spread, without.left_velocity);
+  EXPECT_GT(with.min_separation, 0.3) << "particles clumped despite the artificial stress";
+  EXPECT_LT(with.max_spread, 1.6) << "a ring broke up despite the artificial stress";
+  EXPECT_LT(with.left_velocity, -50.0) << "the rings did not bounce back";
+  EXPECT_LT(without.min_separation, 0.3) << "the instability did not show without the remedy";
+  // Without it the rings fracture where they touch and stick together: little rebound.
+  EXPECT_GT(without.left_velocity, -100.0) << "the rings bounced back without the remedy";
+}
+
+}  // namespace
