@@ -3,7 +3,11 @@
 //  - tensile instability: two elastic rings colliding (Gray, Monaghan & Swift 2001) fracture and
 //    clump without artificial stress (pairs closer than 0.3 dx, the rings stick with little
 //    rebound) and bounce back intact with it (no pair closer than 0.3 dx, every particle near
-//    its ring, rebound at more than 40% of the impact speed).
+//    its ring, rebound at more than 40% of the impact speed);
+//  - boundary deficiency: in a column at rest, plain summation density is 20% low in the layer
+//    at the free surface; continuity density and the normalised (Shepard) summation keep every
+//    layer within 1% of rho0, and the wall particles' extrapolated pressure holds the material
+//    half a spacing above the floor (no gap, no penetration).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -13,6 +17,7 @@
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/artificial_stress.hpp"
 #include "gransph/physics/kernels.hpp"
+#include "gransph/scene/column.hpp"
 #include "gransph/scene/rings.hpp"
 #include "gransph/time/simulation.hpp"
 
@@ -126,6 +131,62 @@ TEST(TensileInstability, RingsBounceIntactOnlyWithArtificialStress) {
   EXPECT_LT(without.min_separation, 0.3) << "the instability did not show without the remedy";
   // Without it the rings fracture where they touch and stick together: little rebound.
   EXPECT_GT(without.left_velocity, -100.0) << "the rings bounced back without the remedy";
+}
+
+struct LayerDensity {
+  double top = 0.0, bottom = 0.0, worst = 0.0;  // rho/rho0 of the top and bottom layers; max |rho/rho0 - 1|
+  double floor_gap = 0.0;                       // lowest material particle above the floor (in dx)
+};
+
+LayerDensity column_at_rest_density(DensityMethod method) {
+  Settings s;  // as inputs/column-at-rest.yaml
+  s.dim = 2;
+  s.spacing = 0.01;
+  s.column.length = 0.2;
+  s.column.height = 0.5;
+  s.column.domain_length = 0.2;
+  s.column.right_wall = true;
+  s.wall = WallCondition::FreeSlip;
+  s.damping = 250.0;
+  s.density = method;
+  s.write_output = false;
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, 0), MPI_COMM_SELF);
+  while (sim.time() < 0.3) sim.step();
+  const auto& ps = sim.particles();
+  const double rho0 = s.material.density, dx = s.spacing;
+  double zmin = 1e30, zmax = -1e30;
+  for (std::size_t i = 0; i < ps.n_owned; ++i)
+    if (ps.kind[i] == Kind::Material) zmin = std::min(zmin, ps.x[1][i]), zmax = std::max(zmax, ps.x[1][i]);
+  LayerDensity out;
+  double n_top = 0.0, n_bottom = 0.0;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    const double r = ps.rho[i] / rho0;
+    out.worst = std::max(out.worst, std::abs(r - 1.0));
+    if (ps.x[1][i] > zmax - 0.5 * dx) out.top += r, n_top += 1.0;
+    if (ps.x[1][i] < zmin + 0.5 * dx) out.bottom += r, n_bottom += 1.0;
+  }
+  out.top /= n_top;
+  out.bottom /= n_bottom;
+  out.floor_gap = zmin / dx;
+  return out;
+}
+
+TEST(BoundaryDeficiency, FreeSurfaceDensityByMethod) {
+  const LayerDensity plain = column_at_rest_density(DensityMethod::Summation);
+  const LayerDensity continuity = column_at_rest_density(DensityMethod::Continuity);
+  const LayerDensity normalised = column_at_rest_density(DensityMethod::NormalisedSummation);
+  for (auto [name, d] : {std::pair{"summation", plain}, std::pair{"continuity", continuity},
+                         std::pair{"normalised summation", normalised}})
+    std::printf("%-21s top layer rho/rho0 %.4f, bottom layer %.4f, worst |rho/rho0 - 1| %.4f, floor gap %.3f dx\n",
+                name, d.top, d.bottom, d.worst, d.floor_gap);
+  EXPECT_LT(plain.top, 0.9) << "plain summation should show the free-surface deficiency";
+  EXPECT_LT(continuity.worst, 0.01);
+  EXPECT_LT(normalised.worst, 0.01);
+  for (const auto& d : {plain, continuity, normalised}) {
+    EXPECT_GT(d.floor_gap, 0.45) << "material penetrates the floor";
+    EXPECT_LT(d.floor_gap, 0.55) << "a gap opened between the material and the floor";
+  }
 }
 
 }  // namespace
