@@ -7,12 +7,17 @@
 //  - boundary deficiency: in a column at rest, plain summation density is 20% low in the layer
 //    at the free surface; continuity density and the normalised (Shepard) summation keep every
 //    layer within 1% of rho0, and the wall particles' extrapolated pressure holds the material
-//    half a spacing above the floor (no gap, no penetration).
+//    half a spacing above the floor (no gap, no penetration);
+//  - pairing: after the Bui column collapse, the cubic spline at the thesis's h = 2 dx leaves
+//    several times more particles closer than dx/2 to a neighbour than Wendland C2 at the same
+//    h, and our default (Wendland C2, h = 1.3 dx) fewer than 1%.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
+#include <vector>
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/artificial_stress.hpp"
@@ -187,6 +192,50 @@ TEST(BoundaryDeficiency, FreeSurfaceDensityByMethod) {
     EXPECT_GT(d.floor_gap, 0.45) << "material penetrates the floor";
     EXPECT_LT(d.floor_gap, 0.55) << "a gap opened between the material and the floor";
   }
+}
+
+template <class Kernel>
+double share_of_close_pairs(double h_ratio) {
+  Settings s;  // inputs/column-bui2008.opts at dx = 5 mm
+  s.dim = 2;
+  s.spacing = 0.005;
+  s.h_ratio = h_ratio;
+  s.kernel = std::is_same_v<Kernel, CubicSpline<2>> ? KernelType::CubicSpline : KernelType::WendlandC2;
+  s.column.length = 0.2;
+  s.column.height = 0.1;
+  s.column.domain_length = 0.6;
+  s.material.density = 2650.0;
+  s.material.shear_modulus = 323077.0;
+  s.material.poisson_ratio = 0.3;
+  drucker_prager_from_mohr_coulomb(19.8, 0.0, DruckerPragerFit::PlaneStrain, s.material.dp_c1, s.material.dp_c2);
+  s.geostatic = true;
+  s.wall = WallCondition::NoSlip;
+  s.write_output = false;
+  Simulation<PlaneStrain, Kernel> sim(s, build_column<2>(s, 0), MPI_COMM_SELF);
+  while (sim.time() < 0.6) sim.step();
+  const auto& ps = sim.particles();
+  std::vector<std::size_t> mat;
+  for (std::size_t i = 0; i < ps.n_owned; ++i)
+    if (ps.kind[i] == Kind::Material) mat.push_back(i);
+  int close = 0;
+  for (std::size_t a : mat) {
+    double best = 1e30;
+    for (std::size_t b : mat)
+      if (a != b) best = std::min(best, std::hypot(ps.x[0][a] - ps.x[0][b], ps.x[1][a] - ps.x[1][b]));
+    close += best < 0.5 * s.spacing;
+  }
+  return static_cast<double>(close) / mat.size();
+}
+
+TEST(PairingInstability, CubicAtLargeHPairsWendlandDoesNot) {
+  const double cubic2 = share_of_close_pairs<CubicSpline<2>>(2.0);
+  const double wendland2 = share_of_close_pairs<WendlandC2<2>>(2.0);
+  const double wendland13 = share_of_close_pairs<WendlandC2<2>>(1.3);
+  std::printf("particles closer than dx/2 to a neighbour after the collapse: cubic h = 2 dx %.1f%%, "
+              "Wendland C2 h = 2 dx %.1f%%, Wendland C2 h = 1.3 dx %.1f%%\n",
+              100 * cubic2, 100 * wendland2, 100 * wendland13);
+  EXPECT_GT(cubic2, 2.0 * wendland2) << "the cubic spline at h = 2 dx should pair";
+  EXPECT_LT(wendland13, 0.01) << "the default kernel pairs";
 }
 
 }  // namespace

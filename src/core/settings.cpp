@@ -170,6 +170,8 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
            s.density);
   r.choice("-material_model", "Constitutive model: drucker_prager|elastic", {"drucker_prager", "elastic"},
            s.material.model);
+  r.real("-density_floor", "Lowest density, as a fraction of rho0, in a dilute stream (0 = no floor) (-)",
+         s.density_floor);
   r.real("-material_density", "Bulk density rho0 (kg/m^3)", s.material.density);
   r.real("-material_shear_modulus", "Shear modulus G (Pa)", s.material.shear_modulus);
   r.real("-material_poisson_ratio", "Poisson's ratio nu (-)", s.material.poisson_ratio);
@@ -379,6 +381,7 @@ void validate(const Settings& s) {
   if (s.artificial_stress_exponent < 1 || s.artificial_stress_exponent > 8)
     bad("-artificial_stress_exponent", std::to_string(s.artificial_stress_exponent) + " is outside [1, 8]");
   if (s.artificial_stress > 1.0) bad("-artificial_stress", fmt(s.artificial_stress) + " is above 1");
+  if (!(s.density_floor >= 0.0 && s.density_floor < 1.0)) bad("-density_floor", fmt(s.density_floor) + " is outside [0, 1)");
   if (s.stress_filter_every < 0) bad("-stress_filter_every", "must be >= 0");
   if (!(s.gravity >= 0.0)) bad("-gravity", fmt(s.gravity) + " must be >= 0");
   if (!(s.wall_friction >= 0.0)) bad("-wall_friction", fmt(s.wall_friction) + " must be >= 0");

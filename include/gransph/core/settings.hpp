@@ -98,6 +98,7 @@ struct Settings {
   bool gradient_correction = true;        // corrected velocity gradient (exact for linear fields)
   double neighbour_skin = 0.15;           // Verlet-list skin as a fraction of the kernel support
   DensityMethod density = DensityMethod::Continuity;
+  double density_floor = 0.5;             // density never below this fraction of rho0 (0: off)
   MaterialSettings material;
   double viscosity_alpha = 0.1;           // Monaghan artificial viscosity, linear term
   double viscosity_beta = 0.0;            // quadratic term
