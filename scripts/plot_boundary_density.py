@@ -7,8 +7,8 @@ the floor and the free surface and of the gap between the material and the floor
         --out doc/figures/boundary_density.png
 """
 import argparse
-import csv
 import os
+import sys
 
 import matplotlib
 
@@ -16,11 +16,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_output import final_material, labelled, save_figure  # noqa: E402
+
 
 def material(run_dir):
-    with open(os.path.join(run_dir, "particles_final.csv")) as f:
-        rows = [r for r in csv.DictReader(f) if r["kind"] == "0"]
-    up = "z" if "z" in rows[0] else "y"
+    rows, up = final_material(run_dir)
     height = np.array([float(r[up]) for r in rows])
     rho = np.array([float(r["rho"]) for r in rows])
     return height, rho
@@ -36,9 +37,7 @@ def main():
     fig, ax = plt.subplots(figsize=(6, 5))
     print("| density method | bottom layer rho/rho0 | top layer rho/rho0 | interior rho/rho0 | floor gap / dx |")
     print("|---|---|---|---|---|")
-    for spec in args.runs:
-        path, _, label = spec.partition(":")
-        label = label or path
+    for path, label in labelled(args.runs):
         z, rho = material(path)
         r = rho / args.rho
         ax.plot(r, z, ".", ms=2, label=label)
@@ -49,9 +48,7 @@ def main():
     ax.set_xlabel("rho / rho0")
     ax.set_ylabel("height (m)")
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(args.out, dpi=130)
-    print(f"wrote {args.out}")
+    save_figure(fig, args.out)
 
 
 if __name__ == "__main__":

@@ -6,7 +6,6 @@ free surface and the largest change of any particle's pressure since the first s
     python3 scripts/plot_drift.py out/silo-closed-drift --height 1.2 --out doc/figures/drift.png
 """
 import argparse
-import csv
 import os
 import sys
 
@@ -17,7 +16,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from snapshots import read_snapshots  # noqa: E402
+from run_output import read_rows, read_snapshots, save_figure  # noqa: E402
 
 
 def main():
@@ -27,8 +26,7 @@ def main():
     ap.add_argument("--gravity", type=float, default=9.81)
     ap.add_argument("--out", default="drift.png")
     args = ap.parse_args()
-    with open(os.path.join(args.run, "series.csv")) as f:
-        rows = list(csv.DictReader(f))
+    rows = read_rows(args.run, "series.csv")
     step = np.array([int(r["step"]) for r in rows])
     ke = np.array([float(r["kinetic_energy"]) for r in rows])
     mass = np.array([float(r["mass"]) for r in rows])
@@ -59,12 +57,10 @@ def main():
     a2.plot(times, np.array(dp) * 100, label="max |p - p(first)| / p_max (%)")
     a2.set_xlabel("time (s)")
     a2.legend()
-    fig.tight_layout()
-    fig.savefig(args.out, dpi=130)
+    save_figure(fig, args.out)
     print(f"steps {step[-1]}: max KE/(M g H) over the run {rel_ke[1:].max():.3e}, final {rel_ke[-1]:.3e}")
     print(f"free surface moved {surface[-1] * 1e6:.3f} um (max |{np.abs(surface).max() * 1e6:.3f}| um) over "
           f"{times[-1] - times[0]:.2f} s; largest pressure change {max(dp) * 100:.4f}% of p_max")
-    print(f"wrote {args.out}")
 
 
 if __name__ == "__main__":

@@ -5,13 +5,16 @@ unstable time step; a run stopped by the blow-up detector ends where its line en
     python3 scripts/plot_energy.py out/a:"CFL 0.3" out/b:"CFL 4" --out doc/figures/blowup.png
 """
 import argparse
-import csv
 import os
+import sys
 
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_output import labelled, read_rows, save_figure  # noqa: E402
 
 
 def main():
@@ -20,19 +23,15 @@ def main():
     ap.add_argument("--out", default="energy.png")
     args = ap.parse_args()
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    for spec in args.runs:
-        path, _, label = spec.partition(":")
-        with open(os.path.join(path, "series.csv")) as f:
-            rows = list(csv.DictReader(f))
+    for path, label in labelled(args.runs):
+        rows = read_rows(path, "series.csv")
         steps = [int(r["step"]) for r in rows]
         ke = [max(float(r["kinetic_energy"]), 1e-30) for r in rows]
-        ax.semilogy(steps, ke, label=f"{label or path} (last step {steps[-1]})")
+        ax.semilogy(steps, ke, label=f"{label} (last step {steps[-1]})")
     ax.set_xlabel("step")
     ax.set_ylabel("kinetic energy (J per m)")
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(args.out, dpi=130)
-    print(f"wrote {args.out}")
+    save_figure(fig, args.out)
 
 
 if __name__ == "__main__":

@@ -9,8 +9,8 @@ Prints, per run, the mean relative noise before and after the outlet opens (--op
 bottom-pressure oscillation (standard deviation of its step-to-step change) after it.
 """
 import argparse
-import csv
 import os
+import sys
 
 import matplotlib
 
@@ -18,11 +18,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-
-def read_csv(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return rows
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from run_output import labelled, read_rows, save_figure  # noqa: E402
 
 
 def main():
@@ -38,10 +35,8 @@ def main():
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4))
     print("| run | noise / rho g H, at rest | noise / rho g H, flowing | bottom-pressure jitter / rho g H |")
     print("|---|---|---|---|")
-    for spec in args.runs:
-        path, _, label = spec.partition(":")
-        label = label or path
-        rows = read_csv(os.path.join(path, "series.csv"))
+    for path, label in labelled(args.runs):
+        rows = read_rows(path, "series.csv")
         t = np.array([float(r["time"]) for r in rows])
         noise = np.array([float(r["pressure_noise"]) for r in rows]) / ref
         keep = noise > 0
@@ -52,7 +47,7 @@ def main():
         jitter = float("nan")
         wall = os.path.join(path, "silo_wall.csv")
         if os.path.exists(wall):
-            bottom = [r for r in read_csv(wall) if r["kind"] == "bottom"]
+            bottom = [r for r in read_rows(path, "silo_wall.csv") if r["kind"] == "bottom"]
             tb = np.array([float(r["time"]) for r in bottom])
             pb = np.array([float(r["normal_stress"]) for r in bottom]) / ref
             ax2.plot(tb, pb, label=label, lw=0.8)
@@ -71,9 +66,7 @@ def main():
         for ax in (ax1, ax2):
             ax.axvline(args.open, color="grey", lw=0.5, ls="--")
     ax2.legend()
-    fig.tight_layout()
-    fig.savefig(args.out, dpi=130)
-    print(f"wrote {args.out}")
+    save_figure(fig, args.out)
 
 
 if __name__ == "__main__":

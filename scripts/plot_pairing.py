@@ -7,7 +7,6 @@ A kernel that pairs shows a population of particles far closer than dx.
         --out doc/figures/pairing.png
 """
 import argparse
-import csv
 import os
 import sys
 
@@ -18,7 +17,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from snapshots import nearest_neighbour_distances  # noqa: E402
+from run_output import final_material, labelled, nearest_neighbour_distances, save_figure  # noqa: E402
 
 
 def main():
@@ -30,12 +29,9 @@ def main():
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
     print("| run | particles | min NN / dx | 1st percentile | share closer than 0.5 dx |")
     print("|---|---|---|---|---|")
-    for spec in args.runs:
-        path, _, label = spec.partition(":")
-        label = label or path
-        with open(os.path.join(path, "particles_final.csv")) as f:
-            rows = [r for r in csv.DictReader(f) if r["kind"] == "0"]
-        cols = ["x", "y", "z"] if "z" in rows[0] else ["x", "y"]
+    for path, label in labelled(args.runs):
+        rows, up = final_material(path)
+        cols = ["x", "y", "z"] if up == "z" else ["x", "y"]
         x = np.array([[float(r[c]) for c in cols] for r in rows])
         nn = nearest_neighbour_distances(x, 2.0 * args.dx) / args.dx
         ax.hist(nn, bins=np.linspace(0, 1.5, 61), histtype="step", label=label, density=True)
@@ -43,9 +39,7 @@ def main():
     ax.set_xlabel("nearest-neighbour distance / dx")
     ax.set_ylabel("probability density")
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(args.out, dpi=130)
-    print(f"wrote {args.out}")
+    save_figure(fig, args.out)
 
 
 if __name__ == "__main__":

@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from snapshots import nearest_neighbour_distances, read_snapshots  # noqa: E402
+from run_output import labelled, nearest_neighbour_distances, read_snapshots, save_figure  # noqa: E402
 
 
 def main():
@@ -28,9 +28,8 @@ def main():
     ap.add_argument("--out", default="rings.png")
     args = ap.parse_args()
     runs = []
-    for spec in args.runs:
-        path, _, label = spec.partition(":")
-        runs.append((read_snapshots(path), label or path))
+    for path, label in labelled(args.runs):
+        runs.append((read_snapshots(path), label))
     fig, axes = plt.subplots(len(runs), len(args.times), figsize=(3.0 * len(args.times), 2.0 * len(runs)),
                              squeeze=False)
     print("| run | time (s) | min separation / dx | particles closer than 0.3 dx |")
@@ -52,9 +51,7 @@ def main():
             ax.set_title(f"{label}, t = {snap['time'] * 1e6:.0f} us", fontsize=8)
             close = int((snap["nn"] < 0.3).sum())
             print(f"| {label} | {snap['time']:.3g} | {snap['nn'].min():.3f} | {close} |")
-    fig.tight_layout()
-    fig.savefig(args.out, dpi=130)
-    print(f"wrote {args.out}")
+    save_figure(fig, args.out)
 
 
 if __name__ == "__main__":

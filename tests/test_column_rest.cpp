@@ -10,23 +10,15 @@
 #include "gransph/physics/kernels.hpp"
 #include "gransph/scene/column.hpp"
 #include "gransph/time/simulation.hpp"
+#include "test_support.hpp"
 
 using namespace gransph;
 
 template <class Geo, class Kernel>
 void check_column_at_rest(double spacing, double t_end) {
   constexpr int D = Geo::dim;
-  Settings s;  // thesis pellets
-  s.dim = D;
-  s.spacing = spacing;
-  s.column.length = 0.2;
-  s.column.width = 0.2;
-  s.column.height = 0.5;
-  s.column.domain_length = 0.2;
-  s.column.right_wall = true;
-  s.wall = WallCondition::FreeSlip;
+  Settings s = test::confined_column(D, spacing);  // thesis pellets
   s.damping = 250.0;
-  s.write_output = false;
   Simulation<Geo, Kernel> sim(s, build_column<D>(s, 0), MPI_COMM_SELF);
   while (sim.time() < t_end) sim.step();
   const auto& ps = sim.particles();

@@ -24,22 +24,14 @@
 #include "gransph/scene/silo.hpp"
 #include "gransph/time/relaxation.hpp"
 #include "gransph/time/simulation.hpp"
+#include "test_support.hpp"
 
 using namespace gransph;
 
 namespace {
 
 Settings column_settings(int dim, double spacing) {
-  Settings s;  // thesis pellets: rho 2260, G 2 MPa, nu 0.4, c1 = 1.05
-  s.dim = dim;
-  s.spacing = spacing;
-  s.column.length = 0.2;
-  s.column.width = 0.2;
-  s.column.height = 0.5;
-  s.column.domain_length = 0.2;
-  s.column.right_wall = true;
-  s.wall = WallCondition::FreeSlip;
-  s.write_output = false;
+  Settings s = test::confined_column(dim, spacing);  // thesis pellets
   s.relax.enabled = true;
   s.relax.force_rtol = 2e-4;
   s.relax.ke_rtol = 1e-12;

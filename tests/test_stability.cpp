@@ -25,6 +25,7 @@
 #include "gransph/scene/column.hpp"
 #include "gransph/scene/rings.hpp"
 #include "gransph/time/simulation.hpp"
+#include "test_support.hpp"
 
 using namespace gransph;
 
@@ -144,17 +145,9 @@ struct LayerDensity {
 };
 
 LayerDensity column_at_rest_density(DensityMethod method) {
-  Settings s;  // as inputs/column-at-rest.yaml
-  s.dim = 2;
-  s.spacing = 0.01;
-  s.column.length = 0.2;
-  s.column.height = 0.5;
-  s.column.domain_length = 0.2;
-  s.column.right_wall = true;
-  s.wall = WallCondition::FreeSlip;
+  Settings s = test::confined_column(2, 0.01);  // as inputs/column-at-rest.yaml
   s.damping = 250.0;
   s.density = method;
-  s.write_output = false;
   Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, 0), MPI_COMM_SELF);
   while (sim.time() < 0.3) sim.step();
   const auto& ps = sim.particles();
@@ -196,21 +189,9 @@ TEST(BoundaryDeficiency, FreeSurfaceDensityByMethod) {
 
 template <class Kernel>
 double share_of_close_pairs(double h_ratio) {
-  Settings s;  // inputs/column-bui2008.opts at dx = 5 mm
-  s.dim = 2;
-  s.spacing = 0.005;
+  Settings s = test::bui_column(0.005);
   s.h_ratio = h_ratio;
   s.kernel = std::is_same_v<Kernel, CubicSpline<2>> ? KernelType::CubicSpline : KernelType::WendlandC2;
-  s.column.length = 0.2;
-  s.column.height = 0.1;
-  s.column.domain_length = 0.6;
-  s.material.density = 2650.0;
-  s.material.shear_modulus = 323077.0;
-  s.material.poisson_ratio = 0.3;
-  drucker_prager_from_mohr_coulomb(19.8, 0.0, DruckerPragerFit::PlaneStrain, s.material.dp_c1, s.material.dp_c2);
-  s.geostatic = true;
-  s.wall = WallCondition::NoSlip;
-  s.write_output = false;
   Simulation<PlaneStrain, Kernel> sim(s, build_column<2>(s, 0), MPI_COMM_SELF);
   while (sim.time() < 0.6) sim.step();
   const auto& ps = sim.particles();

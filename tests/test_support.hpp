@@ -13,6 +13,43 @@
 
 namespace gransph::test {
 
+/// A column of thesis pellets (rho 2260, G 2 MPa, nu 0.4, c1 = 1.05) 0.2 m wide (and deep, in
+/// 3D) and 0.5 m high between frictionless walls: the column at rest of
+/// inputs/column-at-rest.yaml. Callers add damping or relaxation.
+inline Settings confined_column(int dim, double spacing) {
+  Settings s;
+  s.dim = dim;
+  s.spacing = spacing;
+  s.column.length = 0.2;
+  s.column.width = 0.2;
+  s.column.height = 0.5;
+  s.column.domain_length = 0.2;
+  s.column.right_wall = true;
+  s.wall = WallCondition::FreeSlip;
+  s.write_output = false;
+  return s;
+}
+
+/// The Bui et al. (2008) aluminium-rod column of inputs/column-bui2008.opts (plane strain,
+/// 0.2 m x 0.1 m, no-slip floor and wall, geostatic start).
+inline Settings bui_column(double spacing) {
+  Settings s;
+  s.dim = 2;
+  s.spacing = spacing;
+  s.column.length = 0.2;
+  s.column.height = 0.1;
+  s.column.domain_length = 0.6;
+  s.material.density = 2650.0;
+  s.material.shear_modulus = 323077.0;
+  s.material.poisson_ratio = 0.3;
+  drucker_prager_from_mohr_coulomb(19.8, 0.0, DruckerPragerFit::PlaneStrain, s.material.dp_c1,
+                                   s.material.dp_c2);
+  s.wall = WallCondition::NoSlip;
+  s.geostatic = true;
+  s.write_output = false;
+  return s;
+}
+
 /// A small plane-strain collapse (Bui-like material), quick enough for unit tests.
 inline Settings small_column(int dim = 2) {
   Settings s;

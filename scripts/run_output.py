@@ -1,13 +1,42 @@
-"""Read a run's ParaView snapshots (HDF5, one file per output time) with h5py.
+"""Shared helpers of the plotting scripts: reading a run's output files (CSV tables, the
+final particles, the ParaView snapshots in HDF5), RUN_DIR[:label] arguments, saving figures,
+and nearest-neighbour distances.
 
-    from snapshots import read_snapshots, nearest_neighbour_distances
-    for snap in read_snapshots("out/rings"): print(snap["time"], snap["position"].shape)
+    from run_output import labelled, read_snapshots
+    for path, label in labelled(["out/rings:on"]):
+        for snap in read_snapshots(path): print(label, snap["time"], snap["position"].shape)
 """
+import csv
 import glob
 import os
 
 import h5py
 import numpy as np
+
+
+def labelled(specs):
+    """(path, label) for each RUN_DIR[:label] argument; the label defaults to the path."""
+    for spec in specs:
+        path, _, label = spec.partition(":")
+        yield path, label or path
+
+
+def read_rows(run_dir, name):
+    """The rows of a CSV file of a run (series.csv, silo.csv, ...) as dicts."""
+    with open(os.path.join(run_dir, name)) as f:
+        return list(csv.DictReader(f))
+
+
+def final_material(run_dir):
+    """Material rows of particles_final.csv and the name of the vertical coordinate column."""
+    rows = [r for r in read_rows(run_dir, "particles_final.csv") if r["kind"] == "0"]
+    return rows, ("z" if "z" in rows[0] else "y")
+
+
+def save_figure(fig, out):
+    fig.tight_layout()
+    fig.savefig(out, dpi=130)
+    print(f"wrote {out}")
 
 
 def read_snapshots(run_dir):
