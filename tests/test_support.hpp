@@ -50,11 +50,10 @@ inline Settings bui_column(double spacing) {
   return s;
 }
 
-/// A small plane-strain collapse (Bui-like material), quick enough for unit tests.
+/// A small collapse of the Bui column's material, quick enough for unit tests.
 inline Settings small_column(int dim = 2) {
-  Settings s;
+  Settings s = bui_column(dim == 2 ? 0.005 : 0.01);
   s.dim = dim;
-  s.spacing = dim == 2 ? 0.005 : 0.01;
   s.column.length = 0.1;
   s.column.height = 0.05;
   s.column.width = 0.04;
@@ -64,14 +63,6 @@ inline Settings small_column(int dim = 2) {
     s.column.width = 0.06;
     s.column.domain_length = 0.16;
   }
-  s.material.density = 2650.0;
-  s.material.shear_modulus = 3.23e5;
-  s.material.poisson_ratio = 0.3;
-  drucker_prager_from_mohr_coulomb(19.8, 0.0, DruckerPragerFit::PlaneStrain, s.material.dp_c1,
-                                   s.material.dp_c2);
-  s.wall = WallCondition::NoSlip;
-  s.geostatic = true;
-  s.write_output = false;
   return s;
 }
 
