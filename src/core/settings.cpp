@@ -198,6 +198,8 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   r.choice("-wall_condition", "Wall condition: no_slip|free_slip|coulomb",
            {"no_slip", "free_slip", "coulomb"}, s.wall);
   r.real("-wall_friction", "Coulomb wall friction coefficient mu_w (-)", s.wall_friction);
+  r.flag("-wall_pair_shear_free", "Free-slip and Coulomb wall pairs carry no shear on the wall plane",
+         s.wall_pair_shear_free);
   long layers = s.wall_layers;
   r.integer("-wall_layers", "Wall particle layers (0: kernel support depth)", layers);
   s.wall_layers = static_cast<int>(layers);

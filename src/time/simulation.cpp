@@ -298,6 +298,7 @@ void Simulation<Geo, Kernel>::step() {
                                    settings_.material.wave_speed()},
                    ArtificialStressParams{settings_.effective_artificial_stress(),
                                           settings_.artificial_stress_exponent, settings_.spacing},
+                   WallPairParams{settings_.wall_pair_shear_free && settings_.wall != WallCondition::NoSlip},
                    forces_);
   }
   {

@@ -109,6 +109,7 @@ struct Settings {
   double gravity = 9.81;                  // m/s^2, acts along -(last axis)
   WallCondition wall = WallCondition::FreeSlip;
   double wall_friction = 0.0;             // Coulomb coefficient mu_w
+  bool wall_pair_shear_free = false;      // free-slip/Coulomb wall pairs carry no shear (experimental)
   int wall_layers = 0;                    // 0: as deep as the kernel support
   double time_end = 1.0;                  // s
   double cfl = 0.3;

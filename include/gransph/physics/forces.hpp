@@ -19,6 +19,13 @@ struct ViscosityParams {
   double alpha, beta, sound_speed;
 };
 
+/// Whether wall pairs may carry shear on the wall plane: only no-slip walls do. Free-slip and
+/// Coulomb walls transmit normal stress only; Coulomb friction is added separately, bounded by
+/// mu_w times the normal force (walls.hpp).
+struct WallPairParams {
+  bool shear_free = false;
+};
+
 struct ArtificialStressParams {
   double epsilon = 0.0;  // 0: off
   long exponent = 4;
@@ -36,7 +43,8 @@ struct Forces {
 
 template <bool kArtificialStress, class Geo, class Kernel, int D = Geo::dim>
 void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
-                         const ViscosityParams& visc, const ArtificialStressParams& art, Forces<D>& out) {
+                         const ViscosityParams& visc, const ArtificialStressParams& art,
+                         const WallPairParams& walls, Forces<D>& out) {
   const std::size_t n = ps.n_owned;
   for (int d = 0; d < D; ++d) {
     out.a[d].assign(n, 0.0);
@@ -107,6 +115,24 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
       const double mF = ps.mass[j] * F;
       pi_ij /= Geo::pair_ring(ps.x[0][i], ps.x[0][j]);
       const bool wall = ps.kind[j] == Kind::Wall;
+      // Against a shear-free wall the particle's own stress acts with its shear on the wall
+      // plane removed, as the wall's extrapolated stress already is: otherwise the pair would
+      // transmit the boundary layer's shear outside the Coulomb limit.
+      double sw[nc];
+      const double* s_own = si;
+      if (wall && walls.shear_free) {
+        double tr[D], tn = 0.0;
+        for (int a = 0; a < D; ++a) {
+          tr[a] = 0.0;
+          for (int b = 0; b < D; ++b) tr[a] += si[tidx(a, b)] * ps.n[b][j];
+          tn += tr[a] * ps.n[a][j];
+        }
+        for (int a = 0; a < D; ++a) tr[a] -= tn * ps.n[a][j];
+        for (int a = 0; a < D; ++a)
+          for (int b = a; b < D; ++b)
+            sw[tidx(a, b)] = si[tidx(a, b)] - (ps.n[a][j] * tr[b] + tr[a] * ps.n[b][j]);
+        s_own = sw;
+      }
       double fn = 0.0;
       if constexpr (kArtificialStress) {
         const double f = kernel.W(r) * inv_w_dx;
@@ -117,7 +143,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
         double t = -pi_ij * xij[a];
         for (int b = 0; b < D; ++b) {
           const int k = tidx(a, b);
-          t += (si[k] + out.s_over_rho2[k][j]) * xij[b];
+          t += (s_own[k] + out.s_over_rho2[k][j]) * xij[b];
           if constexpr (kArtificialStress) t += fn * (ri[k] + out.r_art[k][j]) * xij[b];
         }
         acc[a] += mF * t;
@@ -138,11 +164,12 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
 
 template <class Geo, class Kernel, int D = Geo::dim>
 void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
-                    const ViscosityParams& visc, const ArtificialStressParams& art, Forces<D>& out) {
+                    const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
+                    Forces<D>& out) {
   if (art.epsilon > 0.0)
-    compute_forces_with<true, Geo>(ps, nl, kernel, visc, art, out);
+    compute_forces_with<true, Geo>(ps, nl, kernel, visc, art, walls, out);
   else
-    compute_forces_with<false, Geo>(ps, nl, kernel, visc, art, out);
+    compute_forces_with<false, Geo>(ps, nl, kernel, visc, art, walls, out);
 }
 
 }  // namespace gransph
