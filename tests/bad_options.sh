@@ -38,6 +38,12 @@ check -wall_condition -wall_condition sticky
 check -scene_dim -scene_dim 4
 check -column_domain_length -column_domain_length 0.1
 check -time_cfl -time_cfl 20
+check -artificial_stress_exponent -artificial_stress_exponent 0
+check -density_floor -density_floor 1.5
+check -material_model -material_model hookean
+check -stress_filter_every -stress_filter_every -3
+check -scene_dim -scene_type rings -scene_dim 3
+check -rings_outer_radius -scene_type rings -rings_outer_radius 0.031
 check -particle_spacing -particle_spacing 0.08
 check "does/not/exist.opts" -options_file "$work/does/not/exist.opts"
 silo() { check "$1" -scene_type silo -scene_dim 3 -silo_diameter 4.2 -silo_height 7 -silo_fill_height 6.4 \
