@@ -19,9 +19,10 @@ struct ViscosityParams {
   double alpha, beta, sound_speed;
 };
 
-/// Whether wall pairs may carry shear on the wall plane: only no-slip walls do. Free-slip and
-/// Coulomb walls transmit normal stress only; Coulomb friction is added separately, bounded by
-/// mu_w times the normal force (walls.hpp).
+/// With shear_free (-wall_pair_shear_free, opt-in, for free-slip and Coulomb walls) a wall pair
+/// transmits no shear on the wall plane, so Coulomb friction (walls.hpp, bounded by mu_w times
+/// the normal force) is the only tangential wall force. Off, the particle's own shear stress
+/// also acts across the wall (doc/relaxation.md).
 struct WallPairParams {
   bool shear_free = false;
 };
