@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Pressure noise, remedy off and on: the RMS difference between a particle's pressure and its
-Shepard average over interior particles (series.csv, column pressure_noise), relative to
+Shepard average over interior particles (series.csv, column pressure_noise: run with
+-output_pressure_noise), relative to
 rho0 g H, and for silo runs the mean bottom pressure (silo_wall.csv) against time.
 
     python3 scripts/plot_noise.py out/a:"no filter" out/b:"filter every 10" --rho 2260 --height 1.5 \

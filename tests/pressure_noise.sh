@@ -9,7 +9,7 @@ src=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 opts=(-options_file "$src/inputs/silo-plane-strain.opts" -particle_spacing 0.04 -time_end 0.6
-      -output_progress_every 1000000 -silo_particles_interval 0)
+      -output_progress_every 1000000 -silo_particles_interval 0 -output_pressure_noise)
 mean_noise() {  # mean pressure_noise over rows after the outlet opens (t > 0.3 s), over rho g H
   awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "pressure_noise") c = i; next }
            $1 > 0.3 && $c > 0 { s += $c; n++ } END { printf "%.5f", s / n / (2260 * 9.81 * 1.5) }' "$1"

@@ -215,6 +215,8 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   r.real("-stop_min_time", "Never stop at rest before this simulated time (s)", s.rest_min_time);
   r.text("-output_dir", "Directory for output files", s.output_dir);
   r.integer("-output_series_every", "Steps between time-series rows", s.series_every);
+  r.flag("-output_pressure_noise", "Measure the pressure noise (series.csv column pressure_noise; one extra pair pass per row)",
+         s.pressure_noise);
   r.integer("-output_progress_every", "Steps between progress lines", s.progress_every);
   r.flag("-output", "Write output files", s.write_output);
   r.real("-decomp_rebalance_threshold", "Repartition when max/mean rank work exceeds this (-)",

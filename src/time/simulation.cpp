@@ -200,7 +200,7 @@ template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::filter_and_measure_stress() {
   const long every = settings_.stress_filter_every;
   const bool filter = every > 0 && step_ % every == 0;
-  const bool measure = (step_ + 1) % settings_.series_every == 0;
+  const bool measure = settings_.pressure_noise && (step_ + 1) % settings_.series_every == 0;
   if (!filter && !measure) return;
   LogScope ls(log_events().stress);
   shepard_average_stress<Geo>(ps_, neighbours_, kernel_, shepard_);

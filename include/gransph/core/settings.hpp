@@ -121,6 +121,7 @@ struct Settings {
   double rest_min_time = 0.0;             // s, never stop at rest before this
   std::string output_dir = "out";
   long series_every = 10;                 // steps between time-series rows
+  bool pressure_noise = false;            // measure the pressure noise for the series (a pair pass)
   long progress_every = 200;              // steps between progress lines
   bool write_output = true;
   double rebalance_threshold = 1.2;       // repartition when max/mean rank work exceeds this

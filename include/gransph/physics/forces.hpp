@@ -42,10 +42,10 @@ struct Forces {
   std::array<std::vector<double>, D * (D + 1) / 2> r_art;        // artificial stress, if on
 };
 
-template <bool kArtificialStress, class Geo, class Kernel, int D = Geo::dim>
+// The optional terms are template switches, so the default pair loop carries no test for them.
+template <bool kArtificialStress, bool kShearFreeWalls, class Geo, class Kernel, int D = Geo::dim>
 void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
-                         const ViscosityParams& visc, const ArtificialStressParams& art,
-                         const WallPairParams& walls, Forces<D>& out) {
+                         const ViscosityParams& visc, const ArtificialStressParams& art, Forces<D>& out) {
   const std::size_t n = ps.n_owned;
   for (int d = 0; d < D; ++d) {
     out.a[d].assign(n, 0.0);
@@ -121,7 +121,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
       // transmit the boundary layer's shear outside the Coulomb limit.
       double sw[nc];
       const double* s_own = si;
-      if (wall && walls.shear_free) {
+      if (kShearFreeWalls && wall) {
         double tr[D], tn = 0.0;
         for (int a = 0; a < D; ++a) {
           tr[a] = 0.0;
@@ -168,9 +168,11 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
                     const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
                     Forces<D>& out) {
   if (art.epsilon > 0.0)
-    compute_forces_with<true, Geo>(ps, nl, kernel, visc, art, walls, out);
+    walls.shear_free ? compute_forces_with<true, true, Geo>(ps, nl, kernel, visc, art, out)
+                     : compute_forces_with<true, false, Geo>(ps, nl, kernel, visc, art, out);
   else
-    compute_forces_with<false, Geo>(ps, nl, kernel, visc, art, walls, out);
+    walls.shear_free ? compute_forces_with<false, true, Geo>(ps, nl, kernel, visc, art, out)
+                     : compute_forces_with<false, false, Geo>(ps, nl, kernel, visc, art, out);
 }
 
 }  // namespace gransph

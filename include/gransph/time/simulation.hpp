@@ -44,7 +44,8 @@ struct Diagnostics {
   std::int64_t n_material = 0, n_total = 0;
   double max_speed = 0.0;
   // RMS of p_i minus its Shepard average over interior material particles (Pa), measured at the
-  // last step that ended on a multiple of -output_series_every (stability diagnostic).
+  // last step that ended on a multiple of -output_series_every with -output_pressure_noise
+  // (stability diagnostic; 0 without it).
   double pressure_noise = 0.0;
 };
 
