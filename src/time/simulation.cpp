@@ -127,7 +127,7 @@ void Simulation<Geo, Kernel>::remove_escaped_outflow() {
   if (outlet_level_ <= -1e299) return;
   bool any = false;
   for (std::size_t i = 0; i < ps_.n_owned && !any; ++i) {
-    if (ps_.kind[i] != Kind::Material || ps_.x[D - 1][i] >= outlet_level_) continue;
+    if (!departed(i)) continue;
     std::array<double, D> p;
     for (int d = 0; d < D; ++d) p[d] = ps_.x[d][i];
     any = !grid_.contains(p);
@@ -136,7 +136,7 @@ void Simulation<Geo, Kernel>::remove_escaped_outflow() {
   MPI_Allreduce(MPI_IN_PLACE, &flag, 1, MPI_INT, MPI_MAX, comm_);
   if (!flag) return;
   remove_particles([&](const ParticleSet<D>& ps, std::size_t i) {
-    if (ps.kind[i] != Kind::Material || ps.x[D - 1][i] >= outlet_level_) return false;
+    if (!departed(i)) return false;
     std::array<double, D> p;
     for (int d = 0; d < D; ++d) p[d] = ps.x[d][i];
     return !grid_.contains(p);
@@ -338,7 +338,7 @@ void Simulation<Geo, Kernel>::energy_terms(double& ke_minus_released, double& el
   double sums[2] = {0.0, 0.0};
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {
     // Material below the outlet has left the silo and is not held to the budget (see check_state).
-    if (ps_.kind[i] != Kind::Material || (outlet_level_ > -1e299 && ps_.x[D - 1][i] < outlet_level_)) continue;
+    if (ps_.kind[i] != Kind::Material || departed(i)) continue;
     double v2 = 0.0;
     for (int d = 0; d < D; ++d) v2 += ps_.v[d][i] * ps_.v[d][i];
     sums[0] += ps_.mass[i] * (0.5 * v2 - settings_.gravity * (ps_.marker[i] - ps_.x[D - 1][i]));
@@ -373,9 +373,9 @@ void Simulation<Geo, Kernel>::check_state() {
     // few neighbours can be flung out fast, is removed at the removal level or when it leaves
     // the box (remove_escaped_outflow). Only the material inside is held to the wave-speed and
     // energy bounds.
-    const bool departed = outlet_level_ > -1e299 && p[D - 1] < outlet_level_;
-    if (!finite || !grid_.contains(p) || (v2 > c2 && !departed)) bad = std::min(bad, ps_.gid[i]);
-    if (ps_.kind[i] == Kind::Material && !departed) vmax2 = std::max(vmax2, v2);
+    const bool gone = departed(i);
+    if (!finite || !grid_.contains(p) || (v2 > c2 && !gone)) bad = std::min(bad, ps_.gid[i]);
+    if (ps_.kind[i] == Kind::Material && !gone) vmax2 = std::max(vmax2, v2);
   }
   MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_INT64_T, MPI_MIN, comm_);
   // Energy growth: without external work other than gravity's, kinetic energy can never exceed
@@ -395,7 +395,7 @@ void Simulation<Geo, Kernel>::check_state() {
       energy = b;
       MPI_Allreduce(MPI_IN_PLACE, &vmax2, 1, MPI_DOUBLE, MPI_MAX, comm_);
       for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-        if (ps_.kind[i] != Kind::Material || (outlet_level_ > -1e299 && ps_.x[D - 1][i] < outlet_level_)) continue;
+        if (ps_.kind[i] != Kind::Material || departed(i)) continue;
         double v2 = 0.0;
         for (int d = 0; d < D; ++d) v2 += ps_.v[d][i] * ps_.v[d][i];
         if (v2 == vmax2) bad = std::min(bad, ps_.gid[i]);

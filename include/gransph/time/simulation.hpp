@@ -96,6 +96,9 @@ class Simulation {
   /// its way down (a grain thrown sideways from the falling stream) it is removed as outflow at
   /// once instead of ending the run.
   void set_outlet_level(double level) { outlet_level_ = level; }
+  /// Owned particle i is material below the outlet: it has left the silo (never true before
+  /// set_outlet_level).
+  bool departed(std::size_t i) const { return ps_.kind[i] == Kind::Material && ps_.x[D - 1][i] < outlet_level_; }
   /// Pseudo-time controls for dynamic relaxation (time/relaxation.hpp): viscous damping rate
   /// (1/s, applied from the next step on, with no end time) and artificial-viscosity alpha.
   void set_damping(double rate) {
