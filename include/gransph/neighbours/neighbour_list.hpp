@@ -3,46 +3,80 @@
 // at the last rebuild) with radius support * (1 + skin), and reused until some particle has
 // moved more than half the skin, so the pair passes between rebuilds test only ~(1+skin)^D
 // times the true neighbours instead of the 3^D cells' worth of candidates. A list keeps the
-// cell list's visiting order (cells in a fixed order, global-id order within a cell), which
-// makes every particle's sum over neighbours independent of the decomposition.
+// cell list's visiting order (cells in a fixed order, global-id order within a cell), material
+// neighbours first and wall neighbours after them, which makes every particle's sum over
+// neighbours independent of the decomposition.
 #include <cstdint>
 #include <vector>
 
 #include "gransph/neighbours/cell_list.hpp"
 #include "gransph/particles/particle_set.hpp"
+#include "gransph/physics/lanes.hpp"
 
 namespace gransph {
 
-/// CSR layout: the neighbours of owned particle i are index[start[i] .. start[i+1]).
-/// Material particles list every particle in range; wall particles list material only (they
-/// only extrapolate from it).
+/// CSR layout: the neighbours of owned particle i are index[start[i] .. start[i+1]), its wall
+/// neighbours the tail from first_wall[i] (so the force pass keeps the wall-only terms out of
+/// the long material part). Material particles list every particle in range; wall particles
+/// list material only (they only extrapolate from it). `index` has kLanes spare entries past
+/// the last list, so a pair loop may read a whole block of lanes past the end of any list.
 struct NeighbourList {
-  std::vector<std::uint32_t> start, index;
+  std::vector<std::uint32_t> start, first_wall, index;
 };
+
+namespace detail {
+template <int D, class F>
+void for_each_neighbour_in_range(const ParticleSet<D>& ps, const CellList<D>& cells, double r2max, std::size_t i,
+                                 F&& f) {
+  const bool wall = ps.kind[i] != Kind::Material;
+  std::array<double, D> xi;
+  for (int d = 0; d < D; ++d) xi[d] = ps.x_ref[d][i];
+  cells.for_each_candidate(i, [&](std::size_t j) {
+    if (j == i || (wall && ps.kind[j] != Kind::Material)) return;
+    double r2 = 0.0;
+    for (int d = 0; d < D; ++d) {
+      const double dx = xi[d] - ps.x_ref[d][j];
+      r2 += dx * dx;
+    }
+    if (r2 < r2max) f(j);
+  });
+}
+}  // namespace detail
 
 template <int D>
 void build_neighbour_list(const ParticleSet<D>& ps, const CellList<D>& cells, double radius,
                           NeighbourList& nl) {
   const std::size_t n = ps.n_owned;
   const double r2max = radius * radius;
+  // The lists are the largest structure of a run: size them exactly rather than let them grow
+  // to up to twice their length. The first build counts; later ones expect about the last
+  // size (the number in range changes slowly) and only grow past it if they must.
+  std::size_t expect = 0;
+  if (nl.index.capacity() == 0) {
+    for (std::size_t i = 0; i < n; ++i) detail::for_each_neighbour_in_range(ps, cells, r2max, i, [&](std::size_t) { ++expect; });
+  } else {
+    expect = nl.index.size() + nl.index.size() / 32;
+  }
+  expect += kLanes;
+  if (nl.index.capacity() < expect) {
+    std::vector<std::uint32_t>().swap(nl.index);  // release first: the peak holds one buffer
+    nl.index.reserve(expect);
+  }
   nl.start.resize(n + 1);
+  nl.first_wall.resize(n);
   nl.index.clear();
+  std::vector<std::uint32_t> walls;
   for (std::size_t i = 0; i < n; ++i) {
     nl.start[i] = static_cast<std::uint32_t>(nl.index.size());
-    const bool wall = ps.kind[i] != Kind::Material;
-    std::array<double, D> xi;
-    for (int d = 0; d < D; ++d) xi[d] = ps.x_ref[d][i];
-    cells.for_each_candidate(i, [&](std::size_t j) {
-      if (j == i || (wall && ps.kind[j] != Kind::Material)) return;
-      double r2 = 0.0;
-      for (int d = 0; d < D; ++d) {
-        const double dx = xi[d] - ps.x_ref[d][j];
-        r2 += dx * dx;
-      }
-      if (r2 < r2max) nl.index.push_back(static_cast<std::uint32_t>(j));
+    walls.clear();
+    detail::for_each_neighbour_in_range(ps, cells, r2max, i, [&](std::size_t j) {
+      (ps.kind[j] == Kind::Material ? nl.index : walls).push_back(static_cast<std::uint32_t>(j));
     });
+    nl.first_wall[i] = static_cast<std::uint32_t>(nl.index.size());
+    nl.index.insert(nl.index.end(), walls.begin(), walls.end());
   }
   nl.start[n] = static_cast<std::uint32_t>(nl.index.size());
+  nl.index.insert(nl.index.end(), kLanes, 0u);
 }
 
 }  // namespace gransph

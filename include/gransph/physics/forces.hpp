@@ -6,10 +6,12 @@
 // friction limit.
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/artificial_stress.hpp"
+#include "gransph/physics/lanes.hpp"
 #include "gransph/particles/particle_set.hpp"
 #include "gransph/physics/rates.hpp"
 
@@ -81,84 +83,105 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   }
   const double h = kernel.h;
   const double r2max = Kernel::support * h * Kernel::support * h;
+  const Kernel kern = kernel;  // a local copy: its constants stay in registers in the lane loop
+  // Raw pointers for the lane loop (the compiler cannot vectorise loads through std::vector).
+  const double *X[D], *V[D], *N[D], *S[nc], *R[nc];
+  for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data(), N[d] = ps.n[d].data();
+  for (int k = 0; k < nc; ++k) S[k] = out.s_over_rho2[k].data(), R[k] = kArtificialStress ? out.r_art[k].data() : nullptr;
+  const double *mass = ps.mass.data(), *rho = ps.rho.data();
+  double use_factor[8];
+  for (int e = 0; e < 8; ++e) use_factor[e] = e < art.exponent ? 1.0 : 0.0;
+  const double alpha_c = visc.alpha * visc.sound_speed, beta = visc.beta, eps_h2 = 0.01 * h * h;
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
-    std::array<double, D> xi, vi;
+    double xi[D], vi[D], si[nc], ri[nc] = {};
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
-    double si[nc];
-    double ri[nc] = {};
-    for (int k = 0; k < nc; ++k) si[k] = out.s_over_rho2[k][i];
+    for (int k = 0; k < nc; ++k) si[k] = S[k][i];
     if constexpr (kArtificialStress)
-      for (int k = 0; k < nc; ++k) ri[k] = out.r_art[k][i];
-    std::array<double, D> acc{}, accw{}, nw{};
-    for (std::uint32_t q = nl.start[i]; q < nl.start[i + 1]; ++q) {
-      const std::size_t j = nl.index[q];
-      std::array<double, D> xij, vij;
-      double r2 = 0.0, vdotx = 0.0;
-      for (int d = 0; d < D; ++d) {
-        xij[d] = xi[d] - ps.x[d][j];
-        vij[d] = vi[d] - ps.v[d][j];
-        r2 += xij[d] * xij[d];
-        vdotx += vij[d] * xij[d];
-      }
-      if (r2 >= r2max) continue;
-      const double r = std::sqrt(r2);
-      const double F = kernel.F(r);
-      const double rho_j = ps.rho[j];
-      double pi_ij = 0.0;
-      if (vdotx < 0.0) {
-        const double mu = h * vdotx / (r2 + 0.01 * h * h);
-        pi_ij = (-visc.alpha * visc.sound_speed * mu + visc.beta * mu * mu) / (0.5 * (ps.rho[i] + rho_j));
-      }
-      // Stress term with the particles' own masses (rings in axisymmetry: sigma/rho^2 was
-      // divided by 2 pi r above), so every pair acts equally and oppositely; the viscous term
-      // with the pair's mean ring.
-      const double mF = ps.mass[j] * F;
-      pi_ij /= Geo::pair_ring(ps.x[0][i], ps.x[0][j]);
-      const bool wall = ps.kind[j] == Kind::Wall;
-      // Against a shear-free wall the particle's own stress acts with its shear on the wall
-      // plane removed, as the wall's extrapolated stress already is: otherwise the pair would
-      // transmit the boundary layer's shear outside the Coulomb limit.
-      double sw[nc];
-      const double* s_own = si;
-      if (kShearFreeWalls && wall) {
-        double tr[D], tn = 0.0;
-        for (int a = 0; a < D; ++a) {
-          tr[a] = 0.0;
-          for (int b = 0; b < D; ++b) tr[a] += si[tidx(a, b)] * ps.n[b][j];
-          tn += tr[a] * ps.n[a][j];
+      for (int k = 0; k < nc; ++k) ri[k] = R[k][i];
+    const double rho_i = ps.rho[i], r_i = ps.x[0][i];
+    // One partial sum per lane (physics/lanes.hpp); lanes past the list's end contribute nothing.
+    // Material neighbours, then wall neighbours: the wall-only sums (a_wall, n_wall) stay out
+    // of the long first part.
+    double acc[D][kLanes] = {}, accw[D][kLanes] = {}, nw[D][kLanes] = {};
+    auto pairs = [&](auto wall_part, std::uint32_t begin, std::uint32_t end) {
+      constexpr bool wall = decltype(wall_part)::value;
+      const std::uint32_t* list = nl.index.data() + begin;
+      const int count = static_cast<int>(end - begin);
+      for (int k0 = 0; k0 < count; k0 += kLanes) {
+#pragma omp simd
+        for (int l = 0; l < kLanes; ++l) {
+          const bool live = k0 + l < count;
+          // Past the list's end j is some other particle (the lists are padded, neighbour_list.hpp)
+          // and the lane is masked out; always loading j keeps every gather unconditional.
+          const std::size_t j = list[k0 + l];
+          double xij[D];
+          double r2 = 0.0, vdotx = 0.0;
+          for (int d = 0; d < D; ++d) {
+            xij[d] = xi[d] - X[d][j];
+            r2 += xij[d] * xij[d];
+            vdotx += (vi[d] - V[d][j]) * xij[d];
+          }
+          const bool in = live && r2 < r2max;
+          const double r = std::sqrt(r2);
+          const double F = in ? kern.F_inside(r) : 0.0;
+          const double mu = h * vdotx / (r2 + eps_h2);
+          // Viscous term with the pair's mean ring; the stress term with the particles' own
+          // masses (rings in axisymmetry: sigma/rho^2 was divided by 2 pi r above), so every pair
+          // acts equally and oppositely.
+          const double rho_j = rho[j], r_j = X[0][j];  // loaded in every lane: no masked gathers
+          const double pi_ij = vdotx < 0.0 ? (-alpha_c * mu + beta * mu * mu) /
+                                                 (0.5 * (rho_i + rho_j) * Geo::pair_ring(r_i, r_j))
+                                           : 0.0;
+          const double mF = mass[j] * F;
+          // Against a shear-free wall the particle's own stress acts with its shear on the wall
+          // plane removed, as the wall's extrapolated stress already is: otherwise the pair would
+          // transmit the boundary layer's shear outside the Coulomb limit.
+          double s_own[nc];
+          for (int k = 0; k < nc; ++k) s_own[k] = si[k];
+          if constexpr (kShearFreeWalls && wall) {
+            double tr[D], tn = 0.0;
+            for (int a = 0; a < D; ++a) {
+              tr[a] = 0.0;
+              for (int b = 0; b < D; ++b) tr[a] += si[tidx(a, b)] * N[b][j];
+              tn += tr[a] * N[a][j];
+            }
+            for (int a = 0; a < D; ++a) tr[a] -= tn * N[a][j];
+            for (int a = 0; a < D; ++a)
+              for (int b = a; b < D; ++b)
+                s_own[tidx(a, b)] = si[tidx(a, b)] - (N[a][j] * tr[b] + tr[a] * N[b][j]);
+          }
+          double fn = 0.0;
+          if constexpr (kArtificialStress) {
+            const double f = (in ? kern.W_inside(r) : 0.0) * inv_w_dx;
+            // f^n as a product of 8 factors, each f or 1 by an exact 0/1 weight (n <= 8, settings):
+            // arithmetic the lanes can share, with no test inside the lane loop.
+            fn = 1.0;
+            for (int e = 0; e < 8; ++e) fn *= use_factor[e] * f + (1.0 - use_factor[e]);
+          }
+          for (int a = 0; a < D; ++a) {
+            double t = -pi_ij * xij[a];
+            for (int b = 0; b < D; ++b) {
+              const int k = tidx(a, b);
+              t += (s_own[k] + S[k][j]) * xij[b];
+              if constexpr (kArtificialStress) t += fn * (ri[k] + R[k][j]) * xij[b];
+            }
+            acc[a][l] += mF * t;
+            if constexpr (wall) accw[a][l] += mF * t;
+          }
+          if constexpr (wall) {
+            const double w = in ? kern.W_inside(r) : 0.0;
+            for (int d = 0; d < D; ++d) nw[d][l] += N[d][j] * w;
+          }
         }
-        for (int a = 0; a < D; ++a) tr[a] -= tn * ps.n[a][j];
-        for (int a = 0; a < D; ++a)
-          for (int b = a; b < D; ++b)
-            sw[tidx(a, b)] = si[tidx(a, b)] - (ps.n[a][j] * tr[b] + tr[a] * ps.n[b][j]);
-        s_own = sw;
       }
-      double fn = 0.0;
-      if constexpr (kArtificialStress) {
-        const double f = kernel.W(r) * inv_w_dx;
-        fn = 1.0;
-        for (long e = 0; e < art.exponent; ++e) fn *= f;
-      }
-      for (int a = 0; a < D; ++a) {
-        double t = -pi_ij * xij[a];
-        for (int b = 0; b < D; ++b) {
-          const int k = tidx(a, b);
-          t += (s_own[k] + out.s_over_rho2[k][j]) * xij[b];
-          if constexpr (kArtificialStress) t += fn * (ri[k] + out.r_art[k][j]) * xij[b];
-        }
-        acc[a] += mF * t;
-        if (wall) accw[a] += mF * t;
-      }
-      if (wall) {
-        const double w = kernel.W(r);
-        for (int d = 0; d < D; ++d) nw[d] += ps.n[d][j] * w;
-      }
-    }
+    };
+    pairs(std::false_type{}, nl.start[i], nl.first_wall[i]);
+    pairs(std::true_type{}, nl.first_wall[i], nl.start[i + 1]);
     for (int d = 0; d < D; ++d) {
-      out.a[d][i] = acc[d];
-      out.a_wall[d][i] = accw[d];
-      out.n_wall[d][i] = nw[d];
+      out.a[d][i] = sum_lanes(acc[d]);
+      out.a_wall[d][i] = sum_lanes(accw[d]);
+      out.n_wall[d][i] = sum_lanes(nw[d]);
     }
   }
 }

@@ -24,7 +24,16 @@ struct WendlandC2 {
   double F(double r) const {
     const double q = r * inv_h;
     if (q >= 2.0) return 0.0;
+    return F_inside(r);
+  }
+  /// W and F for r inside the support, without a branch (the pair loops mask the rest).
+  double W_inside(double r) const {
+    const double q = r * inv_h;
     const double t = 1.0 - 0.5 * q;
+    return sigma * t * t * t * t * (2.0 * q + 1.0);
+  }
+  double F_inside(double r) const {
+    const double t = 1.0 - 0.5 * r * inv_h;
     return -5.0 * sigma * t * t * t * inv_h * inv_h;
   }
 };
@@ -51,6 +60,14 @@ struct CubicSpline {
     const double t = 2.0 - q;
     return -0.75 * sigma * t * t / q * inv_h * inv_h;
   }
+  double W_inside(double r) const {
+    const double q = r * inv_h, t = 2.0 - q;
+    return q < 1.0 ? sigma * (1.0 - 1.5 * q * q + 0.75 * q * q * q) : sigma * 0.25 * t * t * t;
+  }
+  double F_inside(double r) const {
+    const double q = r * inv_h, t = 2.0 - q;
+    return q < 1.0 ? sigma * (-3.0 + 2.25 * q) * inv_h * inv_h : -0.75 * sigma * t * t / q * inv_h * inv_h;
+  }
 };
 
 /// Quintic spline M6 (support 3h), the reference thesis's kernel. Normalisation is the exact
@@ -74,6 +91,8 @@ struct QuinticSpline {
     if (q >= 3.0) return 0.0;
     return -5.0 * sigma * (p4(3.0 - q) - 6.0 * p4(2.0 - q) + 15.0 * p4(1.0 - q)) / q * inv_h * inv_h;
   }
+  double W_inside(double r) const { return W(r); }
+  double F_inside(double r) const { return F(r); }
 };
 
 }  // namespace gransph

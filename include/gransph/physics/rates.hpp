@@ -11,6 +11,7 @@
 
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
+#include "gransph/physics/lanes.hpp"
 
 namespace gransph {
 
@@ -49,9 +50,9 @@ bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, 
 /// the inverse of the discrete gradient of position, which makes it exact for linear velocity
 /// fields (also next to walls and the free surface); where that matrix is near singular (a
 /// particle with too few neighbours) the raw SPH gradient is kept.
-template <class Geo, class Kernel, int D = Geo::dim>
-void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
-                   bool correct, bool summation, Rates<D>& out, bool normalise = false) {
+template <bool summation, class Geo, class Kernel, int D = Geo::dim>
+void compute_rates_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, bool correct,
+                        Rates<D>& out, bool normalise) {
   const std::size_t n = ps.n_owned;
   out.grad_v.resize(n);
   if (summation) out.rho_sum.resize(n);
@@ -60,44 +61,62 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
   // The neighbours' volumes once per particle (owned and ghosts): no division in the pair loop.
   out.weight.resize(ps.size());
   for (std::size_t j = 0; j < ps.size(); ++j) out.weight[j] = Geo::gradient_weight(ps.mass[j], ps.rho[j]);
+  const double self_w = kernel.W(0.0);
+  const Kernel kern = kernel;  // a local copy: its constants stay in registers in the lane loop
+  // Raw pointers for the lane loop (the compiler cannot vectorise loads through std::vector).
+  const double *X[D], *V[D];
+  for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data();
+  const double *mass = ps.mass.data(), *rho = ps.rho.data(), *weight = out.weight.data();
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
     const double scale_i = Geo::gradient_scale(ps.rho[i], ps.x[0][i]);
-    std::array<double, D * D> g{}, m{};
-    double rho_sum = summation ? Geo::pair_mass(ps.mass[i], ps.x[0][i]) * kernel.W(0.0) : 0.0;
-    double unity = summation ? rho_sum / ps.rho[i] : 0.0;
-    double hoop = 0.0;
     const double hoop_i = 1.0 / (Geo::ring(ps.x[0][i]) * ps.rho[i] * ps.rho[i]);
     std::array<double, D> xi, vi;
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
-    for (std::uint32_t q = nl.start[i]; q < nl.start[i + 1]; ++q) {
-      const std::size_t j = nl.index[q];
-      std::array<double, D> xij;
-      double r2 = 0.0;
-      for (int d = 0; d < D; ++d) {
-        xij[d] = xi[d] - ps.x[d][j];
-        r2 += xij[d] * xij[d];
-      }
-      if (r2 >= r2max) continue;
-      const double r = std::sqrt(r2);
-      if (summation) {
-        const double mw = Geo::pair_mass(ps.mass[j], ps.x[0][j]) * kernel.W(r);
-        rho_sum += mw;
-        unity += mw / ps.rho[j];
-      }
-      const double F = kernel.F(r);
-      const double vf = out.weight[j] * scale_i * F;
-      if constexpr (Geo::axisymmetric)
-        hoop += ps.mass[j] * (hoop_i + 1.0 / (Geo::ring(ps.x[0][j]) * ps.rho[j] * ps.rho[j])) * xij[0] * F;  // V_j F(r): grad_i W = xij F
-      for (int a = 0; a < D; ++a) {
-        const double dva = ps.v[a][j] - vi[a];
-        const double dxa = -xij[a];
-        for (int b = 0; b < D; ++b) {
-          g[a * D + b] += dva * xij[b] * vf;
-          m[a * D + b] += dxa * xij[b] * vf;
+    // One partial sum per lane (physics/lanes.hpp); lanes past the list's end contribute nothing.
+    double gl[D * D][kLanes] = {}, ml[D * D][kLanes] = {};
+    double rho_l[kLanes] = {}, unity_l[kLanes] = {}, hoop_l[kLanes] = {};
+    const std::uint32_t* list = nl.index.data() + nl.start[i];
+    const int count = static_cast<int>(nl.start[i + 1] - nl.start[i]);
+    for (int k0 = 0; k0 < count; k0 += kLanes) {
+#pragma omp simd
+      for (int l = 0; l < kLanes; ++l) {
+        const bool live = k0 + l < count;
+        // Past the list's end j is some other particle (the lists are padded, neighbour_list.hpp)
+        // and the lane is masked out; always loading j keeps every gather unconditional.
+        const std::size_t j = list[k0 + l];
+        double xij[D];
+        double r2 = 0.0;
+        for (int d = 0; d < D; ++d) {
+          xij[d] = xi[d] - X[d][j];
+          r2 += xij[d] * xij[d];
+        }
+        const bool in = live && r2 < r2max;
+        const double r = std::sqrt(r2);
+        const double F = in ? kern.F_inside(r) : 0.0;
+        if constexpr (summation) {
+          const double mw = in ? Geo::pair_mass(mass[j], X[0][j]) * kern.W_inside(r) : 0.0;
+          rho_l[l] += mw;
+          unity_l[l] += mw / rho[j];
+        }
+        const double vf = weight[j] * scale_i * F;
+        if constexpr (Geo::axisymmetric)
+          hoop_l[l] += !in ? 0.0 : mass[j] * (hoop_i + 1.0 / (Geo::ring(X[0][j]) * rho[j] * rho[j])) * xij[0] * F;  // V_j F(r): grad_i W = xij F
+        for (int a = 0; a < D; ++a) {
+          const double dva = V[a][j] - vi[a];
+          for (int b = 0; b < D; ++b) {
+            gl[a * D + b][l] += dva * xij[b] * vf;
+            ml[a * D + b][l] -= xij[a] * xij[b] * vf;
+          }
         }
       }
     }
+    std::array<double, D * D> g, m;
+    for (int c = 0; c < D * D; ++c) g[c] = sum_lanes(gl[c]), m[c] = sum_lanes(ml[c]);
+    const double rho_self = summation ? Geo::pair_mass(ps.mass[i], ps.x[0][i]) * self_w : 0.0;
+    const double rho_sum = rho_self + sum_lanes(rho_l);
+    const double unity = rho_self / ps.rho[i] + sum_lanes(unity_l);
+    const double hoop = sum_lanes(hoop_l);
     std::array<double, D * D> minv;
     if (correct && invert<D>(m, minv, 0.5)) {
       std::array<double, D * D> c{};
@@ -115,6 +134,14 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
       out.hoop[i] = std::clamp(hoop, 0.25 * analytic, 1.5 * analytic);
     }
   }
+}
+
+// The summation density is a template switch, so the continuity default carries no test for it.
+template <class Geo, class Kernel, int D = Geo::dim>
+void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, bool correct,
+                   bool summation, Rates<D>& out, bool normalise = false) {
+  summation ? compute_rates_with<true, Geo>(ps, nl, kernel, correct, out, normalise)
+            : compute_rates_with<false, Geo>(ps, nl, kernel, correct, out, normalise);
 }
 
 }  // namespace gransph
