@@ -256,15 +256,17 @@ void Simulation<Geo, Kernel>::step() {
   const bool summation = settings_.density != DensityMethod::Continuity;
   const bool normalised = settings_.density == DensityMethod::NormalisedSummation;
   {
+    // The velocity gradient and the stress update it drives, in one pass: no particle's rates
+    // are stored, and each is used while its data are in cache.
     LogScope ls(ev.rates);
-    compute_rates<Geo>(ps_, neighbours_, kernel_, settings_.gradient_correction, summation, rates_, normalised);
-  }
-  {
-    LogScope ls(ev.stress);
-    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-      if (ps_.kind[i] != Kind::Material) continue;
+    // Summation density and the hoop factor read the neighbours' densities: the new ones wait.
+    const bool defer_density = summation || Geo::axisymmetric;
+    if (defer_density) next_rho_.resize(ps_.n_owned);
+    if constexpr (Geo::axisymmetric) rates_.hoop.resize(ps_.n_owned);
+    visit_rates<Geo>(ps_, neighbours_, kernel_, settings_.gradient_correction, summation, normalised, rates_.weight,
+                     [&](std::size_t i, const ParticleRates<D>& r) {
       material_steps_ += 1.0;
-      const auto& g = rates_.grad_v[i];
+      const auto& g = r.grad_v;
       double L[3][3] = {};
       double div = 0.0;
       for (int a = 0; a < D; ++a) {
@@ -272,19 +274,24 @@ void Simulation<Geo, Kernel>::step() {
         for (int b = 0; b < D; ++b) L[a][b] = g[a * D + b];
       }
       if constexpr (Geo::axisymmetric) {
-        L[2][2] = ps_.v[0][i] * ps_.rho[i] * rates_.hoop[i];  // hoop strain rate, v_r / r off the axis
+        rates_.hoop[i] = r.hoop;
+        L[2][2] = ps_.v[0][i] * ps_.rho[i] * r.hoop;  // hoop strain rate, v_r / r off the axis
         div += L[2][2];
       }
       // A grain in a dilute stream (below an outlet) keeps dilating in the continuum sense and
       // its continuity density falls towards zero; its kernel volume m/rho and sigma/rho^2 then
       // grow without bound and one contact flings it out at hundreds of m/s. The floor keeps
       // the volume that of a loosely packed grain.
-      ps_.rho[i] = std::max(summation ? rates_.rho_sum[i] : ps_.rho[i] * (1.0 - div * dt_), rho_floor);
+      const double rho = std::max(summation ? r.rho_sum : ps_.rho[i] * (1.0 - div * dt_), rho_floor);
+      (defer_density ? next_rho_[i] : ps_.rho[i]) = rho;
       double s[6];
       for (int c = 0; c < 6; ++c) s[c] = ps_.s[c][i];
       ps_.plastic_strain[i] += material_.update(s, L, dt_);
       for (int c = 0; c < 6; ++c) ps_.s[c][i] = s[c];
-    }
+    });
+    if (defer_density)
+      for (std::size_t i = 0; i < ps_.n_owned; ++i)
+        if (ps_.kind[i] == Kind::Material) ps_.rho[i] = next_rho_[i];
   }
   {
     LogScope ls(ev.halo);

@@ -48,12 +48,17 @@ void build_neighbour_list(const ParticleSet<D>& ps, const CellList<D>& cells, do
                           NeighbourList& nl) {
   const std::size_t n = ps.n_owned;
   const double r2max = radius * radius;
-  // The lists are the largest structure of a run: size them exactly rather than let them grow
-  // to up to twice their length. The first build counts; later ones expect about the last
-  // size (the number in range changes slowly) and only grow past it if they must.
+  // The lists are the largest structure of a run: size them to fit rather than let them grow
+  // to up to twice their length. The first build counts the lists of every 16th particle (in
+  // cell order, an even sample of the domain) and allows 6% more; later ones expect about the
+  // last size (the number in range changes slowly). Either only grows past that if it must.
   std::size_t expect = 0;
   if (nl.index.capacity() == 0) {
-    for (std::size_t i = 0; i < n; ++i) detail::for_each_neighbour_in_range(ps, cells, r2max, i, [&](std::size_t) { ++expect; });
+    constexpr std::size_t stride = 16;
+    std::size_t sampled = 0, found = 0;
+    for (std::size_t i = 0; i < n; i += stride, ++sampled)
+      detail::for_each_neighbour_in_range(ps, cells, r2max, i, [&](std::size_t) { ++found; });
+    expect = sampled ? static_cast<std::size_t>(1.06 * static_cast<double>(found) * n / sampled) : 0;
   } else {
     expect = nl.index.size() + nl.index.size() / 32;
   }

@@ -15,6 +15,14 @@
 
 namespace gransph {
 
+/// The rates of one particle, as the pair pass hands them on.
+template <int D>
+struct ParticleRates {
+  std::array<double, D * D> grad_v;  // L[a*D+b] = dv_a/dx_b
+  double rho_sum;                    // summation density (if requested)
+  double hoop;                       // axisymmetric hoop factor (see Rates::hoop)
+};
+
 template <int D>
 struct Rates {
   std::vector<std::array<double, D * D>> grad_v;  // L[a*D+b] = dv_a/dx_b
@@ -50,23 +58,25 @@ bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, 
 /// the inverse of the discrete gradient of position, which makes it exact for linear velocity
 /// fields (also next to walls and the free surface); where that matrix is near singular (a
 /// particle with too few neighbours) the raw SPH gradient is kept.
-template <bool summation, class Geo, class Kernel, int D = Geo::dim>
-void compute_rates_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, bool correct,
-                        Rates<D>& out, bool normalise) {
+///
+/// `visit(i, rates)` receives each particle's rates as soon as they are complete, so a caller
+/// can update the particle's stress in the same pass instead of storing the rates of all
+/// particles. It may write particle i's stress; particle i's density only if neither summation
+/// density nor the axisymmetric hoop factor is on (those read the neighbours' densities).
+template <bool summation, class Geo, class Kernel, class Visit, int D = Geo::dim>
+void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, bool correct,
+                             bool normalise, std::vector<double>& weights, Visit&& visit) {
   const std::size_t n = ps.n_owned;
-  out.grad_v.resize(n);
-  if (summation) out.rho_sum.resize(n);
-  if constexpr (Geo::axisymmetric) out.hoop.resize(n);
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   // The neighbours' volumes once per particle (owned and ghosts): no division in the pair loop.
-  out.weight.resize(ps.size());
-  for (std::size_t j = 0; j < ps.size(); ++j) out.weight[j] = Geo::gradient_weight(ps.mass[j], ps.rho[j]);
+  weights.resize(ps.size());
+  for (std::size_t j = 0; j < ps.size(); ++j) weights[j] = Geo::gradient_weight(ps.mass[j], ps.rho[j]);
   const double self_w = kernel.W(0.0);
   const Kernel kern = kernel;  // a local copy: its constants stay in registers in the lane loop
   // Raw pointers for the lane loop (the compiler cannot vectorise loads through std::vector).
   const double *X[D], *V[D];
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data();
-  const double *mass = ps.mass.data(), *rho = ps.rho.data(), *weight = out.weight.data();
+  const double *mass = ps.mass.data(), *rho = ps.rho.data(), *weight = weights.data();
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
     const double scale_i = Geo::gradient_scale(ps.rho[i], ps.x[0][i]);
@@ -125,23 +135,39 @@ void compute_rates_with(const ParticleSet<D>& ps, const NeighbourList& nl, const
           for (int k = 0; k < D; ++k) c[a * D + b] += g[a * D + k] * minv[k * D + b];
       g = c;
     }
-    out.grad_v[i] = g;
-    if (summation) out.rho_sum[i] = normalise ? rho_sum / unity : rho_sum;
+    ParticleRates<D> rates{g, summation ? (normalise ? rho_sum / unity : rho_sum) : 0.0, 0.0};
     if constexpr (Geo::axisymmetric) {
       // A particle with an incomplete neighbourhood (free surface, a falling stream) gets a
       // poor discrete factor; keep it within a band around 1/(rho r).
       const double analytic = 1.0 / (ps.rho[i] * std::max(std::abs(ps.x[0][i]), 0.1 * kernel.h));
-      out.hoop[i] = std::clamp(hoop, 0.25 * analytic, 1.5 * analytic);
+      rates.hoop = std::clamp(hoop, 0.25 * analytic, 1.5 * analytic);
     }
+    visit(i, rates);
   }
 }
 
 // The summation density is a template switch, so the continuity default carries no test for it.
+template <class Geo, class Kernel, class Visit, int D = Geo::dim>
+void visit_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, bool correct,
+                 bool summation, bool normalise, std::vector<double>& weights, Visit&& visit) {
+  summation ? for_each_particle_rates<true, Geo>(ps, nl, kernel, correct, normalise, weights, visit)
+            : for_each_particle_rates<false, Geo>(ps, nl, kernel, correct, normalise, weights, visit);
+}
+
+/// The rates of every owned material particle, stored.
 template <class Geo, class Kernel, int D = Geo::dim>
 void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, bool correct,
                    bool summation, Rates<D>& out, bool normalise = false) {
-  summation ? compute_rates_with<true, Geo>(ps, nl, kernel, correct, out, normalise)
-            : compute_rates_with<false, Geo>(ps, nl, kernel, correct, out, normalise);
+  const std::size_t n = ps.n_owned;
+  out.grad_v.resize(n);
+  if (summation) out.rho_sum.resize(n);
+  if constexpr (Geo::axisymmetric) out.hoop.resize(n);
+  visit_rates<Geo>(ps, nl, kernel, correct, summation, normalise, out.weight,
+                   [&](std::size_t i, const ParticleRates<D>& r) {
+                     out.grad_v[i] = r.grad_v;
+                     if (summation) out.rho_sum[i] = r.rho_sum;
+                     if constexpr (Geo::axisymmetric) out.hoop[i] = r.hoop;
+                   });
 }
 
 }  // namespace gransph

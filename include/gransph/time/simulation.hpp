@@ -206,7 +206,8 @@ class Simulation {
   double outlet_level_ = -1e300;
   Kernel kernel_;
   DruckerPragerMaterial material_;
-  Rates<D> rates_;
+  Rates<D> rates_;                // scratch of the rates pass (the axisymmetric hoop factor kept for the forces)
+  std::vector<double> next_rho_;  // densities of this step, where the pass still reads the old ones
   Forces<D> forces_;
   ShepardAverage<D> shepard_;
   double pressure_noise_ = 0.0;
