@@ -116,13 +116,15 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
           const double dva = V[a][j] - vi[a];
           for (int b = 0; b < D; ++b) {
             gl[a * D + b][l] += dva * xij[b] * vf;
-            ml[a * D + b][l] -= xij[a] * xij[b] * vf;
+            if (b >= a) ml[a * D + b][l] -= xij[a] * xij[b] * vf;  // symmetric: upper half
           }
         }
       }
     }
     std::array<double, D * D> g, m;
-    for (int c = 0; c < D * D; ++c) g[c] = sum_lanes(gl[c]), m[c] = sum_lanes(ml[c]);
+    for (int c = 0; c < D * D; ++c) g[c] = sum_lanes(gl[c]);
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b < D; ++b) m[a * D + b] = b >= a ? sum_lanes(ml[a * D + b]) : sum_lanes(ml[b * D + a]);
     const double rho_self = summation ? Geo::pair_mass(ps.mass[i], ps.x[0][i]) * self_w : 0.0;
     const double rho_sum = rho_self + sum_lanes(rho_l);
     const double unity = rho_self / ps.rho[i] + sum_lanes(unity_l);
