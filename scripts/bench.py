@@ -2,7 +2,9 @@
 """Throughput benchmark: fixed 3D and plane-strain cases for a set number of steps.
 
 Prints, per case: material particles, mean neighbours, particle-steps per second per core,
-the share of time per phase (PETSc -log_view events), and peak memory per particle.
+the share of time per phase (PETSc -log_view events), and memory per particle: the peak
+resident size over the particles held, the same less the process's size before the scene
+(libraries, MPI, PETSc), and what the main structures hold.
 Run it on an otherwise idle machine; compare figures from one run, not across machines.
 
     scripts/bench.py [--ranks N] [--quick] [--build build]
@@ -77,7 +79,9 @@ def main():
     a = ap.parse_args()
     exe = os.path.join(a.build, "gransph")
     print(f"gransph benchmark, {a.ranks} rank(s)")
-    print(f"{'case':58s} {'particles':>9s} {'neigh':>6s} {'p-steps/s/core':>15s} {'B/particle':>10s}  phase shares")
+    print(f"{'case':58s} {'particles':>9s} {'neigh':>6s} {'p-steps/s/core':>15s} {'B/particle':>10s} "
+          f"{'marginal':>8s}  phase shares")
+    breakdowns = []
     for name, opts, steps, quick in CASES:
         with tempfile.TemporaryDirectory() as work:
             s, times, total = run_case(exe, a.ranks, opts, quick if a.quick else steps, work)
@@ -85,7 +89,13 @@ def main():
         shares = " ".join(f"{k}={100 * v / step_time:.0f}%" for k, v in sorted(times.items(), key=lambda kv: -kv[1])
                           if v / step_time >= 0.01)
         print(f"{name:58s} {int(s['n_material']):9d} {float(s['mean_neighbours']):6.1f} "
-              f"{float(s['particle_steps_per_core_second']):15.4g} {float(s['peak_memory_bytes_per_particle']):10.0f}  {shares}")
+              f"{float(s['particle_steps_per_core_second']):15.4g} {float(s['peak_memory_bytes_per_particle']):10.0f} "
+              f"{float(s['marginal_memory_bytes_per_particle']):8.0f}  {shares}", flush=True)
+        parts = {k: float(s["memory_bytes_per_particle_" + k]) for k in ("state", "neighbour_lists", "cells", "pair_passes")}
+        breakdowns.append((name, parts))
+    print("\nbytes per particle held in the main structures:")
+    for name, parts in breakdowns:
+        print(f"{name:58s} " + " ".join(f"{k}={v:.0f}" for k, v in parts.items()))
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include "gransph/core/error.hpp"
 #include "gransph/core/log_events.hpp"
@@ -33,6 +34,16 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// Resident size of this process now (bytes; 0 where /proc is not available).
+double resident_bytes() {
+  long pages = 0, resident = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
 template <int D>
 Scene<D> build_scene(const Settings& s, int rank) {
   if (s.scene == "silo") return build_silo<D>(s, rank);
@@ -47,6 +58,7 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
   MPI_Comm_rank(comm, &rank);
   MPI_Comm_size(comm, &size);
   const auto t0 = std::chrono::steady_clock::now();
+  const double baseline_rss = resident_bytes();  // libraries and MPI/PETSc, before any particle
   // A restart reads and checks its checkpoint before anything in the output directory is touched.
   const std::string restart_file = s.restart.empty() ? "" : resolve_restart(s.restart, s.output_dir);
   const bool restarting = !restart_file.empty();
@@ -188,9 +200,17 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
     // worst rank. Includes the MPI/PETSc baseline, which dominates small runs.
     rusage ru{};
     getrusage(RUSAGE_SELF, &ru);
-    double per = static_cast<double>(ru.ru_maxrss) * 1024.0 / std::max<std::size_t>(1, sim.particles().size());
-    MPI_Allreduce(MPI_IN_PLACE, &per, 1, MPI_DOUBLE, MPI_MAX, comm);
-    out.peak_memory_per_particle = per;
+    const double held = static_cast<double>(std::max<std::size_t>(1, sim.particles().size()));
+    const double peak = static_cast<double>(ru.ru_maxrss) * 1024.0;
+    double per[2] = {peak / held, (peak - baseline_rss) / held};
+    MPI_Allreduce(MPI_IN_PLACE, per, 2, MPI_DOUBLE, MPI_MAX, comm);
+    out.peak_memory_per_particle = per[0];
+    out.marginal_memory_per_particle = per[1];
+    // What the main structures hold, over all ranks' particles.
+    const MemoryUse m = sim.memory_use();
+    double parts[5] = {m.particles, m.neighbour_lists, m.cells, m.pair_passes, held};
+    MPI_Allreduce(MPI_IN_PLACE, parts, 5, MPI_DOUBLE, MPI_SUM, comm);
+    out.memory_per_particle = {parts[0] / parts[4], parts[1] / parts[4], parts[2] / parts[4], parts[3] / parts[4]};
   }
   if (silo) out.silo = silo->report(sim);
   const auto rows = gather_particles(sim.particles(), comm);
@@ -212,13 +232,18 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
                    "stop_reason: %s\nwall_seconds: %.3f\nparticle_steps_per_core_second: %.4g\n"
                    "n_material: %lld\nrunout_m: %.5g\nfinal_height_m: %.5g\ninitial_length_m: %.5g\n"
                    "initial_height_m: %.5g\nkinetic_energy_J: %.6g\nrebalances: %lld\n"
-                   "mean_neighbours: %.4g\npeak_memory_bytes_per_particle: %.4g\nneighbour_rebuilds: %ld\n",
+                   "mean_neighbours: %.4g\npeak_memory_bytes_per_particle: %.4g\n"
+                   "marginal_memory_bytes_per_particle: %.4g\nmemory_bytes_per_particle_state: %.4g\n"
+                   "memory_bytes_per_particle_neighbour_lists: %.4g\nmemory_bytes_per_particle_cells: %.4g\n"
+                   "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\n",
                    Geo::name, s.scene.c_str(), size, sim.step_count(), sim.time(), out.stop_reason.c_str(),
                    out.wall_seconds, out.particle_steps_per_core_second,
                    static_cast<long long>(out.final_state.n_material), out.runout, out.final_height,
                    s.column.length, s.column.height, out.final_state.kinetic_energy,
                    static_cast<long long>(out.rebalances), out.mean_neighbours,
-                   out.peak_memory_per_particle, sim.rebuild_count());
+                   out.peak_memory_per_particle, out.marginal_memory_per_particle, out.memory_per_particle.particles,
+                   out.memory_per_particle.neighbour_lists, out.memory_per_particle.cells,
+                   out.memory_per_particle.pair_passes, sim.rebuild_count());
       if (out.silo) {
         const auto& r = *out.silo;
         std::fprintf(f, "initial_mass_kg: %.6g\ndischarged_mass_kg: %.6g\nresidual_mass_kg: %.6g\n"

@@ -56,6 +56,7 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   scene_.n_wall = scene.n_wall;
   scene_.fill_height = scene.fill_height;
   ps_.n_owned = ps_.size();
+  ps_.shrink_to_fit();
   check_state();
   LogScope ls(log_events().rebalance);
   decomp_.partition(grid_, ps_, false);
@@ -305,7 +306,8 @@ void Simulation<Geo, Kernel>::step() {
                                    settings_.material.wave_speed()},
                    ArtificialStressParams{settings_.effective_artificial_stress(),
                                           settings_.artificial_stress_exponent, settings_.spacing},
-                   WallPairParams{settings_.wall_pair_shear_free && settings_.wall != WallCondition::NoSlip},
+                   WallPairParams{settings_.wall_pair_shear_free && settings_.wall != WallCondition::NoSlip,
+                                  settings_.wall == WallCondition::Coulomb},
                    forces_);
   }
   {
@@ -486,6 +488,32 @@ double Simulation<Geo, Kernel>::mean_neighbours() const {
     }
   MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);
   return sums[1] > 0.0 ? sums[0] / sums[1] : 0.0;
+}
+
+namespace {
+template <class T>
+double bytes_of(const std::vector<T>& v) {
+  return static_cast<double>(v.capacity() * sizeof(T));
+}
+template <class T, std::size_t N>
+double bytes_of(const std::array<std::vector<T>, N>& a) {
+  double b = 0.0;
+  for (const auto& v : a) b += bytes_of(v);
+  return b;
+}
+}  // namespace
+
+template <class Geo, class Kernel>
+MemoryUse Simulation<Geo, Kernel>::memory_use() const {
+  MemoryUse m;
+  m.particles = static_cast<double>(ps_.bytes());
+  m.neighbour_lists = static_cast<double>(neighbours_.bytes());
+  m.cells = static_cast<double>(cells_.bytes());
+  m.pair_passes = bytes_of(rates_.grad_v) + bytes_of(rates_.rho_sum) + bytes_of(rates_.hoop) + bytes_of(rates_.weight) +
+                  bytes_of(next_rho_) + bytes_of(forces_.a) + bytes_of(forces_.a_wall) + bytes_of(forces_.n_wall) +
+                  bytes_of(forces_.s_over_rho2) + bytes_of(forces_.r_art) + bytes_of(shepard_.s) +
+                  bytes_of(shepard_.completeness);
+  return m;
 }
 
 template <class Geo, class Kernel>

@@ -79,6 +79,11 @@ class CellList {
     }
   }
 
+  /// Bytes held by the index.
+  std::size_t bytes() const {
+    return cell_.capacity() * sizeof(int) + (begin_.capacity() + end_.capacity()) * sizeof(std::uint32_t);
+  }
+
  private:
   std::size_t window_index(const int* c) const {
     std::size_t w = static_cast<std::size_t>(c[D - 1] - lo_[D - 1]);

@@ -22,6 +22,9 @@ namespace gransph {
 /// the last list, so a pair loop may read a whole block of lanes past the end of any list.
 struct NeighbourList {
   std::vector<std::uint32_t> start, first_wall, index;
+  std::size_t bytes() const {
+    return (start.capacity() + first_wall.capacity() + index.capacity()) * sizeof(std::uint32_t);
+  }
 };
 
 namespace detail {

@@ -3,9 +3,11 @@
 // owns and integrates; [n_owned, size()) are ghost copies received from other ranks, read-only.
 // Every particle carries a global id that never changes, so results can be ordered independently
 // of which rank holds a particle.
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace gransph {
@@ -49,14 +51,35 @@ struct ParticleSet {
     f(marker);
   }
 
+  /// Bytes held by the arrays (their capacity).
+  std::size_t bytes() const {
+    std::size_t b = 0;
+    const_cast<ParticleSet*>(this)->for_each_field([&b](const auto& field) {
+      b += field.capacity() * sizeof(typename std::decay_t<decltype(field)>::value_type);
+    });
+    return b;
+  }
+
+  /// Resize every array. Growth keeps 1/32 in hand rather than the library's doubling: the
+  /// particle state is, after the neighbour lists, the largest structure of a run.
   void resize(std::size_t count) {
-    for_each_field([count](auto& field) { field.resize(count); });
+    for_each_field([count](auto& field) {
+      if (count > field.capacity()) field.reserve(count + count / 32);
+      field.resize(count);
+    });
+  }
+
+  /// Release spare capacity (after a scene is built by push_back).
+  void shrink_to_fit() {
+    for_each_field([](auto& field) { field.shrink_to_fit(); });
   }
 
   /// Append one particle with zero stress and velocity.
   void push_back(std::int64_t id, Kind k, const std::array<double, D>& pos, double m, double density,
                  double mark) {
     const std::size_t i = size();
+    if (i == gid.capacity())  // geometric growth while a scene is built
+      for_each_field([i](auto& field) { field.reserve(std::max<std::size_t>(64, 2 * i)); });
     resize(i + 1);
     gid[i] = id;
     kind[i] = k;

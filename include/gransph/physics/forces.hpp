@@ -27,6 +27,7 @@ struct ViscosityParams {
 /// also acts across the wall (doc/relaxation.md).
 struct WallPairParams {
   bool shear_free = false;
+  bool friction = false;  // Coulomb walls: the wall sums a_wall and n_wall are wanted
 };
 
 struct ArtificialStressParams {
@@ -38,6 +39,7 @@ struct ArtificialStressParams {
 template <int D>
 struct Forces {
   std::array<std::vector<double>, D> a;       // total pair acceleration
+  // For Coulomb walls only (otherwise left empty):
   std::array<std::vector<double>, D> a_wall;  // contribution of wall particles
   std::array<std::vector<double>, D> n_wall;  // kernel-weighted wall normal seen by a particle
   std::array<std::vector<double>, D * (D + 1) / 2> s_over_rho2;  // sigma/rho^2 of every particle
@@ -47,12 +49,13 @@ struct Forces {
 // The optional terms are template switches, so the default pair loop carries no test for them.
 template <bool kArtificialStress, bool kShearFreeWalls, class Geo, class Kernel, int D = Geo::dim>
 void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
-                         const ViscosityParams& visc, const ArtificialStressParams& art, Forces<D>& out) {
+                         const ViscosityParams& visc, const ArtificialStressParams& art, bool wall_sums,
+                         Forces<D>& out) {
   const std::size_t n = ps.n_owned;
   for (int d = 0; d < D; ++d) {
     out.a[d].assign(n, 0.0);
-    out.a_wall[d].assign(n, 0.0);
-    out.n_wall[d].assign(n, 0.0);
+    out.a_wall[d].assign(wall_sums ? n : 0, 0.0);
+    out.n_wall[d].assign(wall_sums ? n : 0, 0.0);
   }
   // In-plane stress components over rho^2, once per particle (owned and ghosts): the pair loop
   // then reads D(D+1)/2 numbers per neighbour instead of dividing.
@@ -178,11 +181,12 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     };
     pairs(std::false_type{}, nl.start[i], nl.first_wall[i]);
     pairs(std::true_type{}, nl.first_wall[i], nl.start[i + 1]);
-    for (int d = 0; d < D; ++d) {
-      out.a[d][i] = sum_lanes(acc[d]);
-      out.a_wall[d][i] = sum_lanes(accw[d]);
-      out.n_wall[d][i] = sum_lanes(nw[d]);
-    }
+    for (int d = 0; d < D; ++d) out.a[d][i] = sum_lanes(acc[d]);
+    if (wall_sums)
+      for (int d = 0; d < D; ++d) {
+        out.a_wall[d][i] = sum_lanes(accw[d]);
+        out.n_wall[d][i] = sum_lanes(nw[d]);
+      }
   }
 }
 
@@ -190,12 +194,13 @@ template <class Geo, class Kernel, int D = Geo::dim>
 void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
                     const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
                     Forces<D>& out) {
+  const bool f = walls.friction;
   if (art.epsilon > 0.0)
-    walls.shear_free ? compute_forces_with<true, true, Geo>(ps, nl, kernel, visc, art, out)
-                     : compute_forces_with<true, false, Geo>(ps, nl, kernel, visc, art, out);
+    walls.shear_free ? compute_forces_with<true, true, Geo>(ps, nl, kernel, visc, art, f, out)
+                     : compute_forces_with<true, false, Geo>(ps, nl, kernel, visc, art, f, out);
   else
-    walls.shear_free ? compute_forces_with<false, true, Geo>(ps, nl, kernel, visc, art, out)
-                     : compute_forces_with<false, false, Geo>(ps, nl, kernel, visc, art, out);
+    walls.shear_free ? compute_forces_with<false, true, Geo>(ps, nl, kernel, visc, art, f, out)
+                     : compute_forces_with<false, false, Geo>(ps, nl, kernel, visc, art, f, out);
 }
 
 }  // namespace gransph

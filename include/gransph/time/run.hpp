@@ -22,6 +22,8 @@ struct RunSummary {
   std::int64_t rebalances = 0;
   double mean_neighbours = 0.0;        // material particles within the kernel support
   double peak_memory_per_particle = 0.0;  // bytes: max over ranks of peak RSS / particles held
+  double marginal_memory_per_particle = 0.0;  // the same less the process's size before the scene
+  MemoryUse memory_per_particle;              // main structures / particles held, all ranks
   std::optional<SiloReport> silo;  // silo scenes only
 };
 

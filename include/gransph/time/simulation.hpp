@@ -34,6 +34,15 @@ struct Clock {
   std::int64_t removed_count = 0; // material particles removed, all ranks
 };
 
+/// Memory of one rank's main structures, in bytes.
+struct MemoryUse {
+  double particles = 0.0;        // the particle state (owned and ghosts)
+  double neighbour_lists = 0.0;  // Verlet lists
+  double cells = 0.0;            // cell index
+  double pair_passes = 0.0;      // per-particle arrays of the rates and force passes
+  double total() const { return particles + neighbour_lists + cells + pair_passes; }
+};
+
 /// Global (all-rank) summary of the state, for time series and end conditions.
 struct Diagnostics {
   double time = 0.0, dt = 0.0;
@@ -110,6 +119,8 @@ class Simulation {
   /// Accelerations of the owned particles in the last step (damping and wall friction
   /// included), in the current storage order; zero-length before the first step.
   const std::array<std::vector<double>, D>& last_acceleration() const { return forces_.a; }
+  /// Bytes this rank holds in its main structures (array capacities).
+  MemoryUse memory_use() const;
   /// Number of neighbour-list rebuilds so far.
   long rebuild_count() const { return rebuilds_; }
   /// Mean number of particles within the kernel support of a material particle (collective).
