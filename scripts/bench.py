@@ -90,8 +90,8 @@ def main():
                           if v / step_time >= 0.01)
         print(f"{name:58s} {int(s['n_material']):9d} {float(s['mean_neighbours']):6.1f} "
               f"{float(s['particle_steps_per_core_second']):15.4g} {float(s['peak_memory_bytes_per_particle']):10.0f} "
-              f"{float(s['marginal_memory_bytes_per_particle']):8.0f}  {shares}", flush=True)
-        parts = {k: float(s["memory_bytes_per_particle_" + k]) for k in ("state", "neighbour_lists", "cells", "pair_passes")}
+              f"{float(s.get('marginal_memory_bytes_per_particle', 'nan')):8.0f}  {shares}", flush=True)
+        parts = {k: float(s.get("memory_bytes_per_particle_" + k, "nan")) for k in ("state", "neighbour_lists", "cells", "pair_passes")}
         breakdowns.append((name, parts))
     print("\nbytes per particle held in the main structures:")
     for name, parts in breakdowns:

@@ -95,4 +95,16 @@ for arg in "$work/junk.h5" "$work/missing.h5" latest; do
     bad "-restart $arg: rc $rc"; cat "$work/stderr"; ls "$work/keep"
   fi
 done
+
+# A fresh run into a directory holding an earlier (longer) run moves that run's files into
+# previous/: -restart latest then continues the new run, not the stale checkpoint of the old one.
+"$exe" "${base[@]}" -output_dir "$work/again" -time_max_steps 60 > /dev/null 2>&1
+"$exe" "${base[@]}" -output_dir "$work/again" -time_max_steps 40 > "$work/stdout" 2>&1
+"$exe" "${base[@]}" -output_dir "$work/again" -time_max_steps 50 -restart latest > "$work/restart" 2>&1
+if grep -q "moved to .*previous" "$work/stdout" && [ -f "$work/again/previous/checkpoint_000000060.h5" ] \
+   && [ ! -f "$work/again/checkpoint_000000060.h5" ] && grep -q "restarted from .*checkpoint_000000040.h5" "$work/restart"; then
+  ok "fresh rerun: earlier run set aside in previous/, -restart latest continues the new run"
+else
+  bad "fresh rerun into an earlier run's directory"; ls "$work/again" "$work/again/previous"; tail -3 "$work/restart"
+fi
 exit $fail

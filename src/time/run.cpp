@@ -64,6 +64,21 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
   const bool restarting = !restart_file.empty();
   CheckpointHeader resumed;
   Simulation<Geo, Kernel> sim(s, restarting ? read_checkpoint<D>(restart_file, s, comm, resumed) : build_scene<D>(s, rank), comm);
+  if (s.write_output && !restarting) {  // the scene is valid: this run replaces any earlier one
+    ensure_directory(s.output_dir);
+    int moved = 0;
+    std::string why;
+    if (rank == 0) try {
+        moved = set_aside_earlier_run(s.output_dir);
+      } catch (const RunError& e) {
+        moved = -1, why = e.what();
+      }
+    MPI_Bcast(&moved, 1, MPI_INT, 0, comm);
+    if (moved < 0) throw RunError(rank == 0 ? why : "rank 0 could not set aside an earlier run's files");
+    if (moved > 0)
+      PetscPrintf(comm, "%s held an earlier run: its %d output files were moved to %s/previous\n",
+                  s.output_dir.c_str(), moved, s.output_dir.c_str());
+  }
   const auto& scene = sim.scene_info();
   PetscPrintf(comm,
               "gransph %s (%s): %s %s scene, %lld material + %lld wall particles, dx = %g m, "
