@@ -51,8 +51,10 @@ add_test(NAME test_pressure_noise
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pressure_noise.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
 add_test(NAME test_blowup_detected
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blowup.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
+add_test(NAME test_silo_stop
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/silo_stop.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_bad_options test_inputs_run test_silo_restart test_blowup_detected test_pressure_noise
-                     PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
+                     test_silo_stop PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 
 # Checkpoint/restart: 1 rank, 2 ranks, and 3 ranks oversubscribed (written on 2, read on 1 and 3).
 gransph_test(test_checkpoint)

@@ -38,6 +38,7 @@ SiloControl<D>::SiloControl(const Settings& s, MPI_Comm comm, double resume_time
     : s_(s), comm_(comm), geo_(s.silo, s.spacing, s.effective_wall_layers() * s.spacing, D == 2 && s.dim == 3) {
   MPI_Comm_rank(comm, &rank_);
   if (D == 3) factor_ = choose_model(s).symmetry_factor;
+  across_opening_ = (s.silo.valve_opening > 0.0 ? s.silo.valve_opening : s.silo.outlet_width) / s.spacing;
   if (rank_ != 0 || !s.write_output) return;
   series_ = open_csv(s.output_dir + "/silo.csv", "time,discharged_mass,flow_rate,mass_in_silo,n_material\n",
                      resume_time);

@@ -264,10 +264,11 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
         std::fprintf(f, "initial_mass_kg: %.6g\ndischarged_mass_kg: %.6g\nresidual_mass_kg: %.6g\n"
                      "mass_balance_error_kg: %.3g\nopen_time_s: %.6g\ndischarge_time_s: %.6g\n"
                      "peak_flow_rate_kg_s: %.6g\nmean_flow_rate_kg_s: %.6g\nbeverloo_kg_s: %.6g\n"
-                     "residual_heap_angle_deg: %.4g\n",
+                     "residual_heap_angle_deg: %.4g\nparticles_over_open_outlet: %lld\n",
                      r.initial_mass, r.discharged_mass, r.residual_mass,
                      r.initial_mass - r.discharged_mass - r.residual_mass, r.open_time, r.discharge_time,
-                     r.peak_flow_rate, r.mean_flow_rate, r.beverloo, r.heap_angle_deg);
+                     r.peak_flow_rate, r.mean_flow_rate, r.beverloo, r.heap_angle_deg,
+                     static_cast<long long>(r.over_opening));
       }
       std::fclose(f);
       commit_file(tmp, s.output_dir + "/summary.txt");

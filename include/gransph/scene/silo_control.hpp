@@ -19,6 +19,7 @@ struct SiloReport {
   double open_time = 0.0, discharge_time = 0.0;  // discharge_time: opening to last outflow
   double peak_flow_rate = 0.0, mean_flow_rate = 0.0, beverloo = 0.0;
   double heap_angle_deg = 0.0;
+  std::int64_t over_opening = 0;  // material particles resting over the open outlet (an arch)
 };
 
 template <int D>
@@ -46,6 +47,9 @@ class SiloControl {
   void restore(const std::vector<double>& state);
 
  private:
+  /// Material particles over the open part of the outlet, less than one opening width above it
+  /// (collective). Where the flow has stopped with such particles, they form an arch.
+  std::int64_t count_over_opening(const ParticleSet<D>& ps) const;
   void monitor(double time, double discharged, double in_silo, const ParticleSet<D>& ps, double support);
 
   Settings s_;
@@ -53,6 +57,7 @@ class SiloControl {
   int rank_ = 0;
   SiloGeometry<D> geo_;
   double factor_ = 1.0;  // full silo over simulated part (mirror planes)
+  double across_opening_ = 0.0;  // particle spacings across the open outlet
   bool opened_ = false;
   double initial_mass_ = -1.0;
   double last_monitor_time_ = -1e300, last_discharged_ = 0.0;

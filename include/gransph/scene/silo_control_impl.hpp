@@ -57,7 +57,20 @@ std::string SiloControl<D>::after_step(Sim& sim) {
     const double threshold = s_.silo.stop_flow_rate > 0.0 ? s_.silo.stop_flow_rate : 0.005 * peak_rate_;
     if (rate <= threshold) {
       if (stopped_since_ < 0.0) stopped_since_ = t;
-      if (t - stopped_since_ >= s_.silo.stop_duration) return "flow stopped (a dead heap remains)";
+      if (t - stopped_since_ >= s_.silo.stop_duration) {
+        // A dead heap leaves the outlet clear; material still resting over it is an arch. At a
+        // few particles across the opening that arch is a resolution artefact: say so.
+        const std::int64_t over = count_over_opening(sim.particles());
+        if (over >= across_opening_) {
+          char b[256];
+          std::snprintf(b, sizeof b,
+                        "flow stopped: material arches over the outlet (%lld particles over the opening, "
+                        "%.3g particle spacings across it; a jam that finer -particle_spacing may remove)",
+                        static_cast<long long>(over), across_opening_);
+          return b;
+        }
+        return "flow stopped (a dead heap remains)";
+      }
     } else {
       stopped_since_ = -1.0;
     }
@@ -78,6 +91,7 @@ SiloReport SiloControl<D>::report(Sim& sim) {
   r.peak_flow_rate = peak_rate_;
   r.mean_flow_rate = r.discharge_time > 0.0 ? r.discharged_mass / r.discharge_time : 0.0;
   r.beverloo = geo_.beverloo(s_.material.density, s_.gravity);
+  r.over_opening = count_over_opening(sim.particles());
   // Residual heap: surface height in radial bins, a straight line through the bins that hold
   // material between the outlet edge and the wall; its slope is the heap angle.
   const auto& ps = sim.particles();
@@ -104,6 +118,21 @@ SiloReport SiloControl<D>::report(Sim& sim) {
     r.heap_angle_deg = std::atan(std::abs(slope)) * 180.0 / std::numbers::pi;
   }
   return r;
+}
+
+template <int D>
+std::int64_t SiloControl<D>::count_over_opening(const ParticleSet<D>& ps) const {
+  const double band = s_.silo.valve_opening > 0.0 ? s_.silo.valve_opening : s_.silo.outlet_width;
+  std::int64_t n = 0;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    if (ps.kind[i] != Kind::Material || ps.x[D - 1][i] < 0.0 || ps.x[D - 1][i] > band) continue;
+    std::array<double, D> below;  // the particle's footprint on the outlet plane
+    for (int d = 0; d < D; ++d) below[d] = ps.x[d][i];
+    below[D - 1] = -0.5 * s_.spacing;
+    n += geo_.in_opening(below);
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT64_T, MPI_SUM, comm_);
+  return n;
 }
 
 }  // namespace gransph
