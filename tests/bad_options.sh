@@ -27,6 +27,7 @@ check() {
   echo "ok   ($*): $(cat "$work/stderr")"
 }
 check -particle_spacing -particle_spacing -0.01
+check -relax_fill_layers -relax -relax_fill_layers 0
 check -particle_spacing -particle_spacing abc
 check -material_friction_angle -material_friction_angle 95
 check -material_friction_angle -material_friction_angle 0

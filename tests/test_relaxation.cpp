@@ -140,19 +140,19 @@ TEST(Relaxation, ConvergedStateDoesNotDependOnDampingOrViscosity) {
   }
 }
 
-TEST(Relaxation, JanssenPlaneStrainSiloAndNoDrift) {
-  const double mu = 0.49;  // EN 1991-4 wall type D1 for iron ore pellets
-  const Settings s = silo_settings(mu);
-  using Sim = Simulation<PlaneStrain, WendlandC2<2>>;
-  Sim sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);
-  const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
-  std::printf("relaxed silo: %ld iterations, pseudo-time %.3g s, wall %.2f s, |F|/|mg| = %.2e\n", r.iterations,
-              r.pseudo_time, r.wall_seconds, r.force_ratio);
+struct JanssenFit {
+  double K = 0.0, worst = 0.0, worst_hydro = 0.0;
+};
+
+/// The relaxed plane-strain slot against Janssen: layers one spacing thick by initial height,
+/// mean vertical stress across the layer, K from the wall-normal stress of the particles within
+/// one support of either wall; compared from one width of depth down to two supports above the
+/// bottom.
+template <class Sim>
+JanssenFit janssen_fit(const Sim& sim, const Settings& s, double mu) {
   const auto& ps = sim.particles();
   const double W = s.silo.diameter, H = s.silo.fill_height, dx = s.spacing;
   const double support = 2.0 * s.smoothing_length();
-  // Layers one spacing thick by initial height: mean vertical stress across the layer, and the
-  // wall-normal stress of the particles within one support of either wall.
   const int n = static_cast<int>(std::round(H / dx));
   std::vector<double> sv(n, 0.0), cnt(n, 0.0), sh(n, 0.0), cnt_w(n, 0.0), sxx(n, 0.0);
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
@@ -163,40 +163,50 @@ TEST(Relaxation, JanssenPlaneStrainSiloAndNoDrift) {
     cnt[k] += 1.0;
     if (std::abs(ps.x[0][i]) > 0.5 * W - support) sh[k] += -ps.s[0][i], cnt_w[k] += 1.0;
   }
-  // K: mean over the layers from one width of depth down to two supports above the bottom.
   auto depth_of = [&](int k) { return H - (k + 0.5) * dx; };
-  double ksum = 0.0;
+  auto compared = [&](int k) { return depth_of(k) >= W && (k + 0.5) * dx >= 2.0 * support && cnt_w[k] > 0; };
+  JanssenFit fit;
   int kn = 0;
-  for (int k = 0; k < n; ++k) {
-    const double z = depth_of(k);
-    if (z < W || (k + 0.5) * dx < 2.0 * support || cnt_w[k] == 0) continue;
-    ksum += (sh[k] / cnt_w[k]) / (sv[k] / cnt[k]);
-    ++kn;
-  }
-  ASSERT_GT(kn, 5);
-  const double K = ksum / kn;
+  for (int k = 0; k < n; ++k)
+    if (compared(k)) fit.K += (sh[k] / cnt_w[k]) / (sv[k] / cnt[k]), ++kn;
+  EXPECT_GT(kn, 5);
+  if (kn == 0) return fit;
+  fit.K /= kn;
   const double rho_g = s.material.density * s.gravity, AU = 0.5 * W;
-  double worst = 0.0, worst_hydro = 0.0;
   for (int k = 0; k < n; ++k) {
+    if (!compared(k)) continue;
     const double z = depth_of(k);
-    if (z < W || (k + 0.5) * dx < 2.0 * support) continue;
-    const double janssen = rho_g * AU / (mu * K) * (1.0 - std::exp(-mu * K * z / AU));
+    const double janssen = rho_g * AU / (mu * fit.K) * (1.0 - std::exp(-mu * fit.K * z / AU));
     const double mean = sv[k] / cnt[k];
-    worst = std::max(worst, std::abs(mean / janssen - 1.0));
+    fit.worst = std::max(fit.worst, std::abs(mean / janssen - 1.0));
     if (std::getenv("GRANSPH_TEST_VERBOSE"))
       std::printf("  z %.3f sigma_v %.1f janssen %.1f hydro %.1f K %.3f Kmean %.3f\n", z, mean, janssen, rho_g * z,
-                  cnt_w[k] ? (sh[k] / cnt_w[k]) / mean : 0.0, sxx[k] / sv[k]);
-    worst_hydro = std::max(worst_hydro, std::abs(mean / (rho_g * z) - 1.0));
+                  (sh[k] / cnt_w[k]) / mean, sxx[k] / sv[k]);
+    fit.worst_hydro = std::max(fit.worst_hydro, std::abs(mean / (rho_g * z) - 1.0));
   }
   std::printf("Janssen (plane strain, mu = %.2f): measured K = %.3f; worst |sigma_v/Janssen - 1| = %.4f "
               "below one width (hydrostatic would be off by up to %.3f)\n",
-              mu, K, worst, worst_hydro);
-  // The target is 10%. Measured: 15% at dx = 0.02 m, 12% at dx = 0.01 m, the SPH stress below
-  // Janssen (the walls carry more weight than mu sigma_h allows: the wall pair force carries the
-  // particle's own shear stress, which the Coulomb limit does not bound; doc/relaxation.md).
-  // This bound guards the present state until the wall model is corrected.
-  EXPECT_LT(worst, 0.20) << "mean vertical stress vs Janssen";
-  EXPECT_GT(worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
+              mu, fit.K, fit.worst, fit.worst_hydro);
+  return fit;
+}
+
+TEST(Relaxation, JanssenPlaneStrainSiloAndNoDrift) {
+  const double mu = 0.49;  // EN 1991-4 wall type D1 for iron ore pellets
+  const Settings s = silo_settings(mu);
+  using Sim = Simulation<PlaneStrain, WendlandC2<2>>;
+  Sim sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);
+  const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
+  std::printf("relaxed silo: %ld iterations, pseudo-time %.3g s, wall %.2f s, |F|/|mg| = %.2e\n", r.iterations,
+              r.pseudo_time, r.wall_seconds, r.force_ratio);
+  const auto& ps = sim.particles();
+  const double H = s.silo.fill_height;
+  const double support = 2.0 * s.smoothing_length();
+  const JanssenFit fit = janssen_fit(sim, s, mu);
+  // Loaded all at once, with the default wall pairs: 15% at dx = 0.02 m, 12% at dx = 0.01 m, the
+  // SPH stress below Janssen (the wall pairs carry the particle's own shear besides the Coulomb
+  // friction; doc/relaxation.md). The filling in lifts below meets the 10% target.
+  EXPECT_LT(fit.worst, 0.20) << "mean vertical stress vs Janssen";
+  EXPECT_GT(fit.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
 
   // Continue with the outlet closed, undamped: no stress changes by more than 1% (of the
   // particle's own vertical stress; below the top two supports, where the stress is not ~0).
@@ -215,6 +225,29 @@ TEST(Relaxation, JanssenPlaneStrainSiloAndNoDrift) {
   std::printf("after %ld more steps (%.3g s) closed and undamped: largest stress change %.4f of sigma_v\n", steps,
               steps * sim.last_dt(), drift);
   EXPECT_LT(drift, 0.01);
+}
+
+// Filled in lifts, with wall pairs that carry no shear on the wall plane (Coulomb friction the
+// only tangential wall force): each lift pushes the bed below down along the walls, the friction
+// is mobilised as Janssen assumes, and the profile meets the 10% target (measured: 6.6% with 20
+// lifts at dx = 2 cm; loaded at once, the same walls give 13.7% above Janssen, doc/relaxation.md).
+TEST(Relaxation, JanssenPlaneStrainFilledInLifts) {
+  const double mu = 0.49;
+  Settings s = silo_settings(mu);
+  s.wall_pair_shear_free = true;
+  s.relax.fill_layers = 20;
+  using Sim = Simulation<PlaneStrain, WendlandC2<2>>;
+  Sim sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);
+  const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
+  std::printf("relaxed in %ld lifts: %ld iterations, wall %.2f s, |F|/|mg| = %.2e\n", r.layers, r.iterations,
+              r.wall_seconds, r.force_ratio);
+  EXPECT_EQ(r.layers, 20);
+  std::int64_t material = 0;
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) material += sim.particles().kind[i] == Kind::Material;
+  EXPECT_EQ(material, sim.scene_info().n_material) << "every lift is back in the simulation";
+  const JanssenFit fit = janssen_fit(sim, s, mu);
+  EXPECT_LT(fit.worst, 0.10) << "mean vertical stress vs Janssen";
+  EXPECT_GT(fit.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
 }
 
 TEST(Relaxation, NotConvergedIsARunError) {

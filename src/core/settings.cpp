@@ -275,6 +275,10 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   r.real("-relax_force_rtol", "Converged when |F_unbalanced|/|m g| is below this (-)", x.force_rtol);
   r.real("-relax_ke_rtol", "and kinetic energy / (M g H) is below this (-)", x.ke_rtol);
   r.integer("-relax_monitor_every", "Iterations between relaxation monitor lines, 0 = none", x.monitor_every);
+  r.integer("-relax_fill_layers",
+            "Relax as a filling in this many lifts by initial height, bottom up: each lift is added once "
+            "the ones below have settled (1 = the whole bed at once)",
+            x.fill_layers);
   PetscOptionsEnd();
   return 0;
 }
@@ -412,6 +416,8 @@ void validate(const Settings& s) {
   if (!(s.relax.force_rtol > 0.0)) bad("-relax_force_rtol", fmt(s.relax.force_rtol) + " must be > 0");
   if (!(s.relax.ke_rtol > 0.0)) bad("-relax_ke_rtol", fmt(s.relax.ke_rtol) + " must be > 0");
   if (s.relax.monitor_every < 0) bad("-relax_monitor_every", "must be >= 0");
+  if (s.relax.fill_layers < 1 || s.relax.fill_layers > 1000)
+    bad("-relax_fill_layers", std::to_string(s.relax.fill_layers) + " is outside [1, 1000]");
   if (s.scene == "silo") validate_silo(s);
   if (s.dim == 3) choose_model(s);  // a forced model the scene is not symmetric enough for
   if (s.scene == "rings") {

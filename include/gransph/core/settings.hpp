@@ -85,6 +85,7 @@ struct RelaxSettings {
   double ke_rtol = 1e-10;                 // and kinetic energy / (M g H) below this
   long max_steps = 100000;                // default of -relax_ts_max_steps
   long monitor_every = 100;               // monitor line every this many iterations; 0: none
+  long fill_layers = 1;                   // relax as a filling in this many lifts, bottom up
 };
 
 struct Settings {

@@ -38,19 +38,38 @@ struct ParticleSet {
   /// reordering and checkpoints must carry).
   template <class F>
   void for_each_field(F&& f) {
-    f(gid);
-    f(kind);
-    for (auto& c : x) f(c);
-    for (auto& c : x_ref) f(c);
-    for (auto& c : v) f(c);
-    for (auto& c : n) f(c);
-    f(mass);
-    f(rho);
-    for (auto& c : s) f(c);
-    f(plastic_strain);
-    f(marker);
+    for_each_field_of(*this, [&](auto& field) { f(field); });
   }
 
+  /// Copy particle j of `other` to the end of this set.
+  void push_back_from(ParticleSet& other, std::size_t j) {
+    std::vector<void*> dst;
+    for_each_field([&](auto& field) { dst.push_back(&field); });
+    std::size_t k = 0;
+    other.for_each_field([&](auto& field) {
+      using V = std::decay_t<decltype(field)>;
+      static_cast<V*>(dst[k++])->push_back(field[j]);
+    });
+  }
+
+ private:
+  // The one list of the fields: every visitor goes through it.
+  template <class Set, class F>
+  static void for_each_field_of(Set& p, F&& f) {
+    f(p.gid);
+    f(p.kind);
+    for (auto& c : p.x) f(c);
+    for (auto& c : p.x_ref) f(c);
+    for (auto& c : p.v) f(c);
+    for (auto& c : p.n) f(c);
+    f(p.mass);
+    f(p.rho);
+    for (auto& c : p.s) f(c);
+    f(p.plastic_strain);
+    f(p.marker);
+  }
+
+ public:
   /// Bytes held by the arrays (their capacity).
   std::size_t bytes() const {
     std::size_t b = 0;

@@ -25,6 +25,7 @@ struct RelaxationResult {
   double ke_ratio = 0.0;         // final KE / (M g H)
   double damping_rate = 0.0;     // viscous rate used (1/s); 0 for kinetic damping
   std::string damping;           // "viscous" | "kinetic"
+  long layers = 1;               // lifts of the filling (-relax_fill_layers)
 };
 
 /// Relax sim to rest with the settings in s.relax. Throws RunError (one line) if the TS stops

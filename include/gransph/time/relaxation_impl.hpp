@@ -156,7 +156,35 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
     }
     return dt;
   };
-  hook.converged = [&] { return ratio < rs.force_rtol && ke / energy_scale < rs.ke_rtol; };
+  // Relaxation as a filling (-relax_fill_layers N): the bed goes in as N lifts by initial height,
+  // bottom up, each added (stress-free, where it was built) once the ones below have settled.
+  // Every lift pushes the bed below it down along the walls and so mobilises the wall friction,
+  // as filling does in a real silo; loaded all at once, an elastic bed mostly sticks to the
+  // walls (doc/relaxation.md).
+  double marker_lo = 1e300, marker_hi = -1e300;
+  for (std::size_t i = 0; i < ps0.n_owned; ++i)
+    if (ps0.kind[i] == Kind::Material)
+      marker_lo = std::min(marker_lo, ps0.marker[i]), marker_hi = std::max(marker_hi, ps0.marker[i]);
+  MPI_Allreduce(MPI_IN_PLACE, &marker_lo, 1, MPI_DOUBLE, MPI_MIN, comm);
+  MPI_Allreduce(MPI_IN_PLACE, &marker_hi, 1, MPI_DOUBLE, MPI_MAX, comm);
+  auto lift_top = [&](long k) {
+    return k >= rs.fill_layers ? 1e300 : marker_lo + (marker_hi - marker_lo) * static_cast<double>(k) / rs.fill_layers;
+  };
+  long lift = 1;
+  res.layers = rs.fill_layers;
+  ParticleSet<D> held;
+  if (rs.fill_layers > 1)
+    sim.hold_back([&](const ParticleSet<D>& p, std::size_t i) { return p.kind[i] == Kind::Material && p.marker[i] > lift_top(1); },
+                  held);
+  hook.converged = [&] {
+    if (!(ratio < rs.force_rtol && ke / energy_scale < rs.ke_rtol)) return false;
+    if (lift >= rs.fill_layers) return true;
+    ++lift;
+    sim.put_back([&](const ParticleSet<D>& p, std::size_t i) { return p.marker[i] <= lift_top(lift); }, held);
+    if (rs.monitor_every > 0)
+      PetscPrintf(comm, "  relaxation: lift %ld of %ld added at iteration %zu\n", lift, rs.fill_layers, history.size());
+    return false;
+  };
   hook.monitor = [&](long step, bool final) {
     if (step == 0 || history.empty()) return;
     const bool due = rs.monitor_every > 0 && (step == 1 || step % rs.monitor_every == 0);
@@ -259,9 +287,10 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
                   rs.ke_rtol);
     throw RunError(buf);
   }
-  PetscPrintf(comm, "  relaxation converged in %ld iterations, pseudo-time %.4g s, wall %.2f s: "
+  PetscPrintf(comm, "  relaxation converged in %ld iterations%s, pseudo-time %.4g s, wall %.2f s: "
               "|F_unbalanced|/|m g| = %.3e, KE = %.3e J (KE/MgH %.3e)%s\n",
-              res.iterations, res.pseudo_time, res.wall_seconds, res.force_ratio, res.kinetic_energy, res.ke_ratio,
+              res.iterations, rs.fill_layers > 1 ? (" (" + std::to_string(rs.fill_layers) + " lifts)").c_str() : "",
+              res.pseudo_time, res.wall_seconds, res.force_ratio, res.kinetic_energy, res.ke_ratio,
               kinetic ? (", " + std::to_string(resets) + " kinetic-energy resets").c_str() : "");
   return res;
 }

@@ -165,6 +165,45 @@ class Simulation {
     removed_count_ += counts[0];
     return counts[1];
   }
+  /// Move the owned particles for which pred(particles, i) is true into `held`, without
+  /// counting them as discharged, and back again with put_back: relaxation as a filling keeps
+  /// the lifts above the settling one out of the simulation. Collective.
+  template <class Pred>
+  void hold_back(Pred&& pred, ParticleSet<D>& held) {
+    ps_.resize(ps_.n_owned);
+    std::vector<std::size_t> keep;
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (pred(static_cast<const ParticleSet<D>&>(ps_), i))
+        held.push_back_from(ps_, i);
+      else
+        keep.push_back(i);
+    }
+    ps_.permute(0, keep);
+    ps_.resize(keep.size());
+    ps_.n_owned = keep.size();
+    held.n_owned = held.size();
+    lists_valid_ = false;
+    keep_reference_ = true;
+  }
+  /// Put back the held particles for which pred(held, i) is true (at their held positions).
+  template <class Pred>
+  void put_back(Pred&& pred, ParticleSet<D>& held) {
+    ps_.resize(ps_.n_owned);
+    ParticleSet<D> still;
+    for (std::size_t i = 0; i < held.size(); ++i) {
+      if (pred(static_cast<const ParticleSet<D>&>(held), i)) {
+        for (int d = 0; d < D; ++d) held.x_ref[d][i] = held.x[d][i];
+        ps_.push_back_from(held, i);
+      } else {
+        still.push_back_from(held, i);
+      }
+    }
+    still.n_owned = still.size();
+    held = std::move(still);
+    ps_.n_owned = ps_.size();
+    lists_valid_ = false;
+    keep_reference_ = true;
+  }
   /// Measured load imbalance: max over ranks of work / mean work.
   double imbalance() const;
   /// Repartition if the imbalance exceeds the threshold; returns particles moved (0: none).
