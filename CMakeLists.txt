@@ -53,6 +53,7 @@ add_library(gransph_lib
   src/scene/model.cpp
   src/parallel/decomposition.cpp
   src/parallel/halo.cpp
+  src/io/output_dir.cpp
   src/io/time_series.cpp
   src/io/particle_output.cpp
   src/io/checkpoint.cpp

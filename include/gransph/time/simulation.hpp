@@ -40,7 +40,6 @@ struct MemoryUse {
   double neighbour_lists = 0.0;  // Verlet lists
   double cells = 0.0;            // cell index
   double pair_passes = 0.0;      // per-particle arrays of the rates and force passes
-  double total() const { return particles + neighbour_lists + cells + pair_passes; }
 };
 
 /// Global (all-rank) summary of the state, for time series and end conditions.
