@@ -38,35 +38,49 @@ struct ParticleSet {
   /// reordering and checkpoints must carry).
   template <class F>
   void for_each_field(F&& f) {
-    for_each_field_of(*this, [&](auto& field) { f(field); });
+    for_each_member([&](auto member) { visit_arrays(this->*member, f); });
   }
 
   /// Copy particle j of `other` to the end of this set.
-  void push_back_from(ParticleSet& other, std::size_t j) {
-    std::vector<void*> dst;
-    for_each_field([&](auto& field) { dst.push_back(&field); });
-    std::size_t k = 0;
-    other.for_each_field([&](auto& field) {
-      using V = std::decay_t<decltype(field)>;
-      static_cast<V*>(dst[k++])->push_back(field[j]);
+  void push_back_from(const ParticleSet& other, std::size_t j) {
+    for_each_member([&](auto member) {
+      auto& mine = this->*member;
+      const auto& theirs = other.*member;
+      if constexpr (is_vector<std::decay_t<decltype(mine)>>::value) {
+        mine.push_back(theirs[j]);
+      } else {
+        for (std::size_t c = 0; c < mine.size(); ++c) mine[c].push_back(theirs[c][j]);
+      }
     });
   }
 
  private:
+  template <class T>
+  struct is_vector : std::false_type {};
+  template <class T>
+  struct is_vector<std::vector<T>> : std::true_type {};
+  // A member is one array or a fixed set of arrays (the components of a vector or tensor).
+  template <class M, class F>
+  static void visit_arrays(M& m, F& f) {
+    if constexpr (is_vector<std::decay_t<M>>::value)
+      f(m);
+    else
+      for (auto& c : m) f(c);
+  }
   // The one list of the fields: every visitor goes through it.
-  template <class Set, class F>
-  static void for_each_field_of(Set& p, F&& f) {
-    f(p.gid);
-    f(p.kind);
-    for (auto& c : p.x) f(c);
-    for (auto& c : p.x_ref) f(c);
-    for (auto& c : p.v) f(c);
-    for (auto& c : p.n) f(c);
-    f(p.mass);
-    f(p.rho);
-    for (auto& c : p.s) f(c);
-    f(p.plastic_strain);
-    f(p.marker);
+  template <class F>
+  static void for_each_member(F&& f) {
+    f(&ParticleSet::gid);
+    f(&ParticleSet::kind);
+    f(&ParticleSet::x);
+    f(&ParticleSet::x_ref);
+    f(&ParticleSet::v);
+    f(&ParticleSet::n);
+    f(&ParticleSet::mass);
+    f(&ParticleSet::rho);
+    f(&ParticleSet::s);
+    f(&ParticleSet::plastic_strain);
+    f(&ParticleSet::marker);
   }
 
  public:
