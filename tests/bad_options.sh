@@ -28,6 +28,9 @@ check() {
 }
 check -particle_spacing -particle_spacing -0.01
 check -relax_fill_layers -relax -relax_fill_layers 0
+# An options file naming another that cannot be read: one line naming both, not PETSc's trace.
+printf -- "-options_file %s/missing_nested.opts\n" "$work" > "$work/outer.opts"
+check missing_nested.opts -options_file "$work/outer.opts"
 check -particle_spacing -particle_spacing abc
 check -material_friction_angle -material_friction_angle 95
 check -material_friction_angle -material_friction_angle 0
