@@ -130,25 +130,13 @@ class Simulation {
   /// added to the tally. Collective; returns the global number removed.
   template <class Pred>
   std::int64_t remove_particles(Pred&& pred) {
-    std::vector<std::size_t> keep;
-    keep.reserve(ps_.n_owned);
+    ParticleSet<D> removed;
+    extract_particles(pred, removed);
     double mass = 0.0;
-    std::int64_t material = 0, removed = 0;
-    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-      if (pred(static_cast<const ParticleSet<D>&>(ps_), i)) {
-        ++removed;
-        if (ps_.kind[i] == Kind::Material) mass += ps_.mass[i], ++material;
-      } else {
-        keep.push_back(i);
-      }
-    }
-    if (removed > 0) {
-      ps_.resize(ps_.n_owned);
-      ps_.permute(0, keep);
-      ps_.resize(keep.size());
-      ps_.n_owned = keep.size();
-    }
-    std::int64_t any = removed;
+    std::int64_t material = 0;
+    for (std::size_t i = 0; i < removed.size(); ++i)
+      if (removed.kind[i] == Kind::Material) mass += removed.mass[i], ++material;
+    std::int64_t any = static_cast<std::int64_t>(removed.size());
     MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_INT64_T, MPI_SUM, comm_);
     if (any > 0) {
       // Indices changed: rebuild the lists, from the same reference positions, so the result
@@ -157,7 +145,7 @@ class Simulation {
       keep_reference_ = true;
     }
     double m_sum = mass;
-    std::int64_t counts[2] = {material, removed};
+    std::int64_t counts[2] = {material, static_cast<std::int64_t>(removed.size())};
     MPI_Allreduce(MPI_IN_PLACE, &m_sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
     MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_SUM, comm_);
     removed_mass_ += m_sum;
@@ -169,18 +157,7 @@ class Simulation {
   /// the lifts above the settling one out of the simulation. Collective.
   template <class Pred>
   void hold_back(Pred&& pred, ParticleSet<D>& held) {
-    ps_.resize(ps_.n_owned);
-    std::vector<std::size_t> keep;
-    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-      if (pred(static_cast<const ParticleSet<D>&>(ps_), i))
-        held.push_back_from(ps_, i);
-      else
-        keep.push_back(i);
-    }
-    ps_.permute(0, keep);
-    ps_.resize(keep.size());
-    ps_.n_owned = keep.size();
-    held.n_owned = held.size();
+    extract_particles(pred, held);
     lists_valid_ = false;
     keep_reference_ = true;
   }
@@ -218,6 +195,28 @@ class Simulation {
   }
 
  private:
+  /// Move the owned particles for which pred(particles, i) is true to the end of `out`, keeping
+  /// the others in order. If any moved, the ghosts are dropped too (the rebuild that must follow
+  /// makes them again).
+  template <class Pred>
+  void extract_particles(Pred& pred, ParticleSet<D>& out) {
+    std::vector<std::size_t> keep;
+    keep.reserve(ps_.n_owned);
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (pred(static_cast<const ParticleSet<D>&>(ps_), i))
+        out.push_back_from(ps_, i);
+      else
+        keep.push_back(i);
+    }
+    if (keep.size() != ps_.n_owned) {
+      ps_.resize(ps_.n_owned);
+      ps_.permute(0, keep);
+      ps_.resize(keep.size());
+      ps_.n_owned = keep.size();
+    }
+    out.n_owned = out.size();
+  }
+
   double stable_dt() const;
   void check_state();
   /// Kinetic energy minus the gravitational energy released since the particles' initial
