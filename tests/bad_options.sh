@@ -35,6 +35,7 @@ check -particle_spacing -particle_spacing abc
 check -material_friction_angle -material_friction_angle 95
 check -material_friction_angle -material_friction_angle 0
 check -material_poisson_ratio -material_poisson_ratio 0.5
+check -ring_split_area -ring_split_area 0.9
 check -material_poisson_ratio -material_poisson_ratio -1.2
 check -particle_spacng -particle_spacng 0.01
 check -kernel_type -kernel_type gaussian

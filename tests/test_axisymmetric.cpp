@@ -6,11 +6,14 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <numbers>
+#include <set>
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/scene/model.hpp"
 #include "gransph/scene/silo.hpp"
+#include "gransph/scene/silo_control.hpp"
 #include "gransph/time/simulation.hpp"
 
 using namespace gransph;
@@ -89,3 +92,82 @@ TEST(Axisymmetric, ColumnAtRestContinuityDensityFlatToTheAxis) { check(DensityMe
 // h = 1.3 dx, the same everywhere, which also offsets the stress by a few per cent); what is
 // tested here is that it is flat up to the axis.
 TEST(Axisymmetric, ColumnAtRestSummationDensityFlatToTheAxis) { check(DensityMethod::Summation, 0.015, false); }
+
+namespace {
+
+struct ChannelResolution {
+  double max_section = 0.0, mean_section = 0.0;  // ring cross-sections over the outlet / dx^2
+  double mass_balance = 0.0;                       // |in silo + discharged - initial| / initial
+  double discharged = 0.0;                         // kg
+  std::int64_t splits = 0;
+  bool ids_unique = true;
+};
+
+/// A small axisymmetric silo discharging for 1 s; the rings over the outlet measured at the end.
+ChannelResolution discharge(double split_area) {
+  Settings s = cylinder_at_rest(DensityMethod::Continuity);
+  s.model = Model::Axisymmetric;
+  s.silo.height = 1.0;
+  s.silo.fill_height = 0.8;
+  s.silo.outlet_width = 0.3;
+  s.silo.open_time = 0.02;
+  s.silo.particles_interval = 0.0;
+  s.geostatic = true;
+  s.damping = 20.0;
+  s.damping_end = 0.02;
+  s.wall = WallCondition::Coulomb;
+  s.wall_friction = 0.49;
+  s.ring_split_area = split_area;
+  Simulation<Axisymmetric, WendlandC2<2>> sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);
+  SiloControl<2> silo(s, MPI_COMM_SELF);
+  sim.set_outflow_level(silo.geometry().removal_level());
+  sim.set_outlet_level(0.0);
+  const double initial = sim.diagnostics().mass;
+  while (sim.time() < 1.0) {
+    sim.step();
+    silo.after_step(sim);
+  }
+  const auto& ps = sim.particles();
+  ChannelResolution c;
+  const double dx = s.spacing;
+  int n = 0;
+  std::set<std::int64_t> ids;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    c.ids_unique = c.ids_unique && ids.insert(ps.gid[i]).second;
+    if (ps.kind[i] != Kind::Material || ps.x[1][i] < 0.0 || ps.x[0][i] > 0.5 * s.silo.outlet_width) continue;
+    const double r = std::max(ps.x[0][i], 0.5 * dx);
+    const double section = ps.mass[i] / (2.0 * std::numbers::pi * r * ps.rho[i]) / (dx * dx);
+    c.max_section = std::max(c.max_section, section);
+    c.mean_section += section;
+    ++n;
+  }
+  c.mean_section /= std::max(n, 1);
+  c.discharged = sim.clock().removed_mass;
+  c.mass_balance = std::abs(sim.diagnostics().mass + c.discharged - initial) / initial;
+  c.splits = sim.split_count();
+  std::printf("axisymmetric discharge, -ring_split_area %g: %lld splits, %d rings over the outlet, cross-section "
+              "mean %.3f max %.3f dx^2; %.2f kg out; mass balance %.2e\n",
+              split_area, static_cast<long long>(c.splits), n, c.mean_section, c.max_section, c.discharged,
+              c.mass_balance);
+  return c;
+}
+
+}  // namespace
+
+// Rings that converge on the axis keep their mass while their circumference shrinks: their
+// cross-section grows and the particles thin out over the outlet (the thesis's Fig. 13) until
+// the flow arrests. Splitting keeps the rings over the outlet at the lattice's resolution.
+TEST(Axisymmetric, DischargeSplitsRingsSoTheFlowChannelDoesNotThinOut) {
+  const auto thinning = discharge(0.0);
+  const auto split = discharge(1.6);
+  EXPECT_EQ(thinning.splits, 0);
+  EXPECT_GT(thinning.max_section, 3.0) << "without splitting the channel should thin out (the failure shown)";
+  EXPECT_GT(thinning.mean_section, 1.4);
+  EXPECT_GT(split.splits, 0);
+  EXPECT_LT(split.max_section, 2.0);
+  EXPECT_LT(split.mean_section, 1.3);
+  EXPECT_TRUE(split.ids_unique);
+  EXPECT_LT(split.mass_balance, 1e-12);
+  EXPECT_LT(thinning.mass_balance, 1e-12);
+  EXPECT_GT(split.discharged, 0.0);
+}

@@ -220,3 +220,68 @@ TEST(PairingInstability, CubicAtLargeHPairsWendlandDoesNot) {
 }
 
 }  // namespace
+
+namespace {
+
+/// A free block of cohesionless material, 20 x 20 particles, without gravity, that starts
+/// dilated to 97% of rho0 and is compressed uniformly at a constant strain rate. Returns the
+/// mean pressure of the inner particles, with their mean density, when the mean density first
+/// reaches each of `densities` (fractions of rho0).
+std::vector<std::pair<double, double>> compress_loose_block(double loose_density, const std::vector<double>& densities) {
+  Settings s = test::bui_column(0.01);
+  s.gravity = 0.0;
+  s.material.loose_density = loose_density;
+  s.write_output = false;
+  const double dx = s.spacing, rho0 = s.material.density, rate = 2.0;  // 1/s, compressive
+  Scene<2> scene;
+  std::int64_t id = 0;
+  for (int a = 0; a < 20; ++a)
+    for (int b = 0; b < 20; ++b) {
+      const std::array<double, 2> p = {(a - 9.5) * dx, (b - 9.5) * dx};
+      scene.particles.push_back(id++, Kind::Material, p, 0.97 * rho0 * dx * dx, 0.97 * rho0, p[1]);
+      for (int d = 0; d < 2; ++d) scene.particles.v[d].back() = -rate * p[d];
+      ++scene.n_material;
+    }
+  scene.lo = {-1.0, -1.0};
+  scene.hi = {1.0, 1.0};
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, std::move(scene), MPI_COMM_SELF);
+  std::vector<std::pair<double, double>> out;
+  for (std::size_t next = 0; next < densities.size();) {
+    sim.step();
+    // Hold the imposed compression (the block has no walls to drive it).
+    auto& ps = sim.particles();
+    double p = 0.0, rho = 0.0;
+    int n = 0;
+    for (std::size_t i = 0; i < ps.n_owned; ++i) {
+      for (int d = 0; d < 2; ++d) ps.v[d][i] = -rate * ps.x[d][i];
+      if (std::abs(ps.x[0][i]) > 5 * dx || std::abs(ps.x[1][i]) > 5 * dx) continue;
+      p -= (ps.s[0][i] + ps.s[1][i] + ps.s[2][i]) / 3.0;
+      rho += ps.rho[i];
+      ++n;
+    }
+    if (rho / n >= densities[next] * rho0) out.emplace_back(p / n, rho / n / rho0), ++next;
+  }
+  return out;
+}
+
+}  // namespace
+
+// A cohesionless bed dilated beyond its loosest packing has no contacts: it carries no stress
+// until compacted back. The rate law alone gives the loose network the dense bed's stiffness
+// at once, and with it arches of loose material over a silo outlet (doc/engine.md).
+TEST(LooseMaterial, CarriesNoStressUntilRecompacted) {
+  const std::vector<double> at = {0.98, 0.995, 1.0};
+  const auto loose = compress_loose_block(0.99, at), stiff = compress_loose_block(0.0, at);
+  const double K = test::bui_column(0.01).material.bulk_modulus();
+  for (std::size_t k = 0; k < at.size(); ++k)
+    std::printf("loose block at rho/rho0 = %.4f: pressure %.4g Pa with -material_loose_density 0.99, "
+                "%.4g Pa without\n", loose[k].second, loose[k].first, stiff[k].first);
+  EXPECT_EQ(loose[0].first, 0.0) << "below the loose density the grains are apart";
+  EXPECT_GT(stiff[0].first, 0.005 * K) << "without the threshold a loose block is as stiff as a dense one";
+  // Past the threshold the bed is stiff again: the pressure follows K times the compaction
+  // since 0.99 rho0 (ln(rho / 0.99 rho0), to 30% with the block's free edges).
+  for (std::size_t k = 1; k < at.size(); ++k) {
+    const double expected = K * std::log(loose[k].second / 0.99);
+    EXPECT_NEAR(loose[k].first, expected, 0.3 * expected);
+  }
+}

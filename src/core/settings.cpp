@@ -172,6 +172,9 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
            s.material.model);
   r.real("-density_floor", "Lowest density, as a fraction of rho0, in a dilute stream (0 = no floor) (-)",
          s.density_floor);
+  r.real("-ring_split_area",
+         "Axisymmetric: split a ring whose cross-section m/(2 pi r rho) exceeds this many dx^2 (0 = never) (-)",
+         s.ring_split_area);
   r.real("-material_density", "Bulk density rho0 (kg/m^3)", s.material.density);
   r.real("-material_shear_modulus", "Shear modulus G (Pa)", s.material.shear_modulus);
   r.real("-material_poisson_ratio", "Poisson's ratio nu (-)", s.material.poisson_ratio);
@@ -182,6 +185,9 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   c2_set = c2 != s.material.dp_c2;
   s.material.dp_c1 = c1;
   s.material.dp_c2 = c2;
+  r.real("-material_loose_density",
+         "Cohesionless material below this fraction of rho0: grains apart, no stress until recompacted (0 = off) (-)",
+         s.material.loose_density);
   r.real("-material_friction_angle", "Friction angle phi (degrees); sets c1, c2 from phi, c", phi);
   r.real("-material_cohesion", "Cohesion c (Pa), used with -material_friction_angle", cohesion);
   r.choice("-material_dp_fit", "Mohr-Coulomb match for phi, c: compression|plane_strain",
@@ -390,6 +396,10 @@ void validate(const Settings& s) {
     bad("-artificial_stress_exponent", std::to_string(s.artificial_stress_exponent) + " is outside [1, 8]");
   if (s.artificial_stress > 1.0) bad("-artificial_stress", fmt(s.artificial_stress) + " is above 1");
   if (!(s.density_floor >= 0.0 && s.density_floor < 1.0)) bad("-density_floor", fmt(s.density_floor) + " is outside [0, 1)");
+  if (!(s.material.loose_density >= 0.0 && s.material.loose_density < 1.0))
+    bad("-material_loose_density", fmt(s.material.loose_density) + " is outside [0, 1)");
+  if (!(s.ring_split_area == 0.0 || (s.ring_split_area >= 1.2 && s.ring_split_area <= 10.0)))
+    bad("-ring_split_area", fmt(s.ring_split_area) + " is neither 0 (off) nor in [1.2, 10]");
   if (s.stress_filter_every < 0) bad("-stress_filter_every", "must be >= 0");
   if (!(s.gravity >= 0.0)) bad("-gravity", fmt(s.gravity) + " must be >= 0");
   if (!(s.wall_friction >= 0.0)) bad("-wall_friction", fmt(s.wall_friction) + " must be >= 0");

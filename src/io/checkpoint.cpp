@@ -149,6 +149,7 @@ void write_checkpoint(const std::string& path, const Settings& s, const Scene<D>
     attr("rebalances", clock.rebalances);
     attr("removed_mass", clock.removed_mass);
     attr("removed_count", clock.removed_count);
+    attr("split_count", clock.split_count);
     attr("peak_kinetic_energy", extras.peak_kinetic_energy);
     attr("scene_state", extras.scene_state);
 
@@ -249,6 +250,8 @@ Scene<D> read_checkpoint(const std::string& path, const Settings& s, MPI_Comm co
   need("rebalances", h.clock.rebalances);
   need("removed_mass", h.clock.removed_mass);
   need("removed_count", h.clock.removed_count);
+  // Written since rings can split; a checkpoint without it comes from a run that split none.
+  if (!h5::read_attr(f, "split_count", h.clock.split_count)) h.clock.split_count = 0;
   need("peak_kinetic_energy", h.extras.peak_kinetic_energy);
   need("scene_state", h.extras.scene_state);
   h.clock.step = static_cast<long>(step);

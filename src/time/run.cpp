@@ -250,7 +250,7 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
                    "mean_neighbours: %.4g\npeak_memory_bytes_per_particle: %.4g\n"
                    "marginal_memory_bytes_per_particle: %.4g\nmemory_bytes_per_particle_state: %.4g\n"
                    "memory_bytes_per_particle_neighbour_lists: %.4g\nmemory_bytes_per_particle_cells: %.4g\n"
-                   "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\n",
+                   "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\nrings_split: %lld\n",
                    Geo::name, s.scene.c_str(), size, sim.step_count(), sim.time(), out.stop_reason.c_str(),
                    out.wall_seconds, out.particle_steps_per_core_second,
                    static_cast<long long>(out.final_state.n_material), out.runout, out.final_height,
@@ -258,7 +258,8 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
                    static_cast<long long>(out.rebalances), out.mean_neighbours,
                    out.peak_memory_per_particle, out.marginal_memory_per_particle, out.memory_per_particle.particles,
                    out.memory_per_particle.neighbour_lists, out.memory_per_particle.cells,
-                   out.memory_per_particle.pair_passes, sim.rebuild_count());
+                   out.memory_per_particle.pair_passes, sim.rebuild_count(),
+                   static_cast<long long>(sim.split_count()));
       if (out.silo) {
         const auto& r = *out.silo;
         std::fprintf(f, "initial_mass_kg: %.6g\ndischarged_mass_kg: %.6g\nresidual_mass_kg: %.6g\n"

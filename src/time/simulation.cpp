@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
+#include <algorithm>
 #include <string>
 
 #include "gransph/core/error.hpp"
@@ -52,8 +54,11 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   stress_fields_.push_back(&ps_.rho);
   scene_.lo = scene.lo;
   scene_.hi = scene.hi;
-  scene_.n_material = scene.n_material;
-  scene_.n_wall = scene.n_wall;
+  // A scene is built on rank 0 (a restart's counts come to every rank): all ranks take them.
+  std::int64_t counts[2] = {scene.n_material, scene.n_wall};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_MAX, comm_);
+  scene_.n_material = counts[0];
+  scene_.n_wall = counts[1];
   scene_.fill_height = scene.fill_height;
   ps_.n_owned = ps_.size();
   ps_.shrink_to_fit();
@@ -145,6 +150,68 @@ void Simulation<Geo, Kernel>::remove_escaped_outflow() {
 }
 
 template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::split_rings() {
+  if constexpr (Geo::axisymmetric) {
+    const double dx = settings_.spacing, limit = settings_.ring_split_area * dx * dx;
+    if (limit <= 0.0) return;
+    std::vector<std::size_t> parents;
+    std::vector<std::int64_t> parent_ids;
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (ps_.kind[i] != Kind::Material) continue;
+      // The cross-section is the ring's planar mass over its density. Within half a spacing of
+      // the axis a ring's section spans the axis and m / r no longer measures it.
+      const double r = std::max(std::abs(ps_.x[0][i]), 0.5 * dx);
+      if (ps_.mass[i] / (2.0 * std::numbers::pi * r * ps_.rho[i]) > limit) {
+        parents.push_back(i);
+        parent_ids.push_back(ps_.gid[i]);
+      }
+    }
+    // New ids follow the global order of the parents' ids: the same on any number of ranks.
+    int ranks = 1;
+    MPI_Comm_size(comm_, &ranks);
+    std::vector<int> counts(ranks), offsets(ranks, 0);
+    int mine = static_cast<int>(parents.size());
+    MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+    for (int k = 1; k < ranks; ++k) offsets[k] = offsets[k - 1] + counts[k - 1];
+    const int total = offsets[ranks - 1] + counts[ranks - 1];
+    if (total == 0) return;
+    std::vector<std::int64_t> all(total);
+    MPI_Allgatherv(parent_ids.data(), mine, MPI_INT64_T, all.data(), counts.data(), offsets.data(), MPI_INT64_T,
+                   comm_);
+    std::sort(all.begin(), all.end());
+    // The scene's ids are 0 .. n_material + n_wall - 1; new ones follow, one per split so far.
+    const std::int64_t first_id = scene_.n_material + scene_.n_wall + split_count_;
+    for (std::size_t p : parents) {
+      const std::size_t i = p;
+      const double r = ps_.x[0][i];
+      const double area = ps_.mass[i] / (2.0 * std::numbers::pi * std::max(std::abs(r), 0.5 * dx) * ps_.rho[i]);
+      // Halves side by side along the motion (converging flow stretches a ring along its path),
+      // vertically when at rest or when a half would cross the axis.
+      double e[2] = {0.0, 1.0};
+      const double speed = std::hypot(ps_.v[0][i], ps_.v[1][i]);
+      const double offset = 0.25 * std::sqrt(area);
+      if (speed > 0.0) e[0] = ps_.v[0][i] / speed, e[1] = ps_.v[1][i] / speed;
+      if (r - offset * std::abs(e[0]) < 0.25 * dx) e[0] = 0.0, e[1] = 1.0;
+      const std::size_t j = ps_.size();
+      ps_.push_back_from(ps_, i);
+      ps_.gid[j] = first_id + (std::lower_bound(all.begin(), all.end(), ps_.gid[i]) - all.begin());
+      for (int d = 0; d < 2; ++d) {
+        ps_.x[d][i] += offset * e[d];
+        ps_.x[d][j] -= offset * e[d];
+        ps_.x_ref[d][i] = ps_.x[d][i];
+        ps_.x_ref[d][j] = ps_.x[d][j];
+      }
+      // Each half keeps the ring's density and section: its mass scales with its radius.
+      const double m = ps_.mass[i];
+      ps_.mass[i] = 0.5 * m * ps_.x[0][i] / r;
+      ps_.mass[j] = m - ps_.mass[i];
+    }
+    ps_.n_owned = ps_.size();
+    split_count_ += total;
+  }
+}
+
+template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   const auto& ev = log_events();
   ps_.resize(ps_.n_owned);
@@ -153,6 +220,7 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   if (reset_reference) {
     for (int d = 0; d < D; ++d) ps_.x_ref[d] = ps_.x[d];
     remove_outflow();
+    split_rings();
   }
   {
     LogScope ls(ev.migrate);
@@ -244,6 +312,11 @@ void Simulation<Geo, Kernel>::step() {
   }
   const double K = settings_.material.bulk_modulus();
   const double rho_floor = settings_.density_floor * settings_.material.density;
+  // Only a cohesionless granular material falls apart when dilated; a solid or a cohesive
+  // material carries the tension instead.
+  const double rho_loose = settings_.material.carries_tension()
+                               ? 0.0
+                               : settings_.material.loose_density * settings_.material.density;
   {
     LogScope ls(ev.walls);
     extrapolate_to_walls(ps_, neighbours_, kernel_, settings_.wall, settings_.gravity,
@@ -285,6 +358,13 @@ void Simulation<Geo, Kernel>::step() {
       // the volume that of a loosely packed grain.
       const double rho = std::max(summation ? r.rho_sum : ps_.rho[i] * (1.0 - div * dt_), rho_floor);
       (defer_density ? next_rho_[i] : ps_.rho[i]) = rho;
+      if (rho < rho_loose) {
+        // Dilated past its loosest packing: the grains have parted and carry nothing until the
+        // material is compacted again (the rate law alone would give a loose network the
+        // stiffness of the dense bed, and with it arches of loose material).
+        for (int c = 0; c < 6; ++c) ps_.s[c][i] = 0.0;
+        return;
+      }
       double s[6];
       for (int c = 0; c < 6; ++c) s[c] = ps_.s[c][i];
       ps_.plastic_strain[i] += material_.update(s, L, dt_);

@@ -18,6 +18,7 @@ struct MaterialSettings {
   double poisson_ratio = 0.4;     // nu
   double dp_c1 = 1.05;            // q = c1 p + c2 (q: von Mises stress, p: pressure)
   double dp_c2 = 0.0;             // Pa
+  double loose_density = 0.99;    // below this fraction of rho0 the grains are apart: no stress (0: off)
 
   /// Whether the material can carry tensile stress (where SPH's tensile instability lives).
   bool carries_tension() const { return model == MaterialModel::Elastic || dp_c2 > 0.0; }
@@ -100,6 +101,8 @@ struct Settings {
   double neighbour_skin = 0.15;           // Verlet-list skin as a fraction of the kernel support
   DensityMethod density = DensityMethod::Continuity;
   double density_floor = 0.5;             // density never below this fraction of rho0 (0: off)
+  double ring_split_area = 1.6;           // axisymmetric: split a ring whose cross-section exceeds
+                                          // this many dx^2 (0: never)
   MaterialSettings material;
   double viscosity_alpha = 0.1;           // Monaghan artificial viscosity, linear term
   double viscosity_beta = 0.0;            // quadratic term

@@ -32,6 +32,7 @@ struct Clock {
   std::int64_t rebalances = 0;
   double removed_mass = 0.0;      // material removed through an outflow (kg), all ranks
   std::int64_t removed_count = 0; // material particles removed, all ranks
+  std::int64_t split_count = 0;   // axisymmetric rings split in two, all ranks (new ids follow from it)
 };
 
 /// Memory of one rank's main structures, in bytes.
@@ -81,7 +82,7 @@ class Simulation {
   long step_count() const { return step_; }
   double last_dt() const { return dt_; }
   Clock clock() const {
-    return Clock{time_, dt_, max_accel_, step_, rebalances_, removed_mass_, removed_count_};
+    return Clock{time_, dt_, max_accel_, step_, rebalances_, removed_mass_, removed_count_, split_count_};
   }
   void restore_clock(const Clock& c) {
     time_ = c.time;
@@ -91,6 +92,7 @@ class Simulation {
     rebalances_ = c.rebalances;
     removed_mass_ = c.removed_mass;
     removed_count_ = c.removed_count;
+    split_count_ = c.split_count;
     // The particles' x_ref are those of the interrupted run: rebuild the lists from them.
     lists_valid_ = false;
     keep_reference_ = true;
@@ -185,6 +187,8 @@ class Simulation {
   /// Repartition if the imbalance exceeds the threshold; returns particles moved (0: none).
   std::int64_t rebalance_if_needed();
   std::int64_t rebalance_count() const { return rebalances_; }
+  /// Rings split so far (axisymmetric; all ranks).
+  std::int64_t split_count() const { return split_count_; }
   const Scene<D>& scene_info() const { return scene_; }
   /// Material particle-steps done by all ranks since construction (collective): the work
   /// measure of throughput figures.
@@ -228,6 +232,9 @@ class Simulation {
   void rebuild_neighbours(bool reset_reference);
   void remove_outflow();
   void remove_escaped_outflow();
+  /// Axisymmetric: split each ring whose cross-section has grown beyond -ring_split_area dx^2
+  /// (a ring moving towards the axis keeps its mass while its circumference shrinks) in two.
+  void split_rings();
   /// Refresh ghost fields from their owners (MPI) and mirror images from their sources.
   void refresh_ghosts(const std::vector<std::vector<double>*>& fields);
   /// Add the geometric (hoop) terms of an axisymmetric model to the accelerations.
@@ -267,6 +274,7 @@ class Simulation {
   std::int64_t rebalances_ = 0;
   double removed_mass_ = 0.0;
   std::int64_t removed_count_ = 0;
+  std::int64_t split_count_ = 0;
   double material_steps_ = 0.0;
 };
 
