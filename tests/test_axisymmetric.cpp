@@ -171,3 +171,47 @@ TEST(Axisymmetric, DischargeSplitsRingsSoTheFlowChannelDoesNotThinOut) {
   EXPECT_LT(thinning.mass_balance, 1e-12);
   EXPECT_GT(split.discharged, 0.0);
 }
+
+namespace {
+
+/// A ring of pellets around an empty core: the material between r = 0.2 m and the wall of a
+/// Ø 1 m cylinder, 0.6 m deep, at its elastic at-rest stress, let go. Returns the fraction of
+/// the material mass that has slumped into the core (r < 0.15 m) after `time` seconds.
+double rathole_slump(double time) {
+  Settings s = cylinder_at_rest(DensityMethod::Continuity);
+  s.model = Model::Axisymmetric;
+  s.silo.fill_height = 0.6;
+  s.geostatic = true;
+  s.damping = 0.0;
+  s.wall = WallCondition::Coulomb;
+  s.wall_friction = 0.49;
+  Scene<2> scene = build_silo<2>(s, 0);
+  // Empty the core: a rathole's vertical face, which a cohesionless material cannot hold.
+  auto& ps = scene.particles;
+  ParticleSet<2> kept;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == Kind::Wall || ps.x[0][i] > 0.2) kept.push_back_from(ps, i);
+  kept.n_owned = kept.size();
+  ps = std::move(kept);
+  Simulation<Axisymmetric, WendlandC2<2>> sim(s, std::move(scene), MPI_COMM_SELF);
+  while (sim.time() < time) sim.step();
+  double core = 0.0, all = 0.0;
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) {
+    if (sim.particles().kind[i] != Kind::Material) continue;
+    all += sim.particles().mass[i];
+    if (sim.particles().x[0][i] < 0.15) core += sim.particles().mass[i];
+  }
+  return core / all;
+}
+
+}  // namespace
+
+// On the inner face of a rathole the one-sided pair sum pushes each compressed ring off the
+// face and the hoop force (-sigma_tt B) pushes it back: with full hoop terms there, the rings
+// stood in hoop compression and silos stopped with a vertical-walled hole over the outlet.
+// With the hoop terms faded out at free surfaces the face slumps, as cohesionless material must.
+TEST(Axisymmetric, RatholeFaceOfCohesionlessMaterialSlumps) {
+  const double slumped = rathole_slump(0.5);
+  std::printf("rathole face: %.1f%% of the mass has slumped into the core after 0.5 s\n", 100.0 * slumped);
+  EXPECT_GT(slumped, 0.02);
+}

@@ -104,7 +104,7 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
         const bool in = live && r2 < r2max;
         const double r = std::sqrt(r2);
         const double F = in ? kern.F_inside(r) : 0.0;
-        if constexpr (summation) {
+        if constexpr (summation || Geo::axisymmetric) {
           const double mw = in ? Geo::pair_mass(mass[j], X[0][j]) * kern.W_inside(r) : 0.0;
           rho_l[l] += mw;
           unity_l[l] += mw / rho[j];
@@ -125,7 +125,7 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
     for (int c = 0; c < D * D; ++c) g[c] = sum_lanes(gl[c]);
     for (int a = 0; a < D; ++a)
       for (int b = 0; b < D; ++b) m[a * D + b] = b >= a ? sum_lanes(ml[a * D + b]) : sum_lanes(ml[b * D + a]);
-    const double rho_self = summation ? Geo::pair_mass(ps.mass[i], ps.x[0][i]) * self_w : 0.0;
+    const double rho_self = summation || Geo::axisymmetric ? Geo::pair_mass(ps.mass[i], ps.x[0][i]) * self_w : 0.0;
     const double rho_sum = rho_self + sum_lanes(rho_l);
     const double unity = rho_self / ps.rho[i] + sum_lanes(unity_l);
     const double hoop = sum_lanes(hoop_l);
@@ -142,7 +142,12 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
       // A particle with an incomplete neighbourhood (free surface, a falling stream) gets a
       // poor discrete factor; keep it within a band around 1/(rho r).
       const double analytic = 1.0 / (ps.rho[i] * std::max(std::abs(ps.x[0][i]), 0.1 * kernel.h));
-      rates.hoop = std::clamp(hoop, 0.25 * analytic, 1.5 * analytic);
+      // At a free surface (kernel sum below 0.9; 0.5-0.6 on a flat one) the hoop terms fade
+      // out. There the pair sum is one-sided and pushes a compressed ring off the surface, and a
+      // full hoop force would balance it: a ring on the inner face of a flow channel then
+      // stands in hoop compression, and a rathole that no cohesionless material can hold stays up.
+      const double complete = std::clamp((unity - 0.6) / 0.3, 0.0, 1.0);
+      rates.hoop = complete * std::clamp(hoop, 0.25 * analytic, 1.5 * analytic);
     }
     visit(i, rates);
   }
