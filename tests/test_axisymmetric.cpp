@@ -39,7 +39,13 @@ Settings cylinder_at_rest(DensityMethod density) {
 
 void check(DensityMethod density, double rho_tolerance, bool check_stress) {
   Settings s = cylinder_at_rest(density);
-  ASSERT_EQ(choose_model(s).model, Model::Quarter);  // auto; the axisymmetric model is asked for below
+  ASSERT_EQ(choose_model(s).model, Model::Axisymmetric);  // what auto picks for this scene
+  s.model = Model::Quarter;
+  ASSERT_EQ(choose_model(s).model, Model::Quarter);  // allowed when forced
+  s.silo.outlet_offset = 0.1;
+  s.model = Model::Auto;
+  ASSERT_EQ(choose_model(s).model, Model::Half);  // an eccentric outlet: one mirror plane
+  s.silo.outlet_offset = 0.0;
   s.model = Model::Axisymmetric;
   ASSERT_EQ(choose_model(s).model, Model::Axisymmetric);
   Simulation<Axisymmetric, WendlandC2<2>> sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);

@@ -36,10 +36,9 @@ ModelChoice choose_model(const Settings& s) {
                                        : "a box silo is not rotationally symmetric";
   }
   Model m = s.model;
-  // Auto prefers the exact mirror-plane models: the axisymmetric model is right for a bed at rest
-  // but not yet for discharge (rings moving inward thin out near the axis and the flow arrests,
-  // doc/models.md), so it is chosen only when asked for.
-  if (m == Model::Auto) m = quarter ? Model::Quarter : half ? Model::Half : Model::ThreeD;
+  // Auto takes the cheapest model the scene allows: a rotationally symmetric silo runs as rings
+  // (its discharge rate within 5% of the quarter and full 3D models, doc/models.md).
+  if (m == Model::Auto) m = axi ? Model::Axisymmetric : quarter ? Model::Quarter : half ? Model::Half : Model::ThreeD;
   auto refuse = [&](const char* what) {
     throw InputError(std::string("option -model: ") + what + " is not allowed here: " + why_not);
   };
