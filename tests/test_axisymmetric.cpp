@@ -221,3 +221,46 @@ TEST(Axisymmetric, RatholeFaceOfCohesionlessMaterialSlumps) {
   std::printf("rathole face: %.1f%% of the mass has slumped into the core after 0.5 s\n", 100.0 * slumped);
   EXPECT_GT(slumped, 0.02);
 }
+
+namespace {
+
+/// The column at rest of the tests above with one ring of the first column, half-way up, moved
+/// onto the axis (r = 1e-7 m). Returns the largest speed after 0.05 s, or -1 if the run blew up.
+double ring_on_the_axis(bool regularised) {
+  Settings s = cylinder_at_rest(DensityMethod::Continuity);
+  s.model = Model::Axisymmetric;
+  s.geostatic = true;
+  Scene<2> scene = build_silo<2>(s, 0);
+  auto& ps = scene.particles;
+  std::size_t moved = ps.size();
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (ps.kind[i] == Kind::Material && ps.x[0][i] < s.spacing && std::abs(ps.x[1][i] - 0.5) < 0.5 * s.spacing)
+      moved = i;
+  EXPECT_LT(moved, ps.size());
+  ps.x[0][moved] = ps.x_ref[0][moved] = 1e-7;
+  Simulation<Axisymmetric, WendlandC2<2>> sim(s, std::move(scene), MPI_COMM_SELF);
+  if (!regularised) Axisymmetric::axis_radius = 0.0;  // what the model did before
+  try {
+    while (sim.time() < 0.05) sim.step();
+  } catch (const std::exception& e) {
+    std::printf("ring on the axis, 1/r %s: %s\n", regularised ? "regularised" : "not regularised", e.what());
+    return -1.0;
+  }
+  const double vmax = sim.diagnostics().max_speed;
+  std::printf("ring on the axis, 1/r %s: largest speed %.3g m/s after 0.05 s\n",
+              regularised ? "regularised" : "not regularised", vmax);
+  return vmax;
+}
+
+}  // namespace
+
+// A ring that flows onto the axis keeps its mass as r -> 0. The model's 1/r factors are
+// regularised at h/4 (below the lattice's first ring, so the bed at rest never meets it); without
+// that, one such ring in a discharging Edinburgh silo flung its neighbour out at 2.6 km/s.
+TEST(Axisymmetric, RingOnTheAxisStaysBounded) {
+  const double unregularised = ring_on_the_axis(false);
+  const double regularised = ring_on_the_axis(true);
+  EXPECT_GE(regularised, 0.0) << "the run blew up";
+  EXPECT_LT(regularised, 0.5);
+  EXPECT_TRUE(unregularised < 0.0 || unregularised > 10.0 * regularised) << "the failure the regularisation removes";
+}

@@ -46,6 +46,7 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
       kernel_(settings.smoothing_length()),
       material_(settings.material) {
   mirrors_ = MirrorGhosts<D>(mirror_axes(settings));
+  if constexpr (Geo::axisymmetric) Geo::axis_radius = 0.25 * kernel_.h;
   // The fields each ghost refresh carries (the arrays are members of ps_: their addresses hold).
   for (auto& c : ps_.x) moving_fields_.push_back(&c);
   for (auto& c : ps_.v) moving_fields_.push_back(&c), wall_fields_.push_back(&c);

@@ -53,14 +53,21 @@ struct Axisymmetric {
   static constexpr int dim = 2;
   static constexpr bool axisymmetric = true;
   static constexpr const char* name = "axisymmetric";
-  static double pair_mass(double m, double r) { return m / (2.0 * std::numbers::pi * std::abs(r)); }
-  static double ring(double r) { return 2.0 * std::numbers::pi * std::abs(r); }
+  /// The radius in every 1/r of the model is at least this (m; set by the simulation to h/4,
+  /// below the lattice's first ring at dx/2, so a bed at rest never meets it). A ring that
+  /// flows onto the axis keeps its mass while r -> 0: unregularised, its planar mass m/(2 pi r)
+  /// and sigma/(2 pi r rho^2) grow without bound, and one such ring on the axis flung a
+  /// neighbour out at 2.6 km/s.
+  static inline double axis_radius = 0.0;
+  static double radius(double r) { return std::max(std::abs(r), axis_radius); }
+  static double pair_mass(double m, double r) { return m / (2.0 * std::numbers::pi * radius(r)); }
+  static double ring(double r) { return 2.0 * std::numbers::pi * radius(r); }
   /// Volumes m_j / (2 pi r_i rho_i): the velocity gradient that is the adjoint of the momentum
   /// equation's divergence, so stress power and kinetic energy balance (with the neighbour's
   /// own ring volume the two differ by r_j / r_i, which near the axis is far from 1).
   static double gradient_weight(double mj, double) { return mj; }
-  static double gradient_scale(double rho_i, double r_i) { return 1.0 / (2.0 * std::numbers::pi * std::abs(r_i) * rho_i); }
-  static double pair_ring(double ri, double rj) { return std::numbers::pi * (std::abs(ri) + std::abs(rj)); }
+  static double gradient_scale(double rho_i, double r_i) { return 1.0 / (2.0 * std::numbers::pi * radius(r_i) * rho_i); }
+  static double pair_ring(double ri, double rj) { return std::numbers::pi * (radius(ri) + radius(rj)); }
 };
 
 /// Index of the symmetric tensor component (a, b) in the 6-component storage
