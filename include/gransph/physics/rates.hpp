@@ -146,13 +146,8 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
       // out. There the pair sum is one-sided and pushes a compressed ring off the surface, and a
       // full hoop force would balance it: a ring on the inner face of a flow channel then
       // stands in hoop compression, and a rathole that no cohesionless material can hold stays up.
-      // Within a kernel support of the axis they stay whole, whatever the kernel sum: there the
-      // pair terms carry sigma_i / r_i, and only the hoop force balances that as r_i -> 0 (a
-      // ring in the dilute stream by the axis was flung out at 2.6 km/s without it).
-      const double support = Kernel::support * kernel.h, r = std::abs(ps.x[0][i]);
       const double complete = std::clamp((unity - 0.6) / 0.3, 0.0, 1.0);
-      const double by_axis = std::clamp((2.0 * support - r) / support, 0.0, 1.0);
-      rates.hoop = std::max(complete, by_axis) * std::clamp(hoop, 0.25 * analytic, 1.5 * analytic);
+      rates.hoop = complete * std::clamp(hoop, 0.25 * analytic, 1.5 * analytic);
     }
     visit(i, rates);
   }
