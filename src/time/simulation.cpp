@@ -2,9 +2,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <limits>
 #include <numbers>
-#include <algorithm>
 #include <string>
 
 #include "gransph/core/error.hpp"
@@ -182,8 +182,7 @@ void Simulation<Geo, Kernel>::split_rings() {
     std::sort(all.begin(), all.end());
     // The scene's ids are 0 .. n_material + n_wall - 1; new ones follow, one per split so far.
     const std::int64_t first_id = scene_.n_material + scene_.n_wall + split_count_;
-    for (std::size_t p : parents) {
-      const std::size_t i = p;
+    for (std::size_t i : parents) {
       const double r = ps_.x[0][i];
       const double area = ps_.mass[i] / (2.0 * std::numbers::pi * std::max(std::abs(r), 0.5 * dx) * ps_.rho[i]);
       // Halves side by side along the motion (converging flow stretches a ring along its path),
@@ -202,9 +201,10 @@ void Simulation<Geo, Kernel>::split_rings() {
         ps_.x_ref[d][i] = ps_.x[d][i];
         ps_.x_ref[d][j] = ps_.x[d][j];
       }
-      // Each half keeps the ring's density and section: its mass scales with its radius.
+      // Each half keeps the ring's density and section: its mass scales with its radius (halves
+      // side by side vertically share it equally, also on the axis itself).
       const double m = ps_.mass[i];
-      ps_.mass[i] = 0.5 * m * ps_.x[0][i] / r;
+      ps_.mass[i] = e[0] == 0.0 ? 0.5 * m : 0.5 * m * ps_.x[0][i] / r;
       ps_.mass[j] = m - ps_.mass[i];
     }
     ps_.n_owned = ps_.size();
