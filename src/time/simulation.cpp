@@ -106,27 +106,12 @@ bool Simulation<Geo, Kernel>::moved_beyond_skin() const {
 template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::remove_outflow() {
   if (outflow_level_ <= -1e299) return;
-  std::vector<std::size_t> keep;
-  keep.reserve(ps_.n_owned);
-  double mass = 0.0;
-  std::int64_t count = 0;
-  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-    if (ps_.kind[i] == Kind::Material && ps_.x[D - 1][i] < outflow_level_) {
-      mass += ps_.mass[i];
-      ++count;
-    } else {
-      keep.push_back(i);
-    }
-  }
-  if (count > 0) {
-    ps_.permute(0, keep);
-    ps_.resize(keep.size());
-    ps_.n_owned = keep.size();
-  }
-  MPI_Allreduce(MPI_IN_PLACE, &mass, 1, MPI_DOUBLE, MPI_SUM, comm_);
-  MPI_Allreduce(MPI_IN_PLACE, &count, 1, MPI_INT64_T, MPI_SUM, comm_);
-  removed_mass_ += mass;
-  removed_count_ += count;
+  auto below = [&](const ParticleSet<D>& ps, std::size_t i) {
+    return ps.kind[i] == Kind::Material && ps.x[D - 1][i] < outflow_level_;
+  };
+  ParticleSet<D> removed;
+  extract_particles(below, removed);
+  tally_removed(removed);
 }
 
 template <class Geo, class Kernel>
@@ -155,14 +140,16 @@ void Simulation<Geo, Kernel>::split_rings() {
   if constexpr (Geo::axisymmetric) {
     const double dx = settings_.spacing, limit = settings_.ring_split_area * dx * dx;
     if (limit <= 0.0) return;
+    // The cross-section is the ring's planar mass over its density. Within half a spacing of
+    // the axis a ring's section spans the axis and m / r no longer measures it.
+    auto section = [&](std::size_t i) {
+      return ps_.mass[i] / (2.0 * std::numbers::pi * std::max(std::abs(ps_.x[0][i]), 0.5 * dx) * ps_.rho[i]);
+    };
     std::vector<std::size_t> parents;
     std::vector<std::int64_t> parent_ids;
     for (std::size_t i = 0; i < ps_.n_owned; ++i) {
       if (ps_.kind[i] != Kind::Material) continue;
-      // The cross-section is the ring's planar mass over its density. Within half a spacing of
-      // the axis a ring's section spans the axis and m / r no longer measures it.
-      const double r = std::max(std::abs(ps_.x[0][i]), 0.5 * dx);
-      if (ps_.mass[i] / (2.0 * std::numbers::pi * r * ps_.rho[i]) > limit) {
+      if (section(i) > limit) {
         parents.push_back(i);
         parent_ids.push_back(ps_.gid[i]);
       }
@@ -183,8 +170,7 @@ void Simulation<Geo, Kernel>::split_rings() {
     // The scene's ids are 0 .. n_material + n_wall - 1; new ones follow, one per split so far.
     const std::int64_t first_id = scene_.n_material + scene_.n_wall + split_count_;
     for (std::size_t i : parents) {
-      const double r = ps_.x[0][i];
-      const double area = ps_.mass[i] / (2.0 * std::numbers::pi * std::max(std::abs(r), 0.5 * dx) * ps_.rho[i]);
+      const double r = ps_.x[0][i], area = section(i);
       // Halves side by side along the motion (converging flow stretches a ring along its path),
       // vertically when at rest or when a half would cross the axis.
       double e[2] = {0.0, 1.0};

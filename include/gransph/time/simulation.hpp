@@ -134,25 +134,14 @@ class Simulation {
   std::int64_t remove_particles(Pred&& pred) {
     ParticleSet<D> removed;
     extract_particles(pred, removed);
-    double mass = 0.0;
-    std::int64_t material = 0;
-    for (std::size_t i = 0; i < removed.size(); ++i)
-      if (removed.kind[i] == Kind::Material) mass += removed.mass[i], ++material;
-    std::int64_t any = static_cast<std::int64_t>(removed.size());
-    MPI_Allreduce(MPI_IN_PLACE, &any, 1, MPI_INT64_T, MPI_SUM, comm_);
-    if (any > 0) {
+    const std::int64_t n = tally_removed(removed);
+    if (n > 0) {
       // Indices changed: rebuild the lists, from the same reference positions, so the result
       // is as if the removed particles had never been listed.
       lists_valid_ = false;
       keep_reference_ = true;
     }
-    double m_sum = mass;
-    std::int64_t counts[2] = {material, static_cast<std::int64_t>(removed.size())};
-    MPI_Allreduce(MPI_IN_PLACE, &m_sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
-    MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_SUM, comm_);
-    removed_mass_ += m_sum;
-    removed_count_ += counts[0];
-    return counts[1];
+    return n;
   }
   /// Move the owned particles for which pred(particles, i) is true into `held`, without
   /// counting them as discharged, and back again with put_back: relaxation as a filling keeps
@@ -219,6 +208,20 @@ class Simulation {
       ps_.n_owned = keep.size();
     }
     out.n_owned = out.size();
+  }
+
+  /// Add the material of `removed` (this rank's part) to the discharged tally. Collective;
+  /// returns the global number of particles removed.
+  std::int64_t tally_removed(const ParticleSet<D>& removed) {
+    double mass = 0.0;
+    std::int64_t counts[2] = {0, static_cast<std::int64_t>(removed.size())};
+    for (std::size_t i = 0; i < removed.size(); ++i)
+      if (removed.kind[i] == Kind::Material) mass += removed.mass[i], ++counts[0];
+    MPI_Allreduce(MPI_IN_PLACE, &mass, 1, MPI_DOUBLE, MPI_SUM, comm_);
+    MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_SUM, comm_);
+    removed_mass_ += mass;
+    removed_count_ += counts[0];
+    return counts[1];
   }
 
   double stable_dt() const;
