@@ -2,11 +2,12 @@
 """Vertical stress of a relaxed silo against Janssen and EN 1991-4.
 
 Reads relaxed_state.csv (written by a run with -relax), bins the material by initial height
-(one layer per bin), and compares the mean vertical stress of each layer with
+(one layer per bin), and compares the mass-weighted mean vertical stress of each layer with
     sigma_v(z) = gamma (A/U) / (mu K) (1 - exp(-mu K z / (A/U)))
 with K the measured mean ratio of wall-normal stress (material within one kernel support of the
 wall) to the layer's mean vertical stress, A/U = D/4 (cylinder) or W/2 (plane-strain slot), z
-the depth below the fill level. Also plotted: the hydrostatic line and the EN 1991-4 Table E.1
+the depth below the fill level. With --axisymmetric the 2D file is read as rings (x the radius,
+each ring weighted by its mass, which grows with r) and compared as a cylinder. Also plotted: the hydrostatic line and the EN 1991-4 Table E.1
 values for iron ore pellets (gamma = 19-22 kN/m^3, K_m = 0.52, mu_m = 0.49-0.59).
 
 Prints the measured K and the worst deviation below one diameter of depth (down to two supports
@@ -40,6 +41,7 @@ def main():
     ap.add_argument("--density", type=float, default=2260.0)
     ap.add_argument("--gravity", type=float, default=9.81)
     ap.add_argument("--h-ratio", type=float, default=1.3, help="h/dx (support = 2 h)")
+    ap.add_argument("--axisymmetric", action="store_true", help="the run used -model axisymmetric")
     ap.add_argument("-o", "--output", default=None)
     a = ap.parse_args()
     with open(os.path.join(a.run_dir, "relaxed_state.csv"), newline="") as f:
@@ -47,19 +49,21 @@ def main():
     if not rows:
         sys.exit("no particles in relaxed_state.csv")
     three_d = "z" in rows[0]
-    up = "z" if three_d else "y"
+    cylinder = three_d or a.axisymmetric
+    weighted = "mass" in rows[0]  # older files have no mass: every particle counts the same
     sv_key = "s_zz" if three_d else "s_yy"
     R = 0.5 * a.diameter
     support = 2.0 * a.h_ratio * a.spacing
     n = int(round(a.fill / a.spacing))
     sv = [0.0] * n
-    cnt = [0] * n
+    cnt = [0.0] * n
     sh = [0.0] * n
-    cnt_w = [0] * n
+    cnt_w = [0.0] * n
     for r in rows:
         k = min(n - 1, max(0, int(float(r["marker"]) / a.spacing)))
-        sv[k] += -float(r[sv_key])
-        cnt[k] += 1
+        m = float(r["mass"]) if weighted else 1.0
+        sv[k] += -float(r[sv_key]) * m
+        cnt[k] += m
         x = float(r["x"])
         if three_d:
             y = float(r["y"])
@@ -70,10 +74,11 @@ def main():
             rad = abs(x)
             sn = float(r["s_xx"])
         if rad > R - support:
-            sh[k] += -sn
-            cnt_w[k] += 1
+            sh[k] += -sn * m
+            cnt_w[k] += m
     gamma = a.density * a.gravity
-    au = a.diameter / 4.0 if three_d else a.diameter / 2.0
+    au = a.diameter / 4.0 if cylinder else a.diameter / 2.0
+    kind = "3D cylinder" if three_d else ("axisymmetric cylinder" if cylinder else "plane-strain slot")
     layers = []
     for k in range(n):
         if cnt[k] == 0:
@@ -87,7 +92,7 @@ def main():
     K = sum(l[2] for l in window) / len(window)
     worst = max(abs(l[1] / janssen(l[0], gamma, au, a.mu, K) - 1.0) for l in window)
     zmax = max(l[0] for l in layers)
-    print(f"{'3D cylinder' if three_d else 'plane-strain slot'}: A/U = {au:.4g} m, mu = {a.mu}, measured K = {K:.3f}")
+    print(f"{kind}: A/U = {au:.4g} m, mu = {a.mu}, measured K = {K:.3f}")
     print(f"worst |sigma_v / Janssen - 1| below one diameter of depth: {worst:.3f}")
     # Effective wall friction from the layer balance: the wall carries tau_w = (A/U)(gamma - dsigma_v/dz)
     # against the wall-normal stress sigma_n = K sigma_v; Coulomb's law allows tau_w <= mu sigma_n.
@@ -117,7 +122,7 @@ def main():
     ax.invert_yaxis()
     ax.set_xlabel("mean vertical stress $\\sigma_v$ (kPa)")
     ax.set_ylabel("depth below the fill level z (m)")
-    ax.set_title(("3D cylinder" if three_d else "plane-strain slot") + f", D = {a.diameter} m")
+    ax.set_title(kind + f", D = {a.diameter} m")
     ax.legend(fontsize=8, loc="lower left")
     fig.tight_layout()
     out = a.output or os.path.join(a.run_dir, "janssen.png")

@@ -1,8 +1,10 @@
 // Dynamic relaxation (time/relaxation.hpp) against the analytic states at rest:
 //  - frictionless walls: sigma_v = rho g (H - z), sigma_h / sigma_v = nu / (1 - nu), within 5%;
-//  - rough walls (Janssen, plane-strain slot form, A/U = width / 2): the mean vertical stress of a
-//    layer within 10% of rho g (A/U)/(mu K) (1 - exp(-mu K z / (A/U))) below one width of depth,
-//    with K the measured mean ratio of wall-normal stress to mean vertical stress;
+//  - rough walls (Janssen; A/U = width / 2 for the plane-strain slot, D / 4 for a cylinder, in
+//    the axisymmetric and quarter 3D models): the mean vertical stress of a layer within 10% of
+//    rho g (A/U)/(mu K) (1 - exp(-mu K z / (A/U))) below one diameter of depth, with K the
+//    measured mean ratio of wall-normal stress to mean vertical stress, once the walls have slid
+//    along the settling bed (-relax_wall_slip);
 //  - the relaxed state does not drift: 10^4 further undamped steps change no stress by > 1%;
 //  - the converged state does not depend on the damping (viscous, kinetic) or on an elevated
 //    artificial viscosity during relaxation;
@@ -144,49 +146,57 @@ struct JanssenFit {
   double K = 0.0, worst = 0.0, worst_hydro = 0.0;
 };
 
-/// The relaxed plane-strain slot against Janssen: layers one spacing thick by initial height,
-/// mean vertical stress across the layer, K from the wall-normal stress of the particles within
-/// one support of either wall; compared from one width of depth down to two supports above the
-/// bottom.
+/// The relaxed silo against Janssen: layers one spacing thick by initial height, mass-weighted
+/// mean vertical stress of the layer (an axisymmetric ring's mass grows with its radius), K from
+/// the wall-normal stress of the material within one support of the side wall; compared from one
+/// diameter of depth down to two supports above the bottom. A/U is W/2 for the plane-strain slot
+/// and D/4 for a cylinder (3D, or axisymmetric with x the radius).
 template <class Sim>
-JanssenFit janssen_fit(const Sim& sim, const Settings& s, double mu) {
+JanssenFit janssen_fit(const Sim& sim, const Settings& s, double mu, bool cylinder) {
+  constexpr int D = Sim::D;
   const auto& ps = sim.particles();
   const double W = s.silo.diameter, H = s.silo.fill_height, dx = s.spacing;
   const double support = 2.0 * s.smoothing_length();
   const int n = static_cast<int>(std::round(H / dx));
-  std::vector<double> sv(n, 0.0), cnt(n, 0.0), sh(n, 0.0), cnt_w(n, 0.0), sxx(n, 0.0);
+  std::vector<double> sv(n, 0.0), mass(n, 0.0), sh(n, 0.0), mass_w(n, 0.0);
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
     const int k = std::clamp(static_cast<int>(ps.marker[i] / dx), 0, n - 1);
-    sv[k] += -ps.s[1][i];
-    sxx[k] += -ps.s[0][i];
-    cnt[k] += 1.0;
-    if (std::abs(ps.x[0][i]) > 0.5 * W - support) sh[k] += -ps.s[0][i], cnt_w[k] += 1.0;
+    const double m = ps.mass[i];
+    sv[k] += -ps.s[D - 1][i] * m;
+    mass[k] += m;
+    double r = std::abs(ps.x[0][i]), sn = ps.s[0][i];
+    if constexpr (D == 3) {
+      r = std::hypot(ps.x[0][i], ps.x[1][i]);
+      const double nx = r > 0.0 ? ps.x[0][i] / r : 1.0, ny = r > 0.0 ? ps.x[1][i] / r : 0.0;
+      sn = nx * nx * ps.s[0][i] + ny * ny * ps.s[1][i] + 2.0 * nx * ny * ps.s[3][i];
+    }
+    if (r > 0.5 * W - support) sh[k] += -sn * m, mass_w[k] += m;
   }
   auto depth_of = [&](int k) { return H - (k + 0.5) * dx; };
-  auto compared = [&](int k) { return depth_of(k) >= W && (k + 0.5) * dx >= 2.0 * support && cnt_w[k] > 0; };
+  auto compared = [&](int k) { return depth_of(k) >= W && (k + 0.5) * dx >= 2.0 * support && mass_w[k] > 0; };
   JanssenFit fit;
   int kn = 0;
   for (int k = 0; k < n; ++k)
-    if (compared(k)) fit.K += (sh[k] / cnt_w[k]) / (sv[k] / cnt[k]), ++kn;
+    if (compared(k)) fit.K += (sh[k] / mass_w[k]) / (sv[k] / mass[k]), ++kn;
   EXPECT_GT(kn, 5);
   if (kn == 0) return fit;
   fit.K /= kn;
-  const double rho_g = s.material.density * s.gravity, AU = 0.5 * W;
+  const double rho_g = s.material.density * s.gravity, AU = cylinder ? 0.25 * W : 0.5 * W;
   for (int k = 0; k < n; ++k) {
     if (!compared(k)) continue;
     const double z = depth_of(k);
     const double janssen = rho_g * AU / (mu * fit.K) * (1.0 - std::exp(-mu * fit.K * z / AU));
-    const double mean = sv[k] / cnt[k];
+    const double mean = sv[k] / mass[k];
     fit.worst = std::max(fit.worst, std::abs(mean / janssen - 1.0));
     if (std::getenv("GRANSPH_TEST_VERBOSE"))
-      std::printf("  z %.3f sigma_v %.1f janssen %.1f hydro %.1f K %.3f Kmean %.3f\n", z, mean, janssen, rho_g * z,
-                  (sh[k] / cnt_w[k]) / mean, sxx[k] / sv[k]);
+      std::printf("  z %.3f sigma_v %.1f janssen %.1f hydro %.1f K %.3f\n", z, mean, janssen, rho_g * z,
+                  (sh[k] / mass_w[k]) / mean);
     fit.worst_hydro = std::max(fit.worst_hydro, std::abs(mean / (rho_g * z) - 1.0));
   }
-  std::printf("Janssen (plane strain, mu = %.2f): measured K = %.3f; worst |sigma_v/Janssen - 1| = %.4f "
-              "below one width (hydrostatic would be off by up to %.3f)\n",
-              mu, fit.K, fit.worst, fit.worst_hydro);
+  std::printf("Janssen (%s, mu = %.2f): measured K = %.3f; worst |sigma_v/Janssen - 1| = %.4f "
+              "below one diameter (hydrostatic would be off by up to %.3f)\n",
+              Sim::Geometry::name, mu, fit.K, fit.worst, fit.worst_hydro);
   return fit;
 }
 
@@ -201,7 +211,7 @@ TEST(Relaxation, JanssenPlaneStrainSiloAndNoDrift) {
   const auto& ps = sim.particles();
   const double H = s.silo.fill_height;
   const double support = 2.0 * s.smoothing_length();
-  const JanssenFit fit = janssen_fit(sim, s, mu);
+  const JanssenFit fit = janssen_fit(sim, s, mu, false);
   // Loaded all at once, with the default wall pairs: 15% at dx = 0.02 m, 12% at dx = 0.01 m, the
   // SPH stress below Janssen (the wall pairs carry the particle's own shear besides the Coulomb
   // friction; doc/relaxation.md). The filling in lifts below meets the 10% target.
@@ -245,7 +255,89 @@ TEST(Relaxation, JanssenPlaneStrainFilledInLifts) {
   std::int64_t material = 0;
   for (std::size_t i = 0; i < sim.particles().n_owned; ++i) material += sim.particles().kind[i] == Kind::Material;
   EXPECT_EQ(material, sim.scene_info().n_material) << "every lift is back in the simulation";
-  const JanssenFit fit = janssen_fit(sim, s, mu);
+  const JanssenFit fit = janssen_fit(sim, s, mu, false);
+  EXPECT_LT(fit.worst, 0.10) << "mean vertical stress vs Janssen";
+  EXPECT_GT(fit.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
+}
+
+// Loaded at once, with walls that slide up during the first periods of the bed (-relax_wall_slip):
+// the bed settles along the walls, the friction is mobilised as Janssen assumes, and the
+// state reached is still an equilibrium of the run's own step (no drift once the walls stop).
+// Without the slip the same walls stick and the profile lies 13.7% above Janssen.
+TEST(Relaxation, JanssenPlaneStrainWallSlipAndNoDrift) {
+  const double mu = 0.49;
+  Settings s = silo_settings(mu);
+  s.wall_pair_shear_free = true;
+  using Sim = Simulation<PlaneStrain, WendlandC2<2>>;
+  {
+    Sim stuck(s, build_silo<2>(s, 0), MPI_COMM_SELF);
+    relax(stuck, s, MPI_COMM_SELF);
+    EXPECT_GT(janssen_fit(stuck, s, mu, false).worst, 0.10) << "walls at rest: the friction is not mobilised";
+  }
+  s.relax.wall_slip = 0.25;
+  Sim sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);
+  const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
+  std::printf("relaxed with the walls sliding up %.3g m over %.3g s: %ld iterations, wall %.2f s, |F|/|mg| = %.2e\n",
+              r.slip_distance, r.slip_time, r.iterations, r.wall_seconds, r.force_ratio);
+  EXPECT_GE(r.pseudo_time, r.slip_time) << "converged only once the walls have stopped";
+  const JanssenFit fit = janssen_fit(sim, s, mu, false);
+  EXPECT_LT(fit.worst, 0.10) << "mean vertical stress vs Janssen";
+  EXPECT_GT(fit.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
+  const double H = s.silo.fill_height, support = 2.0 * s.smoothing_length();
+  const auto before = stresses(sim.particles());
+  std::map<std::int64_t, double> marker;
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) marker[sim.particles().gid[i]] = sim.particles().marker[i];
+  for (long k = 0; k < 10000; ++k) sim.step();
+  const auto after = stresses(sim.particles());
+  double drift = 0.0;
+  for (const auto& [gid, sig] : before) {
+    if (marker[gid] > H - 2.0 * support) continue;
+    for (int c = 0; c < 6; ++c) drift = std::max(drift, std::abs(after.at(gid)[c] - sig[c]) / std::abs(sig[1]));
+  }
+  std::printf("after 10^4 more steps closed and undamped: largest stress change %.4f of sigma_v\n", drift);
+  EXPECT_LT(drift, 0.01);
+}
+
+/// A rough cylinder (D 1 m, fill 2 m, mu_w 0.49) relaxed from a stress-free start with wall
+/// pairs that obey Coulomb and walls that slide up during relaxation.
+Settings rough_cylinder(Model model, double spacing) {
+  Settings s = silo_settings(0.49);
+  s.dim = 3;
+  s.model = model;
+  s.spacing = spacing;
+  s.silo.shape = SiloShape::Cylinder;
+  s.silo.diameter = 1.0;
+  s.silo.height = 2.1;
+  s.silo.fill_height = 2.0;
+  s.silo.outlet_width = 0.3;
+  s.wall_pair_shear_free = true;
+  s.relax.wall_slip = 0.25;
+  return s;
+}
+
+TEST(Relaxation, JanssenAxisymmetricCylinderWallSlip) {
+  const Settings s = rough_cylinder(Model::Axisymmetric, 0.05);
+  using Sim = Simulation<Axisymmetric, WendlandC2<2>>;
+  Sim sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);
+  const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
+  std::printf("relaxed rings: %ld iterations, wall %.2f s, |F|/|mg| = %.2e\n", r.iterations, r.wall_seconds,
+              r.force_ratio);
+  const JanssenFit fit = janssen_fit(sim, s, 0.49, true);
+  EXPECT_LT(fit.worst, 0.10) << "mean vertical stress vs Janssen";
+  EXPECT_GT(fit.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
+}
+
+// 3D needs about 15 particles across the diameter: 9.4% here, 14.1% at 10 across. alpha = 1
+// during relaxation, as the main job: it damps a lattice mode that creeps in 3D beds (doc/relaxation.md).
+TEST(Relaxation, JanssenQuarterCylinderWallSlip) {
+  Settings s = rough_cylinder(Model::Quarter, 1.0 / 15.0);
+  s.relax.viscosity_alpha = 1.0;
+  using Sim = Simulation<ThreeD, WendlandC2<3>>;
+  Sim sim(s, build_silo<3>(s, 0), MPI_COMM_SELF);
+  const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
+  std::printf("relaxed quarter cylinder: %ld iterations, wall %.2f s, |F|/|mg| = %.2e\n", r.iterations,
+              r.wall_seconds, r.force_ratio);
+  const JanssenFit fit = janssen_fit(sim, s, 0.49, true);
   EXPECT_LT(fit.worst, 0.10) << "mean vertical stress vs Janssen";
   EXPECT_GT(fit.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
 }

@@ -285,6 +285,11 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
             "Relax as a filling in this many lifts by initial height, bottom up: each lift is added once "
             "the ones below have settled (1 = the whole bed at once)",
             x.fill_layers);
+  r.real("-relax_wall_slip",
+         "Coulomb walls: during the first three periods of the bed's first mode, the side walls slide "
+         "up by this fraction of the bed's elastic settlement, so the bed settles along them and the "
+         "friction is mobilised as in filling (0 = walls at rest) (-)",
+         x.wall_slip);
   PetscOptionsEnd();
   return 0;
 }
@@ -428,6 +433,10 @@ void validate(const Settings& s) {
   if (s.relax.monitor_every < 0) bad("-relax_monitor_every", "must be >= 0");
   if (s.relax.fill_layers < 1 || s.relax.fill_layers > 1000)
     bad("-relax_fill_layers", std::to_string(s.relax.fill_layers) + " is outside [1, 1000]");
+  if (!(s.relax.wall_slip >= 0.0 && s.relax.wall_slip <= 2.0))
+    bad("-relax_wall_slip", fmt(s.relax.wall_slip) + " is outside [0, 2]");
+  if (s.relax.wall_slip > 0.0 && s.wall != WallCondition::Coulomb)
+    bad("-relax_wall_slip", "slides Coulomb walls only (-wall_condition coulomb)");
   if (s.scene == "silo") validate_silo(s);
   if (s.dim == 3) choose_model(s);  // a forced model the scene is not symmetric enough for
   if (s.scene == "rings") {

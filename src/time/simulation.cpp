@@ -386,7 +386,7 @@ void Simulation<Geo, Kernel>::step() {
       for (int d = 0; d < D; ++d) forces_.a[d][i] -= damping * ps_.v[d][i];
     }
     add_hoop_forces();
-    if (settings_.wall == WallCondition::Coulomb) apply_wall_friction(ps_, forces_, settings_.wall_friction, dt_);
+    if (settings_.wall == WallCondition::Coulomb) apply_wall_friction(ps_, forces_, settings_.wall_friction, dt_, wall_rise_);
     double amax2 = 0.0;
     for (std::size_t i = 0; i < ps_.n_owned; ++i) {
       if (ps_.kind[i] != Kind::Material) continue;

@@ -87,6 +87,8 @@ struct RelaxSettings {
   long max_steps = 100000;                // default of -relax_ts_max_steps
   long monitor_every = 100;               // monitor line every this many iterations; 0: none
   long fill_layers = 1;                   // relax as a filling in this many lifts, bottom up
+  double wall_slip = 0.0;                 // side walls slide up by this fraction of the bed's
+                                          // elastic settlement g H^2 / (2 c^2) (0: they stay)
 };
 
 struct Settings {

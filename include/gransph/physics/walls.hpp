@@ -77,10 +77,12 @@ void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Ker
   }
 }
 
-/// Coulomb friction on material particles near a wall: the tangential velocity (walls are at
-/// rest) is reduced by at most mu_w * (normal wall acceleration) * dt and never reversed.
+/// Coulomb friction on material particles near a wall: the tangential velocity relative to the
+/// wall is reduced by at most mu_w * (normal wall acceleration) * dt and never reversed. Walls
+/// are at rest, except that relaxation may slide the steep ones (|n_z| < 0.6, within 37 degrees of
+/// vertical; not the floor, on which nothing settles) upward at wall_rise (m/s).
 template <int D>
-void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu, double dt) {
+void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu, double dt, double wall_rise = 0.0) {
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
     double nn = 0.0;
@@ -97,10 +99,18 @@ void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu, doub
     std::array<double, D> vt;
     double vn = 0.0, vt2 = 0.0;
     for (int d = 0; d < D; ++d) vn += (ps.v[d][i] + f.a[d][i] * dt) * nrm[d];
-    for (int d = 0; d < D; ++d) {
-      vt[d] = ps.v[d][i] + f.a[d][i] * dt - vn * nrm[d];
-      vt2 += vt[d] * vt[d];
+    for (int d = 0; d < D; ++d) vt[d] = ps.v[d][i] + f.a[d][i] * dt - vn * nrm[d];
+    if (wall_rise != 0.0) {
+      // The wall's velocity: wall_rise along the upward tangent of the wall's plane.
+      std::array<double, D> up{};
+      up[D - 1] = 1.0;
+      for (int d = 0; d < D; ++d) up[d] -= nrm[D - 1] * nrm[d];
+      double u2 = 0.0;
+      for (int d = 0; d < D; ++d) u2 += up[d] * up[d];
+      if (u2 > 0.64)
+        for (int d = 0; d < D; ++d) vt[d] -= wall_rise * up[d] / std::sqrt(u2);
     }
+    for (int d = 0; d < D; ++d) vt2 += vt[d] * vt[d];
     if (vt2 <= 0.0) continue;
     const double vtm = std::sqrt(vt2);
     const double dv = std::min(mu * an * dt, vtm);

@@ -26,6 +26,8 @@ struct RelaxationResult {
   double damping_rate = 0.0;     // viscous rate used (1/s); 0 for kinetic damping
   std::string damping;           // "viscous" | "kinetic"
   long layers = 1;               // lifts of the filling (-relax_fill_layers)
+  double slip_distance = 0.0;    // how far the side walls slid up (-relax_wall_slip), m
+  double slip_time = 0.0;        // over this much pseudo-time, s
 };
 
 /// Relax sim to rest with the settings in s.relax. Throws RunError (one line) if the TS stops

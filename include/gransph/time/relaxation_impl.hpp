@@ -22,7 +22,7 @@ namespace gransph {
 /// row per particle in global-id order, written by rank 0. Collective.
 template <int D>
 void write_relaxed_state(const ParticleSet<D>& ps, const std::string& path, MPI_Comm comm) {
-  constexpr int cols = 1 + D + 1 + 6;
+  constexpr int cols = 1 + D + 1 + 6 + 1 + D;
   std::vector<double> mine;
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
@@ -30,6 +30,8 @@ void write_relaxed_state(const ParticleSet<D>& ps, const std::string& path, MPI_
     for (int d = 0; d < D; ++d) mine.push_back(ps.x[d][i]);
     mine.push_back(ps.marker[i]);
     for (int c = 0; c < 6; ++c) mine.push_back(ps.s[c][i]);
+    mine.push_back(ps.mass[i]);  // layer means weight by it (an axisymmetric ring's mass grows with r)
+    for (int d = 0; d < D; ++d) mine.push_back(ps.v[d][i]);  // where a relaxation that did not converge moves
   }
   const auto rows = gather_rows(mine, cols, comm);  // rank 0 only, in global-id order
   int rank = 0;
@@ -38,9 +40,11 @@ void write_relaxed_state(const ParticleSet<D>& ps, const std::string& path, MPI_
   const std::string tmp = path + ".part";
   std::FILE* f = std::fopen(tmp.c_str(), "w");
   if (!f) throw RunError("cannot write " + tmp);
-  // Engine axes: the last one is vertical (y in plane strain, z in 3D); tension positive (Pa).
-  std::fprintf(f, D == 2 ? "gid,x,y,marker,s_xx,s_yy,s_zz,s_xy,s_yz,s_zx\n"
-                         : "gid,x,y,z,marker,s_xx,s_yy,s_zz,s_xy,s_yz,s_zx\n");
+  // Engine axes: the last one is vertical (y in plane strain and axisymmetric, z in 3D; x is
+  // the radius and s_zz the hoop stress in axisymmetric runs); tension positive (Pa); mass in kg
+  // (per unit depth in plane strain); velocity in m/s.
+  std::fprintf(f, D == 2 ? "gid,x,y,marker,s_xx,s_yy,s_zz,s_xy,s_yz,s_zx,mass,v_x,v_y\n"
+                         : "gid,x,y,z,marker,s_xx,s_yy,s_zz,s_xy,s_yz,s_zx,mass,v_x,v_y,v_z\n");
   for (const auto& r : rows) {
     std::fprintf(f, "%lld", static_cast<long long>(r[0]));
     for (int c = 1; c < cols; ++c) std::fprintf(f, ",%.9g", r[c]);
@@ -85,6 +89,18 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
   res.damping_rate = kinetic ? 0.0 : rs.damping_rate > 0.0 ? rs.damping_rate : std::numbers::pi * s.material.wave_speed() / H;
   sim.set_damping(res.damping_rate);
   if (rs.viscosity_alpha >= 0.0) sim.set_viscosity_alpha(rs.viscosity_alpha);
+  // Wall slip (-relax_wall_slip): the side walls slide up by a fraction of the bed's elastic
+  // settlement g H^2 / (2 c^2) during the first three periods 12 H / c of its first mode, at a
+  // speed that falls linearly to zero (a sudden stop would swing the bed back up the walls and
+  // unload the friction). The bed then settles along the walls as it does while a silo fills.
+  const double c_p = s.material.wave_speed();
+  res.slip_time = rs.wall_slip > 0.0 ? 12.0 * H / c_p : 0.0;
+  res.slip_distance = rs.wall_slip * s.gravity * H * H / (2.0 * c_p * c_p);
+  const double slip_speed = res.slip_time > 0.0 ? 2.0 * res.slip_distance / res.slip_time : 0.0;
+  auto slide_walls = [&] {
+    const double t = sim.time();
+    sim.set_wall_rise(t < res.slip_time ? slip_speed * (1.0 - t / res.slip_time) : 0.0);
+  };
 
   // The unknowns in distributed Vecs, indexed by global id (so the layout survives migration
   // and is the same on any rank count): velocities (the TS solution) and unbalanced forces.
@@ -107,6 +123,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
   std::vector<double> f2, e2;
   relax_detail::StepHook hook;
   hook.step = [&]() -> double {
+    slide_walls();
     sim.step();
     const double dt = sim.last_dt();
     auto& ps = sim.particles();
@@ -178,6 +195,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
                   held);
   hook.converged = [&] {
     if (!(ratio < rs.force_rtol && ke / energy_scale < rs.ke_rtol)) return false;
+    if (sim.time() < res.slip_time) return false;  // the walls are still sliding
     if (lift >= rs.fill_layers) return true;
     ++lift;
     sim.put_back([&](const ParticleSet<D>& p, std::size_t i) { return p.marker[i] <= lift_top(lift); }, held);
@@ -243,6 +261,9 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
               kinetic ? " (velocities zeroed at kinetic-energy peaks)"
                       : (" rate " + std::to_string(res.damping_rate) + " 1/s").c_str(),
               rs.force_rtol, rs.ke_rtol, static_cast<long>(max_steps));
+  if (res.slip_time > 0.0)
+    PetscPrintf(comm, "  relaxation: side walls slide up %.3e m over the first %.4g s (%g of the elastic settlement)\n",
+                res.slip_distance, res.slip_time, rs.wall_slip);
 
   PetscPushErrorHandler(PetscReturnErrorHandler, nullptr);
   const PetscErrorCode e = TSSolve(ts, U);
@@ -255,6 +276,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
   VecDestroy(&U);
   VecDestroy(&R);
   sim.set_damping(0.0);
+  sim.set_wall_rise(0.0);
   sim.set_viscosity_alpha(s.viscosity_alpha);
   if (hook.error) std::rethrow_exception(hook.error);
   if (e) throw RunError("relaxation: PETSc TSSolve failed (error " + std::to_string(e) + ")");

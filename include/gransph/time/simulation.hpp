@@ -62,6 +62,7 @@ template <class Geo, class Kernel>
 class Simulation {
  public:
   static constexpr int D = Geo::dim;
+  using Geometry = Geo;
 
   /// Takes the scene's particles (they may all sit on one rank) and distributes them.
   Simulation(const Settings& settings, Scene<D> scene, MPI_Comm comm);
@@ -116,6 +117,7 @@ class Simulation {
     settings_.damping_end = 1e300;
   }
   void set_viscosity_alpha(double alpha) { settings_.viscosity_alpha = alpha; }
+  void set_wall_rise(double speed) { wall_rise_ = speed; }
   const Settings& settings() const { return settings_; }
   /// Accelerations of the owned particles in the last step (damping and wall friction
   /// included), in the current storage order; zero-length before the first step.
@@ -267,6 +269,7 @@ class Simulation {
   Rates<D> rates_;                // scratch of the rates pass (the axisymmetric hoop factor kept for the forces)
   std::vector<double> next_rho_;  // densities of this step, where the pass still reads the old ones
   Forces<D> forces_;
+  double wall_rise_ = 0.0;
   ShepardAverage<D> shepard_;
   double pressure_noise_ = 0.0;
   // Energy the run can ever turn into motion: kinetic plus elastic at the start (gravity's
