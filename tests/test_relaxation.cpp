@@ -281,6 +281,15 @@ TEST(Relaxation, JanssenPlaneStrainWallSlipAndNoDrift) {
               r.slip_distance, r.slip_time, r.iterations, r.wall_seconds, r.force_ratio);
   EXPECT_GE(r.pseudo_time, r.slip_time) << "converged only once the walls have stopped";
   const JanssenFit fit = janssen_fit(sim, s, mu, false);
+  {
+    // The slip is a means to the fully mobilised state, not a parameter of it: twice the slip
+    // gives the same profile (measured: 5.3% from Janssen against 5.4%).
+    Settings twice = s;
+    twice.relax.wall_slip = 0.5;
+    Sim other(twice, build_silo<2>(twice, 0), MPI_COMM_SELF);
+    relax(other, twice, MPI_COMM_SELF);
+    EXPECT_NEAR(janssen_fit(other, twice, mu, false).worst, fit.worst, 0.01);
+  }
   EXPECT_LT(fit.worst, 0.10) << "mean vertical stress vs Janssen";
   EXPECT_GT(fit.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
   const double H = s.silo.fill_height, support = 2.0 * s.smoothing_length();

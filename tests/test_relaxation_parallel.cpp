@@ -74,3 +74,12 @@ TEST(RelaxationParallel, PlaneStrainSiloBitIdenticalAcrossRankCounts) {
 TEST(RelaxationParallel, ThreeDSiloBitIdenticalAcrossRankCounts) {
   check_invariance<ThreeD, WendlandC2<3>>(rough_silo(3));
 }
+
+// Walls that slide up during relaxation (-relax_wall_slip) with Coulomb-only wall shear: the
+// slip follows the pseudo-time, the same on every rank.
+TEST(RelaxationParallel, PlaneStrainSiloWithWallSlipBitIdenticalAcrossRankCounts) {
+  Settings s = rough_silo(2);
+  s.wall_pair_shear_free = true;
+  s.relax.wall_slip = 0.25;
+  check_invariance<PlaneStrain, WendlandC2<2>>(s);
+}
