@@ -10,7 +10,10 @@
 //    half a spacing above the floor (no gap, no penetration);
 //  - pairing: after the Bui column collapse, the cubic spline at the thesis's h = 2 dx leaves
 //    several times more particles closer than dx/2 to a neighbour than Wendland C2 at the same
-//    h, and our default (Wendland C2, h = 1.3 dx) fewer than 1%.
+//    h, and our default (Wendland C2, h = 1.3 dx) fewer than 1%;
+//  - a closed 3D cylindrical silo at rest, undamped: with the default artificial viscosity
+//    (alpha = 0.1) a mode along the curved walls grows from the relaxed state, with alpha = 1 it
+//    decays (an open problem of the wall model, doc/stability.md case 7).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -24,6 +27,8 @@
 #include "gransph/physics/kernels.hpp"
 #include "gransph/scene/column.hpp"
 #include "gransph/scene/rings.hpp"
+#include "gransph/scene/silo.hpp"
+#include "gransph/time/relaxation.hpp"
 #include "gransph/time/simulation.hpp"
 #include "test_support.hpp"
 
@@ -284,4 +289,53 @@ TEST(LooseMaterial, CarriesNoStressUntilRecompacted) {
     const double expected = K * std::log(loose[k].second / 0.99);
     EXPECT_NEAR(loose[k].first, expected, 0.3 * expected);
   }
+}
+
+namespace {
+
+/// Kinetic energy of the material of the closed thesis silo (quarter 3D, 30 cm) after `steps`
+/// undamped steps from its relaxed state, over the kinetic energy at the end of relaxation.
+double closed_cylinder_energy_growth(double alpha, long steps) {
+  Settings s;
+  s.dim = 3;
+  s.scene = "silo";
+  s.model = Model::Quarter;
+  s.spacing = 0.3;
+  s.silo.diameter = 3.8;
+  s.silo.height = 8.6;
+  s.silo.fill_height = 8.2;
+  s.silo.open_time = 1e9;  // stays closed
+  s.wall = WallCondition::Coulomb;
+  s.wall_friction = 0.49;
+  s.wall_pair_shear_free = true;
+  s.write_output = false;
+  s.relax.enabled = true;
+  s.relax.wall_slip = 0.25;
+  s.relax.viscosity_alpha = 1.0;
+  s.relax.monitor_every = 0;
+  s.viscosity_alpha = alpha;
+  Simulation<ThreeD, WendlandC2<3>> sim(s, build_silo<3>(s, 0), MPI_COMM_SELF);
+  auto kinetic = [&] {
+    const auto& ps = sim.particles();
+    double ke = 0.0;
+    for (std::size_t i = 0; i < ps.n_owned; ++i)
+      if (ps.kind[i] == Kind::Material)
+        for (int d = 0; d < 3; ++d) ke += 0.5 * ps.mass[i] * ps.v[d][i] * ps.v[d][i];
+    return ke;
+  };
+  relax(sim, s, MPI_COMM_SELF);
+  const double ke0 = kinetic();
+  for (long k = 0; k < steps; ++k) sim.step();
+  const double growth = kinetic() / ke0;
+  std::printf("closed 3D cylinder, alpha %.1f: kinetic energy x %.3g after %ld undamped steps (%.2f s)\n", alpha,
+              growth, steps, sim.time());
+  return growth;
+}
+
+}  // namespace
+
+// Measured: x 1.8e3 with alpha = 0.1 (a blow-up follows about 2 s later), x 7.7e-3 with alpha = 1.
+TEST(CurvedWallMode, ClosedCylinderAtRestGrowsAtLowViscosityAndDecaysAtHigh) {
+  EXPECT_GT(closed_cylinder_energy_growth(0.1, 2500), 100.0) << "the mode of doc/stability.md case 7 no longer grows";
+  EXPECT_LT(closed_cylinder_energy_growth(1.0, 2500), 1.0) << "alpha = 1 should damp it";
 }
