@@ -97,8 +97,9 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
   res.slip_time = rs.wall_slip > 0.0 ? 12.0 * H / c_p : 0.0;
   res.slip_distance = rs.wall_slip * s.gravity * H * H / (2.0 * c_p * c_p);
   const double slip_speed = res.slip_time > 0.0 ? 2.0 * res.slip_distance / res.slip_time : 0.0;
+  const double t_start = sim.time();  // the schedule runs on the relaxation's own pseudo-time
   auto slide_walls = [&] {
-    const double t = sim.time();
+    const double t = sim.time() - t_start;
     sim.set_wall_rise(t < res.slip_time ? slip_speed * (1.0 - t / res.slip_time) : 0.0);
   };
 
@@ -195,7 +196,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
                   held);
   hook.converged = [&] {
     if (!(ratio < rs.force_rtol && ke / energy_scale < rs.ke_rtol)) return false;
-    if (sim.time() < res.slip_time) return false;  // the walls are still sliding
+    if (sim.time() - t_start < res.slip_time) return false;  // the walls are still sliding
     if (lift >= rs.fill_layers) return true;
     ++lift;
     sim.put_back([&](const ParticleSet<D>& p, std::size_t i) { return p.marker[i] <= lift_top(lift); }, held);
