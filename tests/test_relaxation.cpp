@@ -144,6 +144,7 @@ TEST(Relaxation, ConvergedStateDoesNotDependOnDampingOrViscosity) {
 
 struct JanssenFit {
   double K = 0.0, worst = 0.0, worst_hydro = 0.0;
+  std::vector<double> sigma_v;  // mean vertical stress of each compared layer, top down (Pa)
 };
 
 /// The relaxed silo against Janssen: layers one spacing thick by initial height, mass-weighted
@@ -188,6 +189,7 @@ JanssenFit janssen_fit(const Sim& sim, const Settings& s, double mu, bool cylind
     const double z = depth_of(k);
     const double janssen = rho_g * AU / (mu * fit.K) * (1.0 - std::exp(-mu * fit.K * z / AU));
     const double mean = sv[k] / mass[k];
+    fit.sigma_v.push_back(mean);
     fit.worst = std::max(fit.worst, std::abs(mean / janssen - 1.0));
     if (std::getenv("GRANSPH_TEST_VERBOSE"))
       std::printf("  z %.3f sigma_v %.1f janssen %.1f hydro %.1f K %.3f\n", z, mean, janssen, rho_g * z,
@@ -334,6 +336,20 @@ TEST(Relaxation, JanssenAxisymmetricCylinderWallSlip) {
   const JanssenFit fit = janssen_fit(sim, s, 0.49, true);
   EXPECT_LT(fit.worst, 0.10) << "mean vertical stress vs Janssen";
   EXPECT_GT(fit.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
+
+  // The main job relaxes with alpha = 1 (a trick for speed and for the 3D creeping mode): the
+  // state it reaches must not depend on it.
+  Settings viscous = s;
+  viscous.relax.viscosity_alpha = 1.0;
+  Sim other(viscous, build_silo<2>(viscous, 0), MPI_COMM_SELF);
+  relax(other, viscous, MPI_COMM_SELF);
+  const JanssenFit fit1 = janssen_fit(other, viscous, 0.49, true);
+  ASSERT_EQ(fit1.sigma_v.size(), fit.sigma_v.size());
+  double worst_change = 0.0;
+  for (std::size_t k = 0; k < fit.sigma_v.size(); ++k)
+    worst_change = std::max(worst_change, std::abs(fit1.sigma_v[k] / fit.sigma_v[k] - 1.0));
+  std::printf("alpha = 1 during relaxation changes a layer's mean vertical stress by at most %.4f\n", worst_change);
+  EXPECT_LT(worst_change, 0.02);
 }
 
 // 3D needs about 15 particles across the diameter: 9.4% here, 14.1% at 10 across. alpha = 1
