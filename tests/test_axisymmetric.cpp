@@ -15,25 +15,19 @@
 #include "gransph/scene/silo.hpp"
 #include "gransph/scene/silo_control.hpp"
 #include "gransph/time/simulation.hpp"
+#include "test_support.hpp"
 
 using namespace gransph;
 
 namespace {
 
 Settings cylinder_at_rest(DensityMethod density) {
-  Settings s;  // thesis pellets
-  s.dim = 3;
-  s.scene = "silo";
-  s.spacing = 0.025;
+  Settings s = test::closed_cylinder(1.0, 1.2, 1.0, 0.025);
   s.density = density;
-  s.silo.diameter = 1.0;
-  s.silo.height = 1.2;
-  s.silo.fill_height = 1.0;
   s.silo.outlet_width = 0.2;
-  s.silo.open_time = 100.0;  // stays closed
+  s.silo.open_time = 100.0;  // stays closed (as long as these tests run)
   s.wall = WallCondition::FreeSlip;
   s.damping = 150.0;
-  s.write_output = false;
   return s;
 }
 

@@ -202,6 +202,28 @@ JanssenFit janssen_fit(const Sim& sim, const Settings& s, double mu, bool cylind
   return fit;
 }
 
+/// Continue a relaxed silo with the outlet closed and undamped for `steps`; the largest change
+/// of any stress component over the particle's own vertical stress, below the top two supports
+/// (where the stress is not ~0).
+template <class Sim>
+double drift_after(Sim& sim, const Settings& s, long steps) {
+  const double H = s.silo.fill_height, support = 2.0 * s.smoothing_length();
+  const auto& ps = sim.particles();
+  const auto before = stresses(ps);
+  std::map<std::int64_t, double> marker;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) marker[ps.gid[i]] = ps.marker[i];
+  for (long k = 0; k < steps; ++k) sim.step();
+  const auto after = stresses(sim.particles());
+  double drift = 0.0;
+  for (const auto& [gid, sig] : before) {
+    if (marker[gid] > H - 2.0 * support) continue;
+    for (int c = 0; c < 6; ++c) drift = std::max(drift, std::abs(after.at(gid)[c] - sig[c]) / std::abs(sig[Sim::D - 1]));
+  }
+  std::printf("after %ld more steps (%.3g s) closed and undamped: largest stress change %.4f of sigma_v\n", steps,
+              steps * sim.last_dt(), drift);
+  return drift;
+}
+
 TEST(Relaxation, JanssenPlaneStrainSiloAndNoDrift) {
   const double mu = 0.49;  // EN 1991-4 wall type D1 for iron ore pellets
   const Settings s = silo_settings(mu);
@@ -210,9 +232,6 @@ TEST(Relaxation, JanssenPlaneStrainSiloAndNoDrift) {
   const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
   std::printf("relaxed silo: %ld iterations, pseudo-time %.3g s, wall %.2f s, |F|/|mg| = %.2e\n", r.iterations,
               r.pseudo_time, r.wall_seconds, r.force_ratio);
-  const auto& ps = sim.particles();
-  const double H = s.silo.fill_height;
-  const double support = 2.0 * s.smoothing_length();
   const JanssenFit fit = janssen_fit(sim, s, mu, false);
   // Loaded all at once, with the default wall pairs: 15% at dx = 0.02 m, 12% at dx = 0.01 m, the
   // SPH stress below Janssen (the wall pairs carry the particle's own shear besides the Coulomb
@@ -220,23 +239,8 @@ TEST(Relaxation, JanssenPlaneStrainSiloAndNoDrift) {
   EXPECT_LT(fit.worst, 0.20) << "mean vertical stress vs Janssen";
   EXPECT_GT(fit.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
 
-  // Continue with the outlet closed, undamped: no stress changes by more than 1% (of the
-  // particle's own vertical stress; below the top two supports, where the stress is not ~0).
-  const auto before = stresses(ps);
-  std::map<std::int64_t, double> marker;
-  for (std::size_t i = 0; i < ps.n_owned; ++i) marker[ps.gid[i]] = ps.marker[i];
-  const long steps = 10000;
-  for (long k = 0; k < steps; ++k) sim.step();
-  const auto after = stresses(sim.particles());
-  double drift = 0.0;
-  for (const auto& [gid, sig] : before) {
-    if (marker[gid] > H - 2.0 * support) continue;
-    const double ref = std::abs(sig[1]);
-    for (int c = 0; c < 6; ++c) drift = std::max(drift, std::abs(after.at(gid)[c] - sig[c]) / ref);
-  }
-  std::printf("after %ld more steps (%.3g s) closed and undamped: largest stress change %.4f of sigma_v\n", steps,
-              steps * sim.last_dt(), drift);
-  EXPECT_LT(drift, 0.01);
+  // Continue with the outlet closed, undamped: no stress changes by more than 1%.
+  EXPECT_LT(drift_after(sim, s, 10000), 0.01);
 }
 
 // Filled in lifts, with wall pairs that carry no shear on the wall plane (Coulomb friction the
@@ -294,19 +298,7 @@ TEST(Relaxation, JanssenPlaneStrainWallSlipAndNoDrift) {
   }
   EXPECT_LT(fit.worst, 0.10) << "mean vertical stress vs Janssen";
   EXPECT_GT(fit.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
-  const double H = s.silo.fill_height, support = 2.0 * s.smoothing_length();
-  const auto before = stresses(sim.particles());
-  std::map<std::int64_t, double> marker;
-  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) marker[sim.particles().gid[i]] = sim.particles().marker[i];
-  for (long k = 0; k < 10000; ++k) sim.step();
-  const auto after = stresses(sim.particles());
-  double drift = 0.0;
-  for (const auto& [gid, sig] : before) {
-    if (marker[gid] > H - 2.0 * support) continue;
-    for (int c = 0; c < 6; ++c) drift = std::max(drift, std::abs(after.at(gid)[c] - sig[c]) / std::abs(sig[1]));
-  }
-  std::printf("after 10^4 more steps closed and undamped: largest stress change %.4f of sigma_v\n", drift);
-  EXPECT_LT(drift, 0.01);
+  EXPECT_LT(drift_after(sim, s, 10000), 0.01);
 }
 
 /// A rough cylinder (D 1 m, fill 2 m, mu_w 0.49) relaxed from a stress-free start with wall

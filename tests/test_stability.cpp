@@ -296,19 +296,11 @@ namespace {
 /// Kinetic energy of the material of the closed thesis silo (quarter 3D, 30 cm) after `steps`
 /// undamped steps from its relaxed state, over the kinetic energy at the end of relaxation.
 double closed_cylinder_energy_growth(double alpha, long steps) {
-  Settings s;
-  s.dim = 3;
-  s.scene = "silo";
+  Settings s = test::closed_cylinder(3.8, 8.6, 8.2, 0.3);
   s.model = Model::Quarter;
-  s.spacing = 0.3;
-  s.silo.diameter = 3.8;
-  s.silo.height = 8.6;
-  s.silo.fill_height = 8.2;
-  s.silo.open_time = 1e9;  // stays closed
   s.wall = WallCondition::Coulomb;
   s.wall_friction = 0.49;
   s.wall_pair_shear_free = true;
-  s.write_output = false;
   s.relax.enabled = true;
   s.relax.wall_slip = 0.25;
   s.relax.viscosity_alpha = 1.0;

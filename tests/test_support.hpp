@@ -30,6 +30,22 @@ inline Settings confined_column(int dim, double spacing) {
   return s;
 }
 
+/// A closed cylindrical silo of thesis pellets (3D scene; flat bottom, the gate never opens),
+/// diameter D, wall height, fill height and spacing as given. Callers add walls, damping or
+/// relaxation, and pick the model.
+inline Settings closed_cylinder(double diameter, double height, double fill_height, double spacing) {
+  Settings s;
+  s.dim = 3;
+  s.scene = "silo";
+  s.spacing = spacing;
+  s.silo.diameter = diameter;
+  s.silo.height = height;
+  s.silo.fill_height = fill_height;
+  s.silo.open_time = 1e9;  // stays closed
+  s.write_output = false;
+  return s;
+}
+
 /// The Bui et al. (2008) aluminium-rod column of inputs/column-bui2008.opts (plane strain,
 /// 0.2 m x 0.1 m, no-slip floor and wall, geostatic start).
 inline Settings bui_column(double spacing) {
