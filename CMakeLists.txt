@@ -60,6 +60,10 @@ add_library(gransph_lib
   src/io/checkpoint_h5.cpp
   src/io/snapshot.cpp
   src/time/simulation.cpp
+  src/time/simulation_neighbours.cpp
+  src/time/simulation_outflow.cpp
+  src/time/simulation_checks.cpp
+  src/time/simulation_diagnostics.cpp
   src/time/run.cpp
   src/time/relaxation.cpp
 )

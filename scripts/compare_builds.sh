@@ -12,6 +12,13 @@
 # datasets and clock attributes, and series.csv must be identical apart from its wall-time
 # column. Prints one line per case and exits non-zero if any differs. Used to show that a
 # restructure leaves the results bit-identical.
+#
+# GCC contracts a*b + c into one fused multiply-add wherever its inliner and scheduler see the
+# pattern (-ffp-contract=fast, its default for C++), so moving code between functions changes
+# results in the last bits. For a bitwise check, build both sides with
+#   cmake -S . -B build-nc -DCMAKE_CXX_FLAGS=-ffp-contract=off
+# where every operation is the one the source writes; on default builds a difference of round-off
+# size (a relative 1e-16 .. 1e-12 after a few hundred steps) is what contraction alone gives.
 set -euo pipefail
 old=$(realpath "$1")
 new=$(realpath "$2")
@@ -69,11 +76,20 @@ if os.path.basename(fa) != os.path.basename(fb):
 with h5py.File(fa, "r") as ha, h5py.File(fb, "r") as hb:
     if sorted(ha.keys()) != sorted(hb.keys()):
         sys.exit(f"datasets differ: {sorted(ha.keys())} vs {sorted(hb.keys())}")
+    worst, where = 0.0, ""
     for k in ha.keys():
         x, y = np.asarray(ha[k]), np.asarray(hb[k])
-        if x.shape != y.shape or x.tobytes() != y.tobytes():
-            sys.exit(f"dataset {k} differs")
-    skip = {"version", "git", "options", "written_unix_time"}
+        if x.shape != y.shape:
+            sys.exit(f"dataset {k} differs in shape")
+        if x.tobytes() != y.tobytes():
+            # Largest difference relative to the dataset's range: round-off or a real change?
+            scale = max(np.max(np.abs(x)), 1e-300)
+            rel = float(np.max(np.abs(x.astype(float) - y.astype(float)))) / scale
+            if rel >= worst:
+                worst, where = rel, k
+    if where:
+        sys.exit(f"datasets differ: largest relative difference {worst:.2e} (in {where})")
+    skip = {"version", "git", "options", "written_unix_time", "code_git", "code_version"}
     for k in ha.attrs:
         if k in skip or k not in hb.attrs:
             continue

@@ -233,7 +233,7 @@ double ring_on_the_axis(bool regularised) {
   EXPECT_LT(moved, ps.size());
   ps.x[0][moved] = ps.x_ref[0][moved] = 1e-7;
   Simulation<Axisymmetric, WendlandC2<2>> sim(s, std::move(scene), MPI_COMM_SELF);
-  if (!regularised) Axisymmetric::axis_radius = 0.0;  // what the model did before
+  if (!regularised) sim.set_geometry(Axisymmetric(0.0));  // what the model did before
   try {
     while (sim.time() < 0.05) sim.step();
   } catch (const std::exception& e) {

@@ -73,7 +73,7 @@ double linear_gradient_error(double h_ratio, bool correct) {
   NeighbourList nl;
   build_neighbour_list(ps, cells, K::support * kernel.h, nl);
   Rates<D> rates;
-  compute_rates<std::conditional_t<D == 2, PlaneStrain, ThreeD>>(ps, nl, kernel, correct, false, rates);
+  compute_rates(ps, nl, kernel, std::conditional_t<D == 2, PlaneStrain, ThreeD>{}, correct, false, rates);
   double err = 0.0, scale = 0.0;
   for (int a = 0; a < D; ++a)
     for (int b = 0; b < D; ++b) {

@@ -1,7 +1,9 @@
 #pragma once
 // The dimension/geometry policy the engine is templated on. Each policy names its spatial
 // dimension and supplies the geometric terms of the pair loops and the stress update, so plane
-// strain, 3D and the axisymmetric form share one code path.
+// strain, 3D and the axisymmetric form share one code path. The pair loops take a policy
+// instance: the axisymmetric one carries its own regularisation radius (no process-wide state,
+// so two simulations with different smoothing lengths can live side by side).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -15,6 +17,8 @@ struct PlaneStrain {
   static constexpr int dim = 2;
   static constexpr bool axisymmetric = false;
   static constexpr const char* name = "plane strain";
+  /// The policy a simulation with smoothing length h uses (nothing to set in Cartesian geometry).
+  static PlaneStrain for_smoothing_length(double) { return {}; }
   /// Mass a neighbour contributes to kernel interpolations: its own in Cartesian geometry.
   static double pair_mass(double m, double) { return m; }
   /// Volume of neighbour j in the velocity gradient of particle i, as a per-neighbour part
@@ -31,6 +35,7 @@ struct ThreeD {
   static constexpr int dim = 3;
   static constexpr bool axisymmetric = false;
   static constexpr const char* name = "3D";
+  static ThreeD for_smoothing_length(double) { return {}; }
   static double pair_mass(double m, double) { return m; }
   static double gradient_weight(double mj, double rho_j) { return mj / rho_j; }
   static double gradient_scale(double, double) { return 1.0; }
@@ -53,21 +58,24 @@ struct Axisymmetric {
   static constexpr int dim = 2;
   static constexpr bool axisymmetric = true;
   static constexpr const char* name = "axisymmetric";
-  /// The radius in every 1/r of the model is at least this (m; set by the simulation to h/4,
-  /// below the lattice's first ring at dx/2, so a bed at rest never meets it). A ring that
-  /// flows onto the axis keeps its mass while r -> 0: unregularised, its planar mass m/(2 pi r)
-  /// and sigma/(2 pi r rho^2) grow without bound, and one such ring on the axis flung a
-  /// neighbour out at 2.6 km/s.
-  static inline double axis_radius = 0.0;
-  static double radius(double r) { return std::max(std::abs(r), axis_radius); }
-  static double pair_mass(double m, double r) { return m / (2.0 * std::numbers::pi * radius(r)); }
-  static double ring(double r) { return 2.0 * std::numbers::pi * radius(r); }
+  /// The radius in every 1/r of the model is at least this (m; h/4 in a simulation, below the
+  /// lattice's first ring at dx/2, so a bed at rest never meets it). A ring that flows onto the
+  /// axis keeps its mass while r -> 0: unregularised, its planar mass m/(2 pi r) and
+  /// sigma/(2 pi r rho^2) grow without bound, and one such ring on the axis flung a neighbour
+  /// out at 2.6 km/s.
+  double axis_radius = 0.0;
+  Axisymmetric() = default;
+  explicit Axisymmetric(double axis_radius_m) : axis_radius(axis_radius_m) {}
+  static Axisymmetric for_smoothing_length(double h) { return Axisymmetric(0.25 * h); }
+  double radius(double r) const { return std::max(std::abs(r), axis_radius); }
+  double pair_mass(double m, double r) const { return m / (2.0 * std::numbers::pi * radius(r)); }
+  double ring(double r) const { return 2.0 * std::numbers::pi * radius(r); }
   /// Volumes m_j / (2 pi r_i rho_i): the velocity gradient that is the adjoint of the momentum
   /// equation's divergence, so stress power and kinetic energy balance (with the neighbour's
   /// own ring volume the two differ by r_j / r_i, which near the axis is far from 1).
   static double gradient_weight(double mj, double) { return mj; }
-  static double gradient_scale(double rho_i, double r_i) { return 1.0 / (2.0 * std::numbers::pi * radius(r_i) * rho_i); }
-  static double pair_ring(double ri, double rj) { return std::numbers::pi * (radius(ri) + radius(rj)); }
+  double gradient_scale(double rho_i, double r_i) const { return 1.0 / (2.0 * std::numbers::pi * radius(r_i) * rho_i); }
+  double pair_ring(double ri, double rj) const { return std::numbers::pi * (radius(ri) + radius(rj)); }
 };
 
 /// Index of the symmetric tensor component (a, b) in the 6-component storage

@@ -48,7 +48,7 @@ struct Forces {
 
 // The optional terms are template switches, so the default pair loop carries no test for them.
 template <bool kArtificialStress, bool kShearFreeWalls, class Geo, class Kernel, int D = Geo::dim>
-void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
+void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                          const ViscosityParams& visc, const ArtificialStressParams& art, bool wall_sums,
                          Forces<D>& out) {
   const std::size_t n = ps.n_owned;
@@ -72,7 +72,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     auto& dst = out.s_over_rho2[k];
     dst.resize(ps.size());
     const auto& src = ps.s[comp[k]];
-    for (std::size_t j = 0; j < ps.size(); ++j) dst[j] = src[j] / (ps.rho[j] * ps.rho[j] * Geo::ring(ps.x[0][j]));
+    for (std::size_t j = 0; j < ps.size(); ++j) dst[j] = src[j] / (ps.rho[j] * ps.rho[j] * geo.ring(ps.x[0][j]));
   }
   const double inv_w_dx = kArtificialStress ? 1.0 / kernel.W(art.spacing) : 0.0;
   if constexpr (kArtificialStress) {
@@ -86,7 +86,8 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   }
   const double h = kernel.h;
   const double r2max = Kernel::support * h * Kernel::support * h;
-  const Kernel kern = kernel;  // a local copy: its constants stay in registers in the lane loop
+  const Kernel kern = kernel;  // local copies: their constants stay in registers in the lane loop
+  const Geo geom = geo;
   // Raw pointers for the lane loop (the compiler cannot vectorise loads through std::vector).
   const double *X[D], *V[D], *N[D], *S[nc], *R[nc];
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data(), N[d] = ps.n[d].data();
@@ -134,7 +135,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
           // acts equally and oppositely.
           const double rho_j = rho[j], r_j = X[0][j];  // loaded in every lane: no masked gathers
           const double pi_ij = vdotx < 0.0 ? (-alpha_c * mu + beta * mu * mu) /
-                                                 (0.5 * (rho_i + rho_j) * Geo::pair_ring(r_i, r_j))
+                                                 (0.5 * (rho_i + rho_j) * geom.pair_ring(r_i, r_j))
                                            : 0.0;
           const double mF = mass[j] * F;
           // Against a shear-free wall the particle's own stress acts with its shear on the wall
@@ -191,16 +192,16 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
 }
 
 template <class Geo, class Kernel, int D = Geo::dim>
-void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
+void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                     const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
                     Forces<D>& out) {
   const bool f = walls.friction;
   if (art.epsilon > 0.0)
-    walls.shear_free ? compute_forces_with<true, true, Geo>(ps, nl, kernel, visc, art, f, out)
-                     : compute_forces_with<true, false, Geo>(ps, nl, kernel, visc, art, f, out);
+    walls.shear_free ? compute_forces_with<true, true>(ps, nl, kernel, geo, visc, art, f, out)
+                     : compute_forces_with<true, false>(ps, nl, kernel, geo, visc, art, f, out);
   else
-    walls.shear_free ? compute_forces_with<false, true, Geo>(ps, nl, kernel, visc, art, f, out)
-                     : compute_forces_with<false, false, Geo>(ps, nl, kernel, visc, art, f, out);
+    walls.shear_free ? compute_forces_with<false, true>(ps, nl, kernel, geo, visc, art, f, out)
+                     : compute_forces_with<false, false>(ps, nl, kernel, geo, visc, art, f, out);
 }
 
 }  // namespace gransph

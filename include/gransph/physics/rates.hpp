@@ -64,23 +64,24 @@ bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, 
 /// particles. It may write particle i's stress; particle i's density only if neither summation
 /// density nor the axisymmetric hoop factor is on (those read the neighbours' densities).
 template <bool summation, class Geo, class Kernel, class Visit, int D = Geo::dim>
-void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, bool correct,
-                             bool normalise, std::vector<double>& weights, Visit&& visit) {
+void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
+                             bool correct, bool normalise, std::vector<double>& weights, Visit&& visit) {
   const std::size_t n = ps.n_owned;
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   // The neighbours' volumes once per particle (owned and ghosts): no division in the pair loop.
   weights.resize(ps.size());
-  for (std::size_t j = 0; j < ps.size(); ++j) weights[j] = Geo::gradient_weight(ps.mass[j], ps.rho[j]);
+  for (std::size_t j = 0; j < ps.size(); ++j) weights[j] = geo.gradient_weight(ps.mass[j], ps.rho[j]);
   const double self_w = kernel.W(0.0);
-  const Kernel kern = kernel;  // a local copy: its constants stay in registers in the lane loop
+  const Kernel kern = kernel;  // local copies: their constants stay in registers in the lane loop
+  const Geo geom = geo;
   // Raw pointers for the lane loop (the compiler cannot vectorise loads through std::vector).
   const double *X[D], *V[D];
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data();
   const double *mass = ps.mass.data(), *rho = ps.rho.data(), *weight = weights.data();
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
-    const double scale_i = Geo::gradient_scale(ps.rho[i], ps.x[0][i]);
-    const double hoop_i = 1.0 / (Geo::ring(ps.x[0][i]) * ps.rho[i] * ps.rho[i]);
+    const double scale_i = geom.gradient_scale(ps.rho[i], ps.x[0][i]);
+    const double hoop_i = 1.0 / (geom.ring(ps.x[0][i]) * ps.rho[i] * ps.rho[i]);
     std::array<double, D> xi, vi;
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
     // One partial sum per lane (physics/lanes.hpp); lanes past the list's end contribute nothing.
@@ -105,13 +106,13 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
         const double r = std::sqrt(r2);
         const double F = in ? kern.F_inside(r) : 0.0;
         if constexpr (summation || Geo::axisymmetric) {
-          const double mw = in ? Geo::pair_mass(mass[j], X[0][j]) * kern.W_inside(r) : 0.0;
+          const double mw = in ? geom.pair_mass(mass[j], X[0][j]) * kern.W_inside(r) : 0.0;
           rho_l[l] += mw;
           unity_l[l] += mw / rho[j];
         }
         const double vf = weight[j] * scale_i * F;
         if constexpr (Geo::axisymmetric)
-          hoop_l[l] += !in ? 0.0 : mass[j] * (hoop_i + 1.0 / (Geo::ring(X[0][j]) * rho[j] * rho[j])) * xij[0] * F;  // V_j F(r): grad_i W = xij F
+          hoop_l[l] += !in ? 0.0 : mass[j] * (hoop_i + 1.0 / (geom.ring(X[0][j]) * rho[j] * rho[j])) * xij[0] * F;  // V_j F(r): grad_i W = xij F
         for (int a = 0; a < D; ++a) {
           const double dva = V[a][j] - vi[a];
           for (int b = 0; b < D; ++b) {
@@ -125,7 +126,7 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
     for (int c = 0; c < D * D; ++c) g[c] = sum_lanes(gl[c]);
     for (int a = 0; a < D; ++a)
       for (int b = 0; b < D; ++b) m[a * D + b] = b >= a ? sum_lanes(ml[a * D + b]) : sum_lanes(ml[b * D + a]);
-    const double rho_self = summation || Geo::axisymmetric ? Geo::pair_mass(ps.mass[i], ps.x[0][i]) * self_w : 0.0;
+    const double rho_self = summation || Geo::axisymmetric ? geom.pair_mass(ps.mass[i], ps.x[0][i]) * self_w : 0.0;
     const double rho_sum = rho_self + sum_lanes(rho_l);
     const double unity = rho_self / ps.rho[i] + sum_lanes(unity_l);
     const double hoop = sum_lanes(hoop_l);
@@ -155,21 +156,21 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
 
 // The summation density is a template switch, so the continuity default carries no test for it.
 template <class Geo, class Kernel, class Visit, int D = Geo::dim>
-void visit_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, bool correct,
+void visit_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo, bool correct,
                  bool summation, bool normalise, std::vector<double>& weights, Visit&& visit) {
-  summation ? for_each_particle_rates<true, Geo>(ps, nl, kernel, correct, normalise, weights, visit)
-            : for_each_particle_rates<false, Geo>(ps, nl, kernel, correct, normalise, weights, visit);
+  summation ? for_each_particle_rates<true>(ps, nl, kernel, geo, correct, normalise, weights, visit)
+            : for_each_particle_rates<false>(ps, nl, kernel, geo, correct, normalise, weights, visit);
 }
 
 /// The rates of every owned material particle, stored.
 template <class Geo, class Kernel, int D = Geo::dim>
-void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, bool correct,
-                   bool summation, Rates<D>& out, bool normalise = false) {
+void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
+                   bool correct, bool summation, Rates<D>& out, bool normalise = false) {
   const std::size_t n = ps.n_owned;
   out.grad_v.resize(n);
   if (summation) out.rho_sum.resize(n);
   if constexpr (Geo::axisymmetric) out.hoop.resize(n);
-  visit_rates<Geo>(ps, nl, kernel, correct, summation, normalise, out.weight,
+  visit_rates(ps, nl, kernel, geo, correct, summation, normalise, out.weight,
                    [&](std::size_t i, const ParticleRates<D>& r) {
                      out.grad_v[i] = r.grad_v;
                      if (summation) out.rho_sum[i] = r.rho_sum;

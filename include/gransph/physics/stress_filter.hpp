@@ -21,7 +21,7 @@ struct ShepardAverage {
 };
 
 template <class Geo, class Kernel, int D = Geo::dim>
-void shepard_average_stress(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
+void shepard_average_stress(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                             ShepardAverage<D>& out) {
   const std::size_t n = ps.n_owned;
   for (auto& c : out.s) c.assign(n, 0.0);
@@ -30,7 +30,7 @@ void shepard_average_stress(const ParticleSet<D>& ps, const NeighbourList& nl, c
   const double w0 = kernel.W(0.0);
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
-    double vi = Geo::pair_mass(ps.mass[i], ps.x[0][i]) / ps.rho[i] * w0;
+    double vi = geo.pair_mass(ps.mass[i], ps.x[0][i]) / ps.rho[i] * w0;
     double sum[6], weight = vi;
     for (int c = 0; c < 6; ++c) sum[c] = vi * ps.s[c][i];
     for (std::uint32_t q = nl.start[i]; q < nl.start[i + 1]; ++q) {
@@ -39,7 +39,7 @@ void shepard_average_stress(const ParticleSet<D>& ps, const NeighbourList& nl, c
       double r2 = 0.0;
       for (int d = 0; d < D; ++d) r2 += (ps.x[d][i] - ps.x[d][j]) * (ps.x[d][i] - ps.x[d][j]);
       if (r2 >= r2max) continue;
-      const double w = Geo::pair_mass(ps.mass[j], ps.x[0][j]) / ps.rho[j] * kernel.W(std::sqrt(r2));
+      const double w = geo.pair_mass(ps.mass[j], ps.x[0][j]) / ps.rho[j] * kernel.W(std::sqrt(r2));
       weight += w;
       for (int c = 0; c < 6; ++c) sum[c] += w * ps.s[c][j];
     }

@@ -1,7 +1,9 @@
 #pragma once
 // One simulation: the particles of this rank, the fixed cell grid, the decomposition, and the
 // explicit time step that advances them. Templated on the geometry policy and the kernel so
-// the pair loops are compiled for each combination.
+// the pair loops are compiled for each combination. A step is a list of stages, each a small
+// class of its own (physics/ and time/): neighbours, walls, stress update, pair forces,
+// integrator. The member functions live in src/time/simulation*.cpp by concern.
 #include <mpi.h>
 
 #include <array>
@@ -15,10 +17,12 @@
 #include "gransph/parallel/decomposition.hpp"
 #include "gransph/parallel/halo.hpp"
 #include "gransph/physics/constitutive.hpp"
-#include "gransph/physics/forces.hpp"
-#include "gransph/physics/rates.hpp"
+#include "gransph/physics/pair_forces.hpp"
 #include "gransph/physics/stress_filter.hpp"
+#include "gransph/physics/stress_update.hpp"
+#include "gransph/physics/wall_model.hpp"
 #include "gransph/scene/scene.hpp"
+#include "gransph/time/integrator.hpp"
 
 namespace gransph {
 
@@ -116,12 +120,19 @@ class Simulation {
     settings_.damping = rate;
     settings_.damping_end = 1e300;
   }
-  void set_viscosity_alpha(double alpha) { settings_.viscosity_alpha = alpha; }
+  void set_viscosity_alpha(double alpha) {
+    settings_.viscosity_alpha = alpha;
+    pair_forces_.set_viscosity_alpha(alpha);
+  }
   void set_wall_rise(double speed) { wall_rise_ = speed; }
   const Settings& settings() const { return settings_; }
   /// Accelerations of the owned particles in the last step (damping and wall friction
   /// included), in the current storage order; zero-length before the first step.
-  const std::array<std::vector<double>, D>& last_acceleration() const { return forces_.a; }
+  const std::array<std::vector<double>, D>& last_acceleration() const { return pair_forces_.forces().a; }
+  /// The geometry policy the pair loops use (axisymmetric: its axis regularisation).
+  const Geo& geometry() const { return geo_; }
+  /// Replace it (tests compare regularisations); takes effect from the next step.
+  void set_geometry(const Geo& geo) { geo_ = geo; }
   /// Bytes this rank holds in its main structures (array capacities).
   MemoryUse memory_use() const;
   /// Number of neighbour-list rebuilds so far.
@@ -240,12 +251,14 @@ class Simulation {
   /// Axisymmetric: split each ring whose cross-section has grown beyond -ring_split_area dx^2
   /// (a ring moving towards the axis keeps its mass while its circumference shrinks) in two.
   void split_rings();
+  /// Stage: neighbour lists rebuilt if stale, else ghosts moved with their owners.
+  void update_neighbours();
   /// Refresh ghost fields from their owners (MPI) and mirror images from their sources.
   void refresh_ghosts(const std::vector<std::vector<double>*>& fields);
-  /// Add the geometric (hoop) terms of an axisymmetric model to the accelerations.
-  void add_hoop_forces();
-  /// Stress filter and pressure-noise measurement, after the stress update (ghosts current).
+  /// Stage: stress filter and pressure-noise measurement, after the stress update (ghosts current).
   void filter_and_measure_stress();
+  /// Stage: the largest acceleration over all ranks, after the integrator.
+  void reduce_max_acceleration(double local);
 
   Settings settings_;
   MPI_Comm comm_;
@@ -265,10 +278,12 @@ class Simulation {
   double outflow_level_ = -1e300;
   double outlet_level_ = -1e300;
   Kernel kernel_;
-  DruckerPragerMaterial material_;
-  Rates<D> rates_;                // scratch of the rates pass (the axisymmetric hoop factor kept for the forces)
-  std::vector<double> next_rho_;  // densities of this step, where the pass still reads the old ones
-  Forces<D> forces_;
+  Geo geo_;
+  // The stages of a step.
+  WallModel walls_;
+  StressUpdate<Geo, Kernel> stress_update_;
+  PairForces<D> pair_forces_;
+  Integrator<Geo> integrator_;
   double wall_rise_ = 0.0;
   ShepardAverage<D> shepard_;
   double pressure_noise_ = 0.0;

@@ -1,0 +1,37 @@
+#pragma once
+// Stage: the accelerations of the material from its neighbours (forces.hpp): the divergence of
+// the stress, artificial viscosity and, where on, artificial stress, with the walls' pair
+// treatment. The run's coefficients are fixed at construction; relaxation may change alpha.
+#include "gransph/core/settings.hpp"
+#include "gransph/neighbours/neighbour_list.hpp"
+#include "gransph/particles/particle_set.hpp"
+#include "gransph/physics/forces.hpp"
+
+namespace gransph {
+
+template <int D>
+class PairForces {
+ public:
+  explicit PairForces(const Settings& s)
+      : viscosity_{s.viscosity_alpha, s.viscosity_beta, s.material.wave_speed()},
+        artificial_stress_{s.effective_artificial_stress(), s.artificial_stress_exponent, s.spacing} {}
+
+  template <class Geo, class Kernel>
+  void run(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
+           const WallPairParams& walls) {
+    compute_forces(ps, nl, kernel, geo, viscosity_, artificial_stress_, walls, forces_);
+  }
+
+  void set_viscosity_alpha(double alpha) { viscosity_.alpha = alpha; }
+
+  /// The accelerations of the last run (the integrator adds the body forces to them in place).
+  Forces<D>& forces() { return forces_; }
+  const Forces<D>& forces() const { return forces_; }
+
+ private:
+  ViscosityParams viscosity_;
+  ArtificialStressParams artificial_stress_;
+  Forces<D> forces_;
+};
+
+}  // namespace gransph

@@ -1,0 +1,82 @@
+#pragma once
+// Stage: the velocity gradient of every material particle (the rates pass), its new density and
+// the constitutive update it drives, in one pass over the pairs: no particle's rates are
+// stored, and each is used while its data are in cache.
+#include <cstddef>
+#include <vector>
+
+#include "gransph/neighbours/neighbour_list.hpp"
+#include "gransph/particles/particle_set.hpp"
+#include "gransph/physics/constitutive.hpp"
+#include "gransph/physics/density.hpp"
+#include "gransph/physics/rates.hpp"
+
+namespace gransph {
+
+template <class Geo, class Kernel>
+class StressUpdate {
+ public:
+  static constexpr int D = Geo::dim;
+
+  StressUpdate(const Settings& s, const DruckerPragerMaterial& material)
+      : density_(s), material_(material), gradient_correction_(s.gradient_correction) {}
+
+  /// Advance density and stress of the owned material particles over dt (ghosts current).
+  /// Returns the number of particles updated.
+  std::size_t run(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo, double dt) {
+    // Summation density and the hoop factor read the neighbours' densities: the new ones wait.
+    const bool defer_density = density_.summation() || Geo::axisymmetric;
+    if (defer_density) next_rho_.resize(ps.n_owned);
+    if constexpr (Geo::axisymmetric) rates_.hoop.resize(ps.n_owned);
+    std::size_t visited = 0;
+    visit_rates(ps, nl, kernel, geo, gradient_correction_, density_.summation(), density_.normalised(),
+                rates_.weight, [&](std::size_t i, const ParticleRates<D>& r) {
+      ++visited;
+      const auto& g = r.grad_v;
+      double L[3][3] = {};
+      double div = 0.0;
+      for (int a = 0; a < D; ++a) {
+        div += g[a * D + a];
+        for (int b = 0; b < D; ++b) L[a][b] = g[a * D + b];
+      }
+      if constexpr (Geo::axisymmetric) {
+        rates_.hoop[i] = r.hoop;
+        L[2][2] = ps.v[0][i] * ps.rho[i] * r.hoop;  // hoop strain rate, v_r / r off the axis
+        div += L[2][2];
+      }
+      const double rho = density_.next(ps.rho[i], div, dt, r.rho_sum);
+      (defer_density ? next_rho_[i] : ps.rho[i]) = rho;
+      if (density_.loose(rho)) {
+        for (int c = 0; c < 6; ++c) ps.s[c][i] = 0.0;
+        return;
+      }
+      double s[6];
+      for (int c = 0; c < 6; ++c) s[c] = ps.s[c][i];
+      ps.plastic_strain[i] += material_.update(s, L, dt);
+      for (int c = 0; c < 6; ++c) ps.s[c][i] = s[c];
+    });
+    if (defer_density)
+      for (std::size_t i = 0; i < ps.n_owned; ++i)
+        if (ps.kind[i] == Kind::Material) ps.rho[i] = next_rho_[i];
+    return visited;
+  }
+
+  /// Axisymmetric: the discrete hoop factor of each owned particle from the last run (see
+  /// Rates::hoop); the momentum equation's hoop force uses it.
+  const std::vector<double>& hoop() const { return rates_.hoop; }
+
+  /// Bytes of the per-particle scratch arrays.
+  double bytes() const {
+    auto b = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
+    return b(rates_.grad_v) + b(rates_.rho_sum) + b(rates_.hoop) + b(rates_.weight) + b(next_rho_);
+  }
+
+ private:
+  DensityModel density_;
+  DruckerPragerMaterial material_;
+  bool gradient_correction_;
+  Rates<D> rates_;                // scratch of the rates pass (the hoop factor kept for the forces)
+  std::vector<double> next_rho_;  // densities of this step, where the pass still reads the old ones
+};
+
+}  // namespace gransph

@@ -1,0 +1,42 @@
+#pragma once
+// Stage: the walls of a step. Before the pair passes the wall particles take the state of the
+// material around them (walls.hpp); the force pass treats wall pairs as the condition asks
+// (WallPairParams); after it, Coulomb walls limit the material's tangential velocity.
+#include "gransph/core/settings.hpp"
+#include "gransph/neighbours/neighbour_list.hpp"
+#include "gransph/particles/particle_set.hpp"
+#include "gransph/physics/forces.hpp"
+#include "gransph/physics/walls.hpp"
+
+namespace gransph {
+
+class WallModel {
+ public:
+  explicit WallModel(const Settings& s)
+      : condition_(s.wall), friction_(s.wall_friction), gravity_(s.gravity), rho0_(s.material.density),
+        bulk_modulus_(s.material.bulk_modulus()),
+        pairs_{s.wall_pair_shear_free && s.wall != WallCondition::NoSlip, s.wall == WallCondition::Coulomb} {}
+
+  /// Wall particles take the kernel-weighted stress and velocity of the material around them.
+  template <int D, class Kernel>
+  void extrapolate(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel) const {
+    extrapolate_to_walls(ps, nl, kernel, condition_, gravity_, rho0_, bulk_modulus_);
+  }
+
+  /// How the force pass treats wall pairs.
+  const WallPairParams& pair_params() const { return pairs_; }
+
+  /// Coulomb walls: limit the tangential velocity relative to the walls (which relaxation may
+  /// slide up at wall_rise m/s) by mu_w times the wall's normal force. Nothing for other walls.
+  template <int D>
+  void apply_friction(const ParticleSet<D>& ps, Forces<D>& f, double dt, double wall_rise) const {
+    if (condition_ == WallCondition::Coulomb) apply_wall_friction(ps, f, friction_, dt, wall_rise);
+  }
+
+ private:
+  WallCondition condition_;
+  double friction_, gravity_, rho0_, bulk_modulus_;
+  WallPairParams pairs_;
+};
+
+}  // namespace gransph

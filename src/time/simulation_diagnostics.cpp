@@ -1,0 +1,131 @@
+#include "gransph/time/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "gransph/core/log_events.hpp"
+#include "gransph/physics/kernels.hpp"
+
+#include "simulation_instances.hpp"
+
+// Global diagnostics, the stress filter stage, memory use and load balance.
+
+namespace gransph {
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::filter_and_measure_stress() {
+  const long every = settings_.stress_filter_every;
+  const bool filter = every > 0 && step_ % every == 0;
+  const bool measure = settings_.pressure_noise && (step_ + 1) % settings_.series_every == 0;
+  if (!filter && !measure) return;
+  LogScope ls(log_events().stress);
+  shepard_average_stress(ps_, neighbours_, kernel_, geo_, shepard_);
+  if (measure) {
+    // Interior particles only (a full material neighbourhood): near a free surface or a wall the
+    // one-sided average differs from a smooth linear field too, and that is not noise.
+    double sums[2] = {0.0, 0.0};
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (ps_.kind[i] != Kind::Material || shepard_.completeness[i] < 0.95) continue;
+      const double d = (shepard_.s[0][i] + shepard_.s[1][i] + shepard_.s[2][i] - ps_.s[0][i] - ps_.s[1][i] -
+                        ps_.s[2][i]) / 3.0;
+      sums[0] += d * d;
+      sums[1] += 1.0;
+    }
+    MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);
+    pressure_noise_ = sums[1] > 0.0 ? std::sqrt(sums[0] / sums[1]) : 0.0;
+  }
+  if (filter) {
+    for (std::size_t i = 0; i < ps_.n_owned; ++i)
+      if (ps_.kind[i] == Kind::Material)
+        for (int c = 0; c < 6; ++c) ps_.s[c][i] = shepard_.s[c][i];
+    LogScope lh(log_events().halo);
+    refresh_ghosts(stress_fields_);
+  }
+}
+
+template <class Geo, class Kernel>
+Diagnostics Simulation<Geo, Kernel>::diagnostics() const {
+  Diagnostics g;
+  g.time = time_;
+  g.dt = dt_;
+  g.step = step_;
+  double sums[5] = {0, 0, 0, 0, 0};  // KE, momentum x3, mass
+  double vmax = 0.0;
+  std::int64_t counts[2] = {0, static_cast<std::int64_t>(ps_.n_owned)};
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    if (ps_.kind[i] != Kind::Material) continue;
+    ++counts[0];
+    double v2 = 0.0;
+    for (int d = 0; d < D; ++d) {
+      v2 += ps_.v[d][i] * ps_.v[d][i];
+      sums[1 + d] += ps_.mass[i] * ps_.v[d][i];
+    }
+    sums[0] += 0.5 * ps_.mass[i] * v2;
+    sums[4] += ps_.mass[i];
+    vmax = std::max(vmax, std::sqrt(v2));
+  }
+  MPI_Allreduce(MPI_IN_PLACE, sums, 5, MPI_DOUBLE, MPI_SUM, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_SUM, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, &vmax, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  g.kinetic_energy = sums[0];
+  g.momentum = {sums[1], sums[2], sums[3]};
+  g.mass = sums[4];
+  g.n_material = counts[0];
+  g.n_total = counts[1];
+  g.max_speed = vmax;
+  g.pressure_noise = pressure_noise_;
+  return g;
+}
+
+namespace {
+template <class T>
+double bytes_of(const std::vector<T>& v) {
+  return static_cast<double>(v.capacity() * sizeof(T));
+}
+template <class T, std::size_t N>
+double bytes_of(const std::array<std::vector<T>, N>& a) {
+  double b = 0.0;
+  for (const auto& v : a) b += bytes_of(v);
+  return b;
+}
+}  // namespace
+
+template <class Geo, class Kernel>
+MemoryUse Simulation<Geo, Kernel>::memory_use() const {
+  MemoryUse m;
+  m.particles = static_cast<double>(ps_.bytes());
+  m.neighbour_lists = static_cast<double>(neighbours_.bytes());
+  m.cells = static_cast<double>(cells_.bytes());
+  const auto& f = pair_forces_.forces();
+  m.pair_passes = stress_update_.bytes() + bytes_of(f.a) + bytes_of(f.a_wall) + bytes_of(f.n_wall) +
+                  bytes_of(f.s_over_rho2) + bytes_of(f.r_art) + bytes_of(shepard_.s) + bytes_of(shepard_.completeness);
+  return m;
+}
+
+template <class Geo, class Kernel>
+double Simulation<Geo, Kernel>::imbalance() const {
+  double work = 0.0;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) work += particle_work(ps_.kind[i]);
+  double mx = work, sum = work;
+  MPI_Allreduce(MPI_IN_PLACE, &mx, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
+  const double mean = sum / decomp_.size();
+  return mean > 0.0 ? mx / mean : 1.0;
+}
+
+template <class Geo, class Kernel>
+std::int64_t Simulation<Geo, Kernel>::rebalance_if_needed() {
+  if (decomp_.size() == 1 || imbalance() <= settings_.rebalance_threshold) return 0;
+  LogScope ls(log_events().rebalance);
+  ps_.resize(ps_.n_owned);
+  const std::int64_t moved = decomp_.partition(grid_, ps_, true);
+  // Particles move to their new owners at a rebuild from the same reference positions.
+  lists_valid_ = false;
+  keep_reference_ = true;
+  ++rebalances_;
+  return moved;
+}
+
+GRANSPH_INSTANTIATE_SIMULATION
+
+}  // namespace gransph

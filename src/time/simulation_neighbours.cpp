@@ -1,0 +1,106 @@
+#include "gransph/time/simulation.hpp"
+
+#include "gransph/core/log_events.hpp"
+#include "gransph/physics/kernels.hpp"
+
+#include "simulation_instances.hpp"
+
+// Neighbour lists, ghosts and mirror images: when to rebuild, the rebuild, the refreshes.
+
+namespace gransph {
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::update_neighbours() {
+  const bool moved = moved_beyond_skin();
+  if (!lists_valid_ || moved) {
+    // A forced rebuild (after a restart, a removal or a repartition) keeps the reference
+    // positions unless they are stale anyway: the lists come out as an uninterrupted run's.
+    rebuild_neighbours(moved || !keep_reference_);
+  } else {
+    LogScope ls(log_events().halo);
+    // Ghosts move with their owners: positions and velocities (stress and density were
+    // refreshed after last step's stress update and have not changed since).
+    refresh_ghosts(moving_fields_);
+  }
+}
+
+template <class Geo, class Kernel>
+bool Simulation<Geo, Kernel>::moved_beyond_skin() const {
+  const double half_skin = 0.5 * settings_.neighbour_skin * Kernel::support * kernel_.h;
+  int moved = 0;
+  for (std::size_t i = 0; i < ps_.n_owned && !moved; ++i) {
+    if (ps_.kind[i] != Kind::Material) continue;
+    double r2 = 0.0;
+    for (int d = 0; d < D; ++d) {
+      const double dx = ps_.x[d][i] - ps_.x_ref[d][i];
+      r2 += dx * dx;
+    }
+    moved = r2 > half_skin * half_skin;
+  }
+  MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_INT, MPI_MAX, comm_);
+  return moved != 0;
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
+  const auto& ev = log_events();
+  ps_.resize(ps_.n_owned);
+  // Outflow leaves only at rebuilds due to motion: their steps are the same on any rank count
+  // and across restarts, unlike forced rebuilds (after a restart, removal or repartition).
+  if (reset_reference) {
+    for (int d = 0; d < D; ++d) ps_.x_ref[d] = ps_.x[d];
+    remove_outflow();
+    split_rings();
+  }
+  {
+    LogScope ls(ev.migrate);
+    halo_.migrate(ps_, grid_, decomp_);
+  }
+  {
+    LogScope ls(ev.neighbours);
+    sort_by_cell(grid_, ps_, 0, ps_.n_owned);
+  }
+  {
+    LogScope ls(ev.halo);
+    halo_.exchange_ghosts(ps_, grid_, decomp_);
+  }
+  {
+    LogScope ls(ev.neighbours);
+    mirrors_.build(ps_, grid_, Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin));
+    cells_.build(grid_, ps_);
+    build_neighbour_list(ps_, cells_, Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin),
+                         neighbours_);
+  }
+  lists_valid_ = true;
+  keep_reference_ = false;
+  ++rebuilds_;
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::refresh_ghosts(const std::vector<std::vector<double>*>& fields) {
+  halo_.update_ghosts(ps_, fields, decomp_);
+  mirrors_.refresh(ps_, fields);
+}
+
+template <class Geo, class Kernel>
+double Simulation<Geo, Kernel>::mean_neighbours() const {
+  const double r2max = Kernel::support * kernel_.h * Kernel::support * kernel_.h;
+  double sums[2] = {0.0, 0.0};
+  if (lists_valid_)
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (ps_.kind[i] != Kind::Material) continue;
+      sums[1] += 1.0;
+      for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1]; ++q) {
+        const std::size_t j = neighbours_.index[q];
+        double r2 = 0.0;
+        for (int d = 0; d < D; ++d) r2 += (ps_.x[d][i] - ps_.x[d][j]) * (ps_.x[d][i] - ps_.x[d][j]);
+        sums[0] += r2 < r2max;
+      }
+    }
+  MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);
+  return sums[1] > 0.0 ? sums[0] / sums[1] : 0.0;
+}
+
+GRANSPH_INSTANTIATE_SIMULATION
+
+}  // namespace gransph
