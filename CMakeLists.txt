@@ -44,7 +44,11 @@ if(NOT GRANSPH_GIT)
 endif()
 
 add_library(gransph_lib
+  src/core/options.cpp
   src/core/settings.cpp
+  src/physics/material_registry.cpp
+  src/physics/materials/drucker_prager.cpp
+  src/physics/materials/elastic.cpp
   src/core/log_events.cpp
   src/scene/column.cpp
   src/scene/rings.cpp

@@ -3,7 +3,8 @@
 
 #include <cmath>
 
-#include "gransph/physics/constitutive.hpp"
+#include "gransph/physics/materials/drucker_prager.hpp"
+#include "gransph/physics/stress_invariants.hpp"
 
 using namespace gransph;
 
@@ -13,7 +14,7 @@ MaterialSettings pellets() { return MaterialSettings{}; }  // thesis pellets: G 
 
 double first_invariant(const double s[6]) { return s[0] + s[1] + s[2]; }
 double second_invariant_dev(const double s[6]) {
-  const double q = DruckerPragerMaterial::von_mises(s);
+  const double q = von_mises(s);
   return q * q / 3.0;
 }
 double det3(const double s[6]) {
@@ -72,8 +73,8 @@ TEST(DruckerPrager, TrialStressReturnsOntoTheSurface) {
   double dir0 = t[0][1] / t[0][0];
   EXPECT_GT(m.return_to_yield(t, p), 0.0);
   double s[6] = {t[0][0] - p, t[1][1] - p, t[2][2] - p, t[0][1], t[1][2], t[0][2]};
-  EXPECT_NEAR(DruckerPragerMaterial::von_mises(s), y, 1e-9 * y);
-  EXPECT_NEAR(DruckerPragerMaterial::pressure(s), 2e4, 1e-9);
+  EXPECT_NEAR(von_mises(s), y, 1e-9 * y);
+  EXPECT_NEAR(pressure(s), 2e4, 1e-9);
   EXPECT_NEAR(t[0][1] / t[0][0], dir0, 1e-12);  // radial: the deviator keeps its direction
 }
 

@@ -74,7 +74,7 @@ Settings rubber_rings(double artificial_stress) {
   s.dim = 2;
   s.scene = "rings";
   s.spacing = 0.002;
-  s.material.model = MaterialModel::Elastic;
+  s.material.model = "elastic";
   s.material.density = 1.0;
   s.material.shear_modulus = 3.5714e6;
   s.material.poisson_ratio = 0.4;

@@ -8,6 +8,7 @@
 
 #include "gransph/core/settings.hpp"
 #include "gransph/io/particle_output.hpp"
+#include "gransph/physics/materials/drucker_prager.hpp"
 #include "gransph/scene/column.hpp"
 #include "gransph/time/simulation.hpp"
 
@@ -58,8 +59,9 @@ inline Settings bui_column(double spacing) {
   s.material.density = 2650.0;
   s.material.shear_modulus = 323077.0;
   s.material.poisson_ratio = 0.3;
-  drucker_prager_from_mohr_coulomb(19.8, 0.0, DruckerPragerFit::PlaneStrain, s.material.dp_c1,
-                                   s.material.dp_c2);
+  double c1 = 0.0, c2 = 0.0;
+  drucker_prager_from_mohr_coulomb(19.8, 0.0, DruckerPragerFit::PlaneStrain, c1, c2);
+  set_drucker_prager(s.material, c1, c2);
   s.wall = WallCondition::NoSlip;
   s.geostatic = true;
   s.write_output = false;

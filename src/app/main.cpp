@@ -6,6 +6,8 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/core/settings.hpp"
+#include "gransph/physics/material.hpp"
+#include "gransph/scene/model.hpp"
 #include "gransph/time/run.hpp"
 
 static const char help[] =
@@ -52,7 +54,7 @@ int main(int argc, char** argv) {
   int rank = 0;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   try {
-    const gransph::Settings settings = gransph::read_settings();
+    const gransph::Settings settings = gransph::read_settings({gransph::material_options(), gransph::model_check()});
     PetscBool help_requested = PETSC_FALSE;
     PetscOptionsHasName(nullptr, nullptr, "-help", &help_requested);
     if (!help_requested) gransph::run_simulation(settings, PETSC_COMM_WORLD);

@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "gransph/core/error.hpp"
-#include "gransph/scene/model.hpp"
 
 namespace gransph {
 
@@ -34,34 +33,11 @@ const char* to_string(KernelType k) {
 
 double kernel_support_factor(KernelType k) { return k == KernelType::Quintic ? 3.0 : 2.0; }
 
-void drucker_prager_from_mohr_coulomb(double phi_deg, double c, DruckerPragerFit fit, double& c1,
-                                      double& c2) {
-  const double phi = phi_deg * std::numbers::pi / 180.0;
-  if (fit == DruckerPragerFit::Compression) {
-    // Outer cone: the DP cone passes through the Mohr-Coulomb compression meridian.
-    const double d = 3.0 - std::sin(phi);
-    c1 = 6.0 * std::sin(phi) / d;
-    c2 = 6.0 * c * std::cos(phi) / d;
-  } else {
-    // Plane-strain match: same collapse load as Mohr-Coulomb in plane strain.
-    const double t = std::tan(phi);
-    const double d = std::sqrt(9.0 + 12.0 * t * t);
-    c1 = 3.0 * std::sqrt(3.0) * t / d;  // sqrt(J2) <= alpha I1 + k, I1 = 3p, q = sqrt(3 J2)
-    c2 = std::sqrt(3.0) * 3.0 * c / d;
-  }
-}
-
 namespace {
 
-std::string fmt(double v) {
-  std::ostringstream o;
-  o << v;
-  return o.str();
-}
+std::string fmt(double v) { return format_number(v); }
 
-[[noreturn]] void bad(const char* option, const std::string& why) {
-  throw InputError(std::string("option ") + option + ": " + why);
-}
+[[noreturn]] void bad(const char* option, const std::string& why) { option_error(option, why); }
 
 // Levenshtein distance, to suggest the intended option for a misspelt one.
 std::size_t edit_distance(const std::string& a, const std::string& b) {
@@ -89,67 +65,9 @@ bool is_petsc_option(const std::string& name) {
   return false;
 }
 
-struct Reader {
-  PetscOptionItems* PetscOptionsObject;
-  std::vector<std::string>* known;
-
-  void real(const char* name, const char* text, double& value) {
-    known->push_back(name + 1);
-    PetscReal v = value;
-    PetscBool set = PETSC_FALSE;
-    if (PetscOptionsReal(name, text, "", value, &v, &set))
-      bad(name, "expects a real number");
-    if (set && !std::isfinite(v)) bad(name, "expects a finite number");
-    value = v;
-  }
-  void integer(const char* name, const char* text, long& value) {
-    known->push_back(name + 1);
-    PetscInt v = static_cast<PetscInt>(value);
-    PetscBool set = PETSC_FALSE;
-    if (PetscOptionsInt(name, text, "", v, &v, &set))
-      bad(name, "expects an integer");
-    value = v;
-  }
-  void flag(const char* name, const char* text, bool& value) {
-    known->push_back(name + 1);
-    PetscBool v = value ? PETSC_TRUE : PETSC_FALSE;
-    PetscBool set = PETSC_FALSE;
-    if (PetscOptionsBool(name, text, "", v, &v, &set)) bad(name, "expects true or false");
-    value = v;
-  }
-  void text(const char* name, const char* help, std::string& value) {
-    known->push_back(name + 1);
-    char buf[PETSC_MAX_PATH_LEN];
-    PetscBool set = PETSC_FALSE;
-    if (PetscOptionsString(name, help, "", value.c_str(), buf, sizeof buf, &set))
-      bad(name, "expects a string");
-    if (set) value = buf;
-  }
-  template <class E>
-  void choice(const char* name, const char* help, const std::vector<const char*>& names,
-              E& value) {
-    known->push_back(name + 1);
-    char buf[256];
-    PetscBool set = PETSC_FALSE;
-    const char* def = names[static_cast<int>(value)];
-    if (PetscOptionsString(name, help, "", def, buf, sizeof buf, &set))
-      bad(name, "expects one of its listed values");
-    if (!set) return;
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (std::string(buf) == names[i]) {
-        value = static_cast<E>(i);
-        return;
-      }
-    std::string all;
-    for (const char* n : names) all += std::string(all.empty() ? "" : "|") + n;
-    bad(name, std::string("unknown value '") + buf + "' (expected " + all + ")");
-  }
-};
-
-PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& phi, double& cohesion,
-                        DruckerPragerFit& fit, bool& c1_set, bool& c2_set) {
+PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std::vector<OptionSection>& sections) {
   PetscOptionsBegin(PETSC_COMM_WORLD, nullptr, "gransph: SPH granular flow (SI units)", nullptr);
-  Reader r{PetscOptionsObject, &known};
+  OptionReader r(PetscOptionsObject, &known);
   long dim = s.dim;
   r.integer("-scene_dim", "Dimension: 2 (plane strain) or 3", dim);
   s.dim = static_cast<int>(dim);
@@ -168,30 +86,11 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
   r.choice("-density_method", "Density: continuity|summation|normalised_summation (Shepard-corrected)",
            {"continuity", "summation", "normalised_summation"},
            s.density);
-  r.choice("-material_model", "Constitutive model: drucker_prager|elastic", {"drucker_prager", "elastic"},
-           s.material.model);
   r.real("-density_floor", "Lowest density, as a fraction of rho0, in a dilute stream (0 = no floor) (-)",
          s.density_floor);
   r.real("-ring_split_area",
          "Axisymmetric: split a ring whose cross-section m/(2 pi r rho) exceeds this many dx^2 (0 = never) (-)",
          s.ring_split_area);
-  r.real("-material_density", "Bulk density rho0 (kg/m^3)", s.material.density);
-  r.real("-material_shear_modulus", "Shear modulus G (Pa)", s.material.shear_modulus);
-  r.real("-material_poisson_ratio", "Poisson's ratio nu (-)", s.material.poisson_ratio);
-  double c1 = s.material.dp_c1, c2 = s.material.dp_c2;
-  r.real("-material_dp_c1", "Drucker-Prager slope c1 in q = c1 p + c2 (-)", c1);
-  r.real("-material_dp_c2", "Drucker-Prager intercept c2 in q = c1 p + c2 (Pa)", c2);
-  c1_set = c1 != s.material.dp_c1;
-  c2_set = c2 != s.material.dp_c2;
-  s.material.dp_c1 = c1;
-  s.material.dp_c2 = c2;
-  r.real("-material_loose_density",
-         "Cohesionless material below this fraction of rho0: grains apart, no stress until recompacted (0 = off) (-)",
-         s.material.loose_density);
-  r.real("-material_friction_angle", "Friction angle phi (degrees); sets c1, c2 from phi, c", phi);
-  r.real("-material_cohesion", "Cohesion c (Pa), used with -material_friction_angle", cohesion);
-  r.choice("-material_dp_fit", "Mohr-Coulomb match for phi, c: compression|plane_strain",
-           {"compression", "plane_strain"}, fit);
   r.real("-viscosity_alpha", "Artificial viscosity linear coefficient (-)", s.viscosity_alpha);
   r.real("-viscosity_beta", "Artificial viscosity quadratic coefficient (-)", s.viscosity_beta);
   r.real("-artificial_stress", "Monaghan artificial stress epsilon, < 0 = 0.5 if the material carries tension, else 0 (-)",
@@ -290,30 +189,28 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, double& ph
          "up by this fraction of the bed's elastic settlement, so the bed settles along them and the "
          "friction is mobilised as in filling (0 = walls at rest) (-)",
          x.wall_slip);
+  // Sections after the run's own options: -help lists those first.
+  for (const auto& section : sections)
+    if (section.read) section.read(r, s);
   PetscOptionsEnd();
   return 0;
 }
 
 }  // namespace
 
-Settings read_settings() {
+Settings read_settings(const std::vector<OptionSection>& sections) {
   Settings s;
   std::vector<std::string> known;
-  double phi = -1.0, cohesion = 0.0;
-  DruckerPragerFit fit = DruckerPragerFit::Compression;
-  bool c1_set = false, c2_set = false;
   PetscPushErrorHandler(PetscIgnoreErrorHandler, nullptr);
-  PetscErrorCode ierr = read_all(s, known, phi, cohesion, fit, c1_set, c2_set);
+  PetscErrorCode ierr = 0;
+  try {
+    ierr = read_all(s, known, sections);
+  } catch (...) {
+    PetscPopErrorHandler();
+    throw;
+  }
   PetscPopErrorHandler();
   if (ierr) throw InputError("could not read the options");
-
-  if (phi != -1.0) {
-    if (c1_set || c2_set)
-      bad("-material_friction_angle", "give either phi and c or -material_dp_c1/c2, not both");
-    if (!(phi > 0.0 && phi < 90.0)) bad("-material_friction_angle", fmt(phi) + " is outside (0, 90) degrees");
-    if (cohesion < 0.0) bad("-material_cohesion", fmt(cohesion) + " must be >= 0");
-    drucker_prager_from_mohr_coulomb(phi, cohesion, fit, s.material.dp_c1, s.material.dp_c2);
-  }
 
   // Anything given but never read is an error: a misspelt option must not be silently ignored.
   PetscInt n = 0;
@@ -336,6 +233,8 @@ Settings read_settings() {
     throw InputError(msg + "; see -help");
   }
   validate(s);
+  for (const auto& section : sections)
+    if (section.finish) section.finish(s);
   return s;
 }
 
@@ -388,21 +287,12 @@ void validate(const Settings& s) {
   if (!(s.h_ratio >= 0.8 && s.h_ratio <= 3.0)) bad("-kernel_h_ratio", fmt(s.h_ratio) + " is outside [0.8, 3]");
   if (!(s.neighbour_skin >= 0.0 && s.neighbour_skin <= 1.0))
     bad("-neighbour_skin", fmt(s.neighbour_skin) + " is outside [0, 1]");
-  const auto& m = s.material;
-  if (!(m.density > 0.0)) bad("-material_density", fmt(m.density) + " must be > 0");
-  if (!(m.shear_modulus > 0.0)) bad("-material_shear_modulus", fmt(m.shear_modulus) + " must be > 0");
-  if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5))
-    bad("-material_poisson_ratio", fmt(m.poisson_ratio) + " is outside (-1, 0.5)");
-  if (!(m.dp_c1 >= 0.0)) bad("-material_dp_c1", fmt(m.dp_c1) + " must be >= 0");
-  if (!(m.dp_c2 >= 0.0)) bad("-material_dp_c2", fmt(m.dp_c2) + " must be >= 0");
   if (!(s.viscosity_alpha >= 0.0)) bad("-viscosity_alpha", fmt(s.viscosity_alpha) + " must be >= 0");
   if (!(s.viscosity_beta >= 0.0)) bad("-viscosity_beta", fmt(s.viscosity_beta) + " must be >= 0");
   if (s.artificial_stress_exponent < 1 || s.artificial_stress_exponent > 8)
     bad("-artificial_stress_exponent", std::to_string(s.artificial_stress_exponent) + " is outside [1, 8]");
   if (s.artificial_stress > 1.0) bad("-artificial_stress", fmt(s.artificial_stress) + " is above 1");
   if (!(s.density_floor >= 0.0 && s.density_floor < 1.0)) bad("-density_floor", fmt(s.density_floor) + " is outside [0, 1)");
-  if (!(s.material.loose_density >= 0.0 && s.material.loose_density < 1.0))
-    bad("-material_loose_density", fmt(s.material.loose_density) + " is outside [0, 1)");
   if (!(s.ring_split_area == 0.0 || (s.ring_split_area >= 1.2 && s.ring_split_area <= 10.0)))
     bad("-ring_split_area", fmt(s.ring_split_area) + " is neither 0 (off) nor in [1.2, 10]");
   if (s.stress_filter_every < 0) bad("-stress_filter_every", "must be >= 0");
@@ -438,7 +328,6 @@ void validate(const Settings& s) {
   if (s.relax.wall_slip > 0.0 && s.wall != WallCondition::Coulomb)
     bad("-relax_wall_slip", "slides Coulomb walls only (-wall_condition coulomb)");
   if (s.scene == "silo") validate_silo(s);
-  if (s.dim == 3) choose_model(s);  // a forced model the scene is not symmetric enough for
   if (s.scene == "rings") {
     const auto& g = s.rings;
     if (s.dim != 2) bad("-scene_dim", "the rings scene is plane strain (-scene_dim 2)");

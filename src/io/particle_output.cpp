@@ -7,7 +7,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/io/output_dir.hpp"
-#include "gransph/physics/constitutive.hpp"
+#include "gransph/physics/stress_invariants.hpp"
 
 namespace gransph {
 
@@ -26,8 +26,8 @@ std::vector<std::vector<double>> gather_particles(const ParticleSet<D>& ps, MPI_
     for (int d = 0; d < D; ++d) mine.push_back(ps.x[d][i]);
     for (int d = 0; d < D; ++d) mine.push_back(ps.v[d][i]);
     mine.push_back(ps.rho[i]);
-    mine.push_back(DruckerPragerMaterial::pressure(s));
-    mine.push_back(DruckerPragerMaterial::von_mises(s));
+    mine.push_back(pressure(s));
+    mine.push_back(von_mises(s));
     mine.push_back(ps.plastic_strain[i]);
     mine.push_back(ps.marker[i]);
     mine.push_back(rank);

@@ -11,7 +11,7 @@
 #include "checkpoint_h5.hpp"
 #include "gransph/core/error.hpp"
 #include "gransph/io/output_dir.hpp"
-#include "gransph/physics/constitutive.hpp"
+#include "gransph/physics/stress_invariants.hpp"
 
 namespace gransph {
 
@@ -97,8 +97,8 @@ std::string write_snapshot(const std::string& dir, const ParticleSet<D>& ps, dou
     for (int d = 0; d < D; ++d) pos[3 * i + d] = ps.x[d][i], vel[3 * i + d] = ps.v[d][i];
     double s[6];
     for (int c = 0; c < 6; ++c) s[c] = ps.s[c][i];
-    p[i] = DruckerPragerMaterial::pressure(s);
-    q[i] = DruckerPragerMaterial::von_mises(s);
+    p[i] = pressure(s);
+    q[i] = von_mises(s);
   }
   std::vector<std::int32_t> owner(n, rank);
   int ok = 1;

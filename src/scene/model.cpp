@@ -69,4 +69,12 @@ ModelChoice choose_model(const Settings& s) {
   return c;
 }
 
+OptionSection model_check() {
+  OptionSection section;
+  section.finish = [](Settings& s) {
+    if (s.dim == 3) choose_model(s);  // a forced model the scene is not symmetric enough for
+  };
+  return section;
+}
+
 }  // namespace gransph

@@ -19,6 +19,7 @@
 #include "gransph/io/snapshot.hpp"
 #include "gransph/io/time_series.hpp"
 #include "gransph/physics/kernels.hpp"
+#include "gransph/physics/material.hpp"
 #include "gransph/scene/column.hpp"
 #include "gransph/scene/model.hpp"
 #include "gransph/scene/rings.hpp"
@@ -86,13 +87,11 @@ RunSummary run_with(const Settings& s, MPI_Comm comm) {
               GRANSPH_VERSION, GRANSPH_GIT, Geo::name, s.scene.c_str(),
               static_cast<long long>(scene.n_material), static_cast<long long>(scene.n_wall),
               s.spacing, to_string(s.kernel), s.h_ratio, size);
-  PetscPrintf(comm, "  material: rho0 = %g kg/m^3, G = %g Pa, nu = %g, K = %g Pa, c1 = %g, c2 = %g Pa, "
-              "wave speed %g m/s\n",
+  PetscPrintf(comm, "  material: rho0 = %g kg/m^3, G = %g Pa, nu = %g, K = %g Pa, wave speed %g m/s; %s\n",
               s.material.density, s.material.shear_modulus, s.material.poisson_ratio,
-              s.material.bulk_modulus(), s.material.dp_c1, s.material.dp_c2, s.material.wave_speed());
-  if (s.material.model == MaterialModel::Elastic) PetscPrintf(comm, "  material model: elastic (no yield)\n");
-  if (s.effective_artificial_stress() > 0.0)
-    PetscPrintf(comm, "  artificial stress: epsilon = %g, n = %ld\n", s.effective_artificial_stress(),
+              s.material.bulk_modulus(), s.material.wave_speed(), make_material(s.material)->describe().c_str());
+  if (effective_artificial_stress(s) > 0.0)
+    PetscPrintf(comm, "  artificial stress: epsilon = %g, n = %ld\n", effective_artificial_stress(s),
                 s.artificial_stress_exponent);
 
   if (s.relax.enabled && !restarting) {

@@ -44,7 +44,7 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
       kernel_(settings.smoothing_length()),
       geo_(Geo::for_smoothing_length(settings.smoothing_length())),
       walls_(settings),
-      stress_update_(settings, DruckerPragerMaterial(settings.material)),
+      stress_update_(settings),
       pair_forces_(settings),
       integrator_(settings.gravity) {
   mirrors_ = MirrorGhosts<D>(mirror_axes(settings));

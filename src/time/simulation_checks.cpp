@@ -8,6 +8,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/physics/kernels.hpp"
+#include "gransph/physics/stress_invariants.hpp"
 
 #include "simulation_instances.hpp"
 
@@ -27,7 +28,7 @@ void Simulation<Geo, Kernel>::energy_terms(double& ke_minus_released, double& el
     sums[0] += ps_.mass[i] * (0.5 * v2 - settings_.gravity * (ps_.marker[i] - ps_.x[D - 1][i]));
     double s[6];
     for (int c = 0; c < 6; ++c) s[c] = ps_.s[c][i];
-    const double p = DruckerPragerMaterial::pressure(s), q = DruckerPragerMaterial::von_mises(s);
+    const double p = pressure(s), q = von_mises(s);
     sums[1] += ps_.mass[i] / ps_.rho[i] * (p * p / (2.0 * K) + q * q / (6.0 * G));
   }
   MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);

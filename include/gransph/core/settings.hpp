@@ -1,27 +1,40 @@
 #pragma once
-// Typed, validated run settings. One place (settings.cpp) reads them from the PETSc options
-// database; everything else takes a Settings. Units are SI unless a name says otherwise.
+// Typed, validated run settings. settings.cpp reads the run's own options from the PETSc options
+// database; modules with options of their own (the material laws, physics/material.hpp) declare
+// them as an OptionSection. Everything else takes a Settings. Units are SI unless a name says
+// otherwise.
+#include <map>
 #include <string>
+#include <vector>
+
+#include "gransph/core/options.hpp"
 
 namespace gransph {
 
 enum class KernelType { WendlandC2, CubicSpline, Quintic };
 enum class DensityMethod { Continuity, Summation, NormalisedSummation };
 enum class WallCondition { NoSlip, FreeSlip, Coulomb };
-enum class DruckerPragerFit { Compression, PlaneStrain };
-enum class MaterialModel { DruckerPrager, Elastic };
+/// The parameters of a constitutive law, by the name its own file gives them (e.g. "dp_c1");
+/// a law reads what it declared and falls back to its own defaults for what is not set.
+struct LawParameters {
+  std::map<std::string, double> values;
+  double get(const std::string& name, double fallback) const {
+    const auto it = values.find(name);
+    return it == values.end() ? fallback : it->second;
+  }
+  void set(const std::string& name, double value) { values[name] = value; }
+};
 
+/// What every law shares (the elastic constants and the bulk density) and which law it is
+/// (-material_model, one of the registered laws in physics/material.hpp) with its parameters.
 struct MaterialSettings {
-  MaterialModel model = MaterialModel::DruckerPrager;  // elastic: no yield, no tension cut-off
+  std::string model = "drucker_prager";
   double density = 2260.0;        // kg/m^3, bulk density rho0
   double shear_modulus = 2.0e6;   // Pa, G
   double poisson_ratio = 0.4;     // nu
-  double dp_c1 = 1.05;            // q = c1 p + c2 (q: von Mises stress, p: pressure)
-  double dp_c2 = 0.0;             // Pa
   double loose_density = 0.99;    // below this fraction of rho0 the grains are apart: no stress (0: off)
+  LawParameters law;
 
-  /// Whether the material can carry tensile stress (where SPH's tensile instability lives).
-  bool carries_tension() const { return model == MaterialModel::Elastic || dp_c2 > 0.0; }
   double young_modulus() const { return 2.0 * shear_modulus * (1.0 + poisson_ratio); }
   double bulk_modulus() const { return young_modulus() / (3.0 * (1.0 - 2.0 * poisson_ratio)); }
   /// P-wave speed sqrt((K + 4G/3)/rho): the fastest elastic signal, sets the time step.
@@ -145,24 +158,18 @@ struct Settings {
   RingsSettings rings;
 
   double smoothing_length() const { return h_ratio * spacing; }
-  double effective_artificial_stress() const {
-    return artificial_stress >= 0.0 ? artificial_stress : material.carries_tension() ? 0.5 : 0.0;
-  }
   int effective_wall_layers() const;
 };
 
-/// Read settings from the PETSc options database (after PetscInitialize). Throws InputError
-/// naming the offending option for malformed, out-of-range or unknown options.
-Settings read_settings();
+/// Read settings from the PETSc options database (after PetscInitialize): the run's own options
+/// and those of each section (the application passes the material laws' section). Throws
+/// InputError naming the offending option for malformed, out-of-range or unknown options.
+Settings read_settings(const std::vector<OptionSection>& sections = {});
 
 /// Check ranges and consistency; throws InputError naming the option.
 void validate(const Settings& s);
 
 const char* to_string(KernelType k);
 double kernel_support_factor(KernelType k);  // support radius / h
-
-/// Drucker-Prager (c1, c2) matched to Mohr-Coulomb (friction angle in degrees, cohesion in Pa).
-void drucker_prager_from_mohr_coulomb(double friction_angle_deg, double cohesion, DruckerPragerFit fit,
-                                      double& c1, double& c2);
 
 }  // namespace gransph

@@ -5,6 +5,7 @@
 #include <algorithm>
 
 #include "gransph/core/settings.hpp"
+#include "gransph/physics/material.hpp"
 
 namespace gransph {
 
@@ -16,7 +17,7 @@ class DensityModel {
         floor_(s.density_floor * s.material.density),
         // Only a cohesionless granular material falls apart when dilated; a solid or a cohesive
         // material carries the tension instead.
-        loose_(s.material.carries_tension() ? 0.0 : s.material.loose_density * s.material.density) {}
+        loose_(carries_tension(s.material) ? 0.0 : s.material.loose_density * s.material.density) {}
 
   /// Summation density (plain or Shepard-normalised) instead of the continuity equation.
   bool summation() const { return summation_; }

@@ -6,6 +6,7 @@
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
 #include "gransph/physics/forces.hpp"
+#include "gransph/physics/material.hpp"
 
 namespace gransph {
 
@@ -14,7 +15,7 @@ class PairForces {
  public:
   explicit PairForces(const Settings& s)
       : viscosity_{s.viscosity_alpha, s.viscosity_beta, s.material.wave_speed()},
-        artificial_stress_{s.effective_artificial_stress(), s.artificial_stress_exponent, s.spacing} {}
+        artificial_stress_{effective_artificial_stress(s), s.artificial_stress_exponent, s.spacing} {}
 
   template <class Geo, class Kernel>
   void run(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,

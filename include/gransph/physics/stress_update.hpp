@@ -7,8 +7,10 @@
 
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
-#include "gransph/physics/constitutive.hpp"
+#include <memory>
+
 #include "gransph/physics/density.hpp"
+#include "gransph/physics/material.hpp"
 #include "gransph/physics/rates.hpp"
 
 namespace gransph {
@@ -18,8 +20,8 @@ class StressUpdate {
  public:
   static constexpr int D = Geo::dim;
 
-  StressUpdate(const Settings& s, const DruckerPragerMaterial& material)
-      : density_(s), material_(material), gradient_correction_(s.gradient_correction) {}
+  explicit StressUpdate(const Settings& s)
+      : density_(s), material_(make_material(s.material)), gradient_correction_(s.gradient_correction) {}
 
   /// Advance density and stress of the owned material particles over dt (ghosts current).
   /// Returns the number of particles updated.
@@ -29,6 +31,7 @@ class StressUpdate {
     if (defer_density) next_rho_.resize(ps.n_owned);
     if constexpr (Geo::axisymmetric) rates_.hoop.resize(ps.n_owned);
     std::size_t visited = 0;
+    const Material& law = *material_;
     visit_rates(ps, nl, kernel, geo, gradient_correction_, density_.summation(), density_.normalised(),
                 rates_.weight, [&](std::size_t i, const ParticleRates<D>& r) {
       ++visited;
@@ -52,7 +55,7 @@ class StressUpdate {
       }
       double s[6];
       for (int c = 0; c < 6; ++c) s[c] = ps.s[c][i];
-      ps.plastic_strain[i] += material_.update(s, L, dt);
+      ps.plastic_strain[i] += law.update(s, L, dt);
       for (int c = 0; c < 6; ++c) ps.s[c][i] = s[c];
     });
     if (defer_density)
@@ -60,6 +63,8 @@ class StressUpdate {
         if (ps.kind[i] == Kind::Material) ps.rho[i] = next_rho_[i];
     return visited;
   }
+
+  const Material& material() const { return *material_; }
 
   /// Axisymmetric: the discrete hoop factor of each owned particle from the last run (see
   /// Rates::hoop); the momentum equation's hoop force uses it.
@@ -73,7 +78,7 @@ class StressUpdate {
 
  private:
   DensityModel density_;
-  DruckerPragerMaterial material_;
+  std::unique_ptr<Material> material_;
   bool gradient_correction_;
   Rates<D> rates_;                // scratch of the rates pass (the hoop factor kept for the forces)
   std::vector<double> next_rho_;  // densities of this step, where the pass still reads the old ones

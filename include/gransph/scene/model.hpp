@@ -21,4 +21,7 @@ ModelChoice choose_model(const Settings& s);
 
 const char* to_string(Model m);
 
+/// The option section that checks -model against the scene once all options are read.
+OptionSection model_check();
+
 }  // namespace gransph

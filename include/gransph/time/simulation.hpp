@@ -16,7 +16,6 @@
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/parallel/decomposition.hpp"
 #include "gransph/parallel/halo.hpp"
-#include "gransph/physics/constitutive.hpp"
 #include "gransph/physics/pair_forces.hpp"
 #include "gransph/physics/stress_filter.hpp"
 #include "gransph/physics/stress_update.hpp"
