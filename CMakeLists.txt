@@ -63,12 +63,13 @@ add_library(gransph_lib
   src/io/checkpoint.cpp
   src/io/checkpoint_h5.cpp
   src/io/snapshot.cpp
+  src/io/relaxation_output.cpp
   src/time/simulation.cpp
   src/time/simulation_neighbours.cpp
   src/time/simulation_outflow.cpp
   src/time/simulation_checks.cpp
   src/time/simulation_diagnostics.cpp
-  src/time/run.cpp
+  src/app/run.cpp
   src/time/relaxation.cpp
 )
 target_include_directories(gransph_lib PUBLIC include ${METIS_INCLUDE_DIR} ${HDF5_INCLUDE_DIRS})

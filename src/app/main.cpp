@@ -8,7 +8,7 @@
 #include "gransph/core/settings.hpp"
 #include "gransph/physics/material.hpp"
 #include "gransph/scene/model.hpp"
-#include "gransph/time/run.hpp"
+#include "gransph/app/run.hpp"
 
 static const char help[] =
     "gransph: SPH simulation of granular flow (elastic-plastic continuum, Drucker-Prager).\n"

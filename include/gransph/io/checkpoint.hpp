@@ -18,7 +18,8 @@
 
 #include "gransph/core/settings.hpp"
 #include "gransph/scene/scene.hpp"
-#include "gransph/time/simulation.hpp"
+#include "gransph/particles/run_state.hpp"
+#include "gransph/scene/run_view.hpp"
 
 namespace gransph {
 
@@ -88,14 +89,13 @@ class CheckpointSchedule {
   /// Step of the last checkpoint written (or restarted from); -1 if none.
   long last_written() const { return last_step_written_; }
 
-  /// Write the checkpoint of `sim` into the output directory, prune old ones, print a line.
-  template <class Sim>
-  void write(const Sim& sim, const CheckpointExtras& extras) {
-    constexpr int D = Sim::D;
-    const std::string path = checkpoint_path(s_.output_dir, sim.step_count());
+  /// Write the checkpoint of the run into the output directory, prune old ones, print a line.
+  template <int D>
+  void write(const RunView<D>& run, const CheckpointExtras& extras) {
+    const std::string path = checkpoint_path(s_.output_dir, run.clock.step);
     const double t0 = MPI_Wtime();
-    write_checkpoint<D>(path, s_, sim.scene_info(), sim.particles(), sim.clock(), extras, comm_);
-    after_write(path, MPI_Wtime() - t0, sim.step_count());
+    write_checkpoint<D>(path, s_, run.scene, run.particles, run.clock, extras, comm_);
+    after_write(path, MPI_Wtime() - t0, run.clock.step);
   }
 
  private:

@@ -3,7 +3,7 @@
 #include <cstdio>
 #include <string>
 
-#include "gransph/time/simulation.hpp"
+#include "gransph/particles/run_state.hpp"
 
 namespace gransph {
 

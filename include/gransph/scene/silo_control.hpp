@@ -42,6 +42,14 @@ class SiloControl {
 
   const SiloGeometry<D>& geometry() const { return geo_; }
 
+  /// Is a particle file for cross-sections due (-silo_particles_interval) after the last
+  /// after_step? Reading it clears it.
+  bool take_particles_due() {
+    const bool due = particles_due_;
+    particles_due_ = false;
+    return due;
+  }
+
   /// The controller's state, for checkpoints (the same on every rank), and its restoration.
   std::vector<double> state() const;
   void restore(const std::vector<double>& state);
@@ -63,6 +71,7 @@ class SiloControl {
   double last_monitor_time_ = -1e300, last_discharged_ = 0.0;
   double peak_rate_ = 0.0, stopped_since_ = -1.0, last_outflow_time_ = 0.0;
   double next_particles_time_ = 0.0;
+  bool particles_due_ = false;
   std::FILE* series_ = nullptr;
   std::FILE* wall_ = nullptr;
 };

@@ -7,7 +7,6 @@
 #include <petscsys.h>
 
 #include "gransph/geometry/dimension.hpp"
-#include "gransph/io/particle_output.hpp"
 
 namespace gransph {
 
@@ -44,12 +43,7 @@ std::string SiloControl<D>::after_step(Sim& sim) {
     std::fprintf(series_, "%.6e,%.9e,%.6e,%.9e,%lld\n", t, discharged, rate, factor_ * diag.mass,
                  static_cast<long long>(diag.n_material));
   if (s_.silo.particles_interval > 0.0 && t >= next_particles_time_ && s_.write_output) {
-    const auto rows = gather_particles(sim.particles(), comm_);
-    if (rank_ == 0) {
-      char name[64];
-      std::snprintf(name, sizeof name, "/particles_t%08.3f.csv", t);
-      write_particles_csv<D>(s_.output_dir + name, rows);
-    }
+    particles_due_ = true;  // the run driver writes the file (take_particles_due)
     next_particles_time_ = t + s_.silo.particles_interval;
   }
   if (diag.n_material == 0) return "silo empty";

@@ -11,10 +11,17 @@
 #include <exception>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "gransph/core/settings.hpp"
 
 namespace gransph {
+
+/// One iteration of the relaxation, as its monitor reports it.
+struct RelaxationStep {
+  long iteration;
+  double pseudo_time, dt, force_ratio, kinetic_energy, ke_ratio;
+};
 
 struct RelaxationResult {
   long iterations = 0;
@@ -28,14 +35,21 @@ struct RelaxationResult {
   long layers = 1;               // lifts of the filling (-relax_fill_layers)
   double slip_distance = 0.0;    // how far the side walls slid up (-relax_wall_slip), m
   double slip_time = 0.0;        // over this much pseudo-time, s
+  double energy_scale = 0.0;     // M g H, J
+  std::vector<RelaxationStep> history;
 };
+
+/// Called (collectively) when the pseudo-time solve has ended, converged or not, with the
+/// result so far: the run driver writes the relaxation's outputs from it.
+using RelaxationObserver = std::function<void(const RelaxationResult&)>;
 
 /// Relax sim to rest with the settings in s.relax. Throws RunError (one line) if the TS stops
 /// for any reason other than convergence (e.g. -relax_ts_max_steps reached). Collective. The
 /// simulation's clock keeps running through the relaxation; the caller decides whether to
-/// reset it. Damping and viscosity are restored to the run's values at the end.
+/// reset it. Damping and viscosity are restored to the run's values at the end. on_end, if
+/// given, observes the end before a non-convergence is thrown.
 template <class Sim>
-RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm);
+RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm, const RelaxationObserver& on_end = {});
 
 /// Order-independent (hence rank-count-independent) global sum of non-negative terms: each is
 /// rounded to a fixed-point multiple of 2^-36 of the global largest and summed as integers.

@@ -12,54 +12,14 @@
 #include <vector>
 
 #include "gransph/core/error.hpp"
-#include "gransph/io/output_dir.hpp"
-#include "gransph/io/particle_output.hpp"
 #include "gransph/particles/particle_set.hpp"
 
 namespace gransph {
 
-/// The material's stress at the end of relaxation, for profiles (scripts/plot_janssen.py): one
-/// row per particle in global-id order, written by rank 0. Collective.
-template <int D>
-void write_relaxed_state(const ParticleSet<D>& ps, const std::string& path, MPI_Comm comm) {
-  constexpr int cols = 1 + D + 1 + 6 + 1 + D;
-  std::vector<double> mine;
-  for (std::size_t i = 0; i < ps.n_owned; ++i) {
-    if (ps.kind[i] != Kind::Material) continue;
-    mine.push_back(static_cast<double>(ps.gid[i]));
-    for (int d = 0; d < D; ++d) mine.push_back(ps.x[d][i]);
-    mine.push_back(ps.marker[i]);
-    for (int c = 0; c < 6; ++c) mine.push_back(ps.s[c][i]);
-    mine.push_back(ps.mass[i]);  // layer means weight by it (an axisymmetric ring's mass grows with r)
-    for (int d = 0; d < D; ++d) mine.push_back(ps.v[d][i]);  // where a relaxation that did not converge moves
-  }
-  const auto rows = gather_rows(mine, cols, comm);  // rank 0 only, in global-id order
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
-  if (rank != 0) return;
-  const std::string tmp = path + ".part";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw RunError("cannot write " + tmp);
-  // Engine axes: the last one is vertical (y in plane strain and axisymmetric, z in 3D; x is
-  // the radius and s_zz the hoop stress in axisymmetric runs); tension positive (Pa); mass in kg
-  // (per unit depth in plane strain); velocity in m/s.
-  std::fprintf(f, D == 2 ? "gid,x,y,marker,s_xx,s_yy,s_zz,s_xy,s_yz,s_zx,mass,v_x,v_y\n"
-                         : "gid,x,y,z,marker,s_xx,s_yy,s_zz,s_xy,s_yz,s_zx,mass,v_x,v_y,v_z\n");
-  for (const auto& r : rows) {
-    std::fprintf(f, "%lld", static_cast<long long>(r[0]));
-    for (int c = 1; c < cols; ++c) std::fprintf(f, ",%.9g", r[c]);
-    std::fprintf(f, "\n");
-  }
-  std::fclose(f);
-  commit_file(tmp, path);
-}
-
 template <class Sim>
-RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
+RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm, const RelaxationObserver& on_end) {
   constexpr int D = Sim::D;
   const auto& rs = s.relax;
-  int rank = 0;
-  MPI_Comm_rank(comm, &rank);
   const auto t0 = std::chrono::steady_clock::now();
   const char* sph = relax_detail::sph_ts_type();
   using relax_detail::ok;
@@ -83,6 +43,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
     throw RunError("relaxation: the scene has no weight (no material, or -gravity 0): nothing to relax");
 
   RelaxationResult res;
+  res.energy_scale = energy_scale;
   const bool kinetic = rs.damping == RelaxDamping::Kinetic;
   res.damping = kinetic ? "kinetic" : "viscous";
   // Critical viscous damping of the bed's first (quarter-wave) mode: omega_1 = pi c / (2 H).
@@ -114,11 +75,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
   std::vector<PetscInt> idx;
   std::vector<PetscScalar> vals, fvals;
 
-  struct HistoryRow {
-    long it;
-    double t, dt, ratio, ke;
-  };
-  std::vector<HistoryRow> history;
+  auto& history = res.history;
   double ke_prev = 0.0, ratio = 1.0, ke = 0.0;
   long resets = 0;
   std::vector<double> f2, e2;
@@ -159,7 +116,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
     ok(VecAssemblyEnd(U), "VecAssemblyEnd");
     ok(VecAssemblyBegin(R), "VecAssemblyBegin");
     ok(VecAssemblyEnd(R), "VecAssemblyEnd");
-    history.push_back({static_cast<long>(history.size()) + 1, sim.time(), dt, ratio, ke});
+    history.push_back({static_cast<long>(history.size()) + 1, sim.time(), dt, ratio, ke, ke / energy_scale});
     if (kinetic) {
       // Kinetic damping: at a peak of the kinetic energy, stop every particle.
       if (ke < ke_prev) {
@@ -210,7 +167,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
     if (!due && !(final && rs.monitor_every > 0)) return;
     const auto& h = history.back();
     PetscPrintf(comm, "%6ld RELAX pseudo-time %.6e dt %.3e |F_unbalanced|/|m g| %.6e KE %.6e J (KE/MgH %.3e)\n",
-                h.it, h.t, h.dt, h.ratio, h.ke, h.ke / energy_scale);
+                h.iteration, h.pseudo_time, h.dt, h.force_ratio, h.kinetic_energy, h.ke_ratio);
   };
 
   TS ts = nullptr;
@@ -283,24 +240,13 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm) {
   if (e) throw RunError("relaxation: PETSc TSSolve failed (error " + std::to_string(e) + ")");
 
   res.iterations = static_cast<long>(steps);
-  res.pseudo_time = history.empty() ? 0.0 : history.back().t;
+  res.pseudo_time = history.empty() ? 0.0 : history.back().pseudo_time;
   res.force_ratio = ratio;
   res.kinetic_energy = ke;
   res.ke_ratio = ke / energy_scale;
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  if (s.write_output && rank == 0) {
-    ensure_directory(s.output_dir);
-    const std::string tmp = s.output_dir + "/relaxation.csv.part";
-    if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
-      std::fprintf(f, "iteration,pseudo_time,dt,force_ratio,kinetic_energy,ke_ratio\n");
-      for (const auto& h : history)
-        std::fprintf(f, "%ld,%.9e,%.6e,%.6e,%.6e,%.6e\n", h.it, h.t, h.dt, h.ratio, h.ke, h.ke / energy_scale);
-      std::fclose(f);
-      commit_file(tmp, s.output_dir + "/relaxation.csv");
-    }
-  }
-  if (s.write_output) write_relaxed_state(sim.particles(), s.output_dir + "/relaxed_state.csv", comm);
+  if (on_end) on_end(res);  // the outputs, also of a relaxation that did not converge
   char buf[512];
   if (reason != TS_CONVERGED_USER) {
     std::snprintf(buf, sizeof buf,

@@ -20,23 +20,12 @@
 #include "gransph/physics/stress_filter.hpp"
 #include "gransph/physics/stress_update.hpp"
 #include "gransph/physics/wall_model.hpp"
+#include "gransph/particles/run_state.hpp"
+#include "gransph/scene/run_view.hpp"
 #include "gransph/scene/scene.hpp"
 #include "gransph/time/integrator.hpp"
 
 namespace gransph {
-
-/// Everything besides the particles that a step depends on: restoring it (with the particles)
-/// continues a run exactly.
-struct Clock {
-  double time = 0.0;
-  double dt = 0.0;         // last step's dt
-  double max_accel = 0.0;  // last step's largest acceleration: it limits the next dt
-  long step = 0;
-  std::int64_t rebalances = 0;
-  double removed_mass = 0.0;      // material removed through an outflow (kg), all ranks
-  std::int64_t removed_count = 0; // material particles removed, all ranks
-  std::int64_t split_count = 0;   // axisymmetric rings split in two, all ranks (new ids follow from it)
-};
 
 /// Memory of one rank's main structures, in bytes.
 struct MemoryUse {
@@ -44,21 +33,6 @@ struct MemoryUse {
   double neighbour_lists = 0.0;  // Verlet lists
   double cells = 0.0;            // cell index
   double pair_passes = 0.0;      // per-particle arrays of the rates and force passes
-};
-
-/// Global (all-rank) summary of the state, for time series and end conditions.
-struct Diagnostics {
-  double time = 0.0, dt = 0.0;
-  long step = 0;
-  double kinetic_energy = 0.0;
-  std::array<double, 3> momentum{};
-  double mass = 0.0;               // material mass (kg, per metre depth in plane strain)
-  std::int64_t n_material = 0, n_total = 0;
-  double max_speed = 0.0;
-  // RMS of p_i minus its Shepard average over interior material particles (Pa), measured at the
-  // last step that ended on a multiple of -output_series_every with -output_pressure_noise
-  // (stability diagnostic; 0 without it).
-  double pressure_noise = 0.0;
 };
 
 template <class Geo, class Kernel>
@@ -85,6 +59,8 @@ class Simulation {
   double time() const { return time_; }
   long step_count() const { return step_; }
   double last_dt() const { return dt_; }
+  /// What the outputs see of the run: particles, scene box and clock.
+  RunView<D> view() const { return RunView<D>{ps_, scene_, clock()}; }
   Clock clock() const {
     return Clock{time_, dt_, max_accel_, step_, rebalances_, removed_mass_, removed_count_, split_count_};
   }

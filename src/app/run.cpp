@@ -1,0 +1,424 @@
+#include "gransph/app/run.hpp"
+
+#include <petscsys.h>
+#include <petscviewer.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include "gransph/core/error.hpp"
+#include "gransph/core/log_events.hpp"
+#include "gransph/io/output_dir.hpp"
+#include "gransph/io/checkpoint.hpp"
+#include "gransph/io/particle_output.hpp"
+#include "gransph/io/relaxation_output.hpp"
+#include "gransph/io/snapshot.hpp"
+#include "gransph/io/time_series.hpp"
+#include "gransph/physics/kernels.hpp"
+#include "gransph/physics/material.hpp"
+#include "gransph/scene/column.hpp"
+#include "gransph/scene/model.hpp"
+#include "gransph/scene/rings.hpp"
+#include "gransph/scene/silo.hpp"
+#include "gransph/scene/silo_control.hpp"
+#include "gransph/time/relaxation.hpp"
+
+namespace gransph {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Resident size of this process now (bytes; 0 where /proc is not available).
+double resident_bytes() {
+  long pages = 0, resident = 0;
+  if (std::FILE* f = std::fopen("/proc/self/statm", "r")) {
+    if (std::fscanf(f, "%ld %ld", &pages, &resident) != 2) resident = 0;
+    std::fclose(f);
+  }
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+template <int D>
+Scene<D> build_scene(const Settings& s, int rank) {
+  if (s.scene == "silo") return build_silo<D>(s, rank);
+  if (s.scene == "rings") return build_rings<D>(s, rank);
+  return build_column<D>(s, rank);
+}
+
+/// One run, in three parts: setup (scene or checkpoint, output directory, header, relaxation,
+/// outputs opened), the step loop with its observers, and the final outputs. The simulation
+/// knows nothing of files; every output here observes it through its RunView or diagnostics.
+template <class Geo, class Kernel>
+class RunDriver {
+ public:
+  static constexpr int D = Geo::dim;
+
+  RunDriver(const Settings& s, MPI_Comm comm)
+      : s_(s), comm_(comm), t0_(std::chrono::steady_clock::now()), baseline_rss_(resident_bytes()),
+        // A restart reads and checks its checkpoint before anything in the output directory is touched.
+        restart_file_(s.restart.empty() ? "" : resolve_restart(s.restart, s.output_dir)),
+        restarting_(!restart_file_.empty()),
+        sim_(s, restarting_ ? read_checkpoint<D>(restart_file_, s, comm, resumed_) : build_scene<D>(s, rank_of(comm)),
+             comm) {
+    MPI_Comm_rank(comm, &rank_);
+    MPI_Comm_size(comm, &size_);
+  }
+
+  RunSummary run() {
+    if (s_.write_output && !restarting_) set_aside_earlier_run_files();
+    print_header();
+    relax_if_asked();
+    open_outputs();
+    loop();
+    return finish();
+  }
+
+ private:
+  static int rank_of(MPI_Comm comm) {
+    int r = 0;
+    MPI_Comm_rank(comm, &r);
+    return r;
+  }
+
+  // ---- setup ----
+
+  /// The scene is valid: this run replaces any earlier one in the output directory.
+  void set_aside_earlier_run_files() {
+    ensure_directory(s_.output_dir);
+    int moved = 0;
+    std::string why;
+    if (rank_ == 0) try {
+        moved = set_aside_earlier_run(s_.output_dir);
+      } catch (const RunError& e) {
+        moved = -1, why = e.what();
+      }
+    MPI_Bcast(&moved, 1, MPI_INT, 0, comm_);
+    if (moved < 0) throw RunError(rank_ == 0 ? why : "rank 0 could not set aside an earlier run's files");
+    if (moved > 0)
+      PetscPrintf(comm_, "%s held an earlier run: its %d output files were moved to %s/previous\n",
+                  s_.output_dir.c_str(), moved, s_.output_dir.c_str());
+  }
+
+  void print_header() {
+    const auto& s = s_;
+    const auto& scene = sim_.scene_info();
+    PetscPrintf(comm_,
+                "gransph %s (%s): %s %s scene, %lld material + %lld wall particles, dx = %g m, "
+                "kernel %s with h = %g dx, %d rank(s)\n",
+                GRANSPH_VERSION, GRANSPH_GIT, Geo::name, s.scene.c_str(),
+                static_cast<long long>(scene.n_material), static_cast<long long>(scene.n_wall),
+                s.spacing, to_string(s.kernel), s.h_ratio, size_);
+    PetscPrintf(comm_, "  material: rho0 = %g kg/m^3, G = %g Pa, nu = %g, K = %g Pa, wave speed %g m/s; %s\n",
+                s.material.density, s.material.shear_modulus, s.material.poisson_ratio,
+                s.material.bulk_modulus(), s.material.wave_speed(), make_material(s.material)->describe().c_str());
+    if (effective_artificial_stress(s) > 0.0)
+      PetscPrintf(comm_, "  artificial stress: epsilon = %g, n = %ld\n", effective_artificial_stress(s),
+                  s.artificial_stress_exponent);
+  }
+
+  /// Dynamic relaxation to the state at rest (outlet closed) replaces the damped settling; the
+  /// run's clock then starts at the relaxed state.
+  void relax_if_asked() {
+    const auto& s = s_;
+    if (s.relax.enabled && !restarting_) {
+      relax(sim_, s, comm_, [&](const RelaxationResult& r) { write_relaxation_outputs(r); });
+      auto c = sim_.clock();
+      c.time = 0.0;
+      c.step = 0;
+      sim_.restore_clock(c);
+    } else if (s.relax.enabled) {
+      PetscPrintf(comm_, "  relaxation skipped: the run continues from a checkpoint\n");
+    }
+    if (s.cfl > 1.0)
+      PetscPrintf(comm_, "  warning: -time_cfl %g is above 1: the explicit step is expected to be unstable\n", s.cfl);
+    if (restarting_) {
+      sim_.restore_clock(resumed_.clock);
+      PetscPrintf(comm_, "  restarted from %s: step %ld, t = %.9g s (written by gransph %s (%s) on %lld rank(s))\n",
+                  restart_file_.c_str(), sim_.step_count(), sim_.time(), resumed_.version.c_str(),
+                  resumed_.git.c_str(), static_cast<long long>(resumed_.ranks));
+    }
+  }
+
+  void write_relaxation_outputs(const RelaxationResult& r) {
+    if (!s_.write_output) return;
+    if (rank_ == 0) {
+      ensure_directory(s_.output_dir);
+      std::vector<std::array<double, 6>> rows;
+      rows.reserve(r.history.size());
+      for (const auto& h : r.history)
+        rows.push_back({static_cast<double>(h.iteration), h.pseudo_time, h.dt, h.force_ratio, h.kinetic_energy,
+                        h.ke_ratio});
+      write_relaxation_history(s_.output_dir + "/relaxation.csv", rows);
+    }
+    write_relaxed_state(sim_.particles(), s_.output_dir + "/relaxed_state.csv", comm_);
+  }
+
+  void open_outputs() {
+    const auto& s = s_;
+    if (s.write_output) {
+      ensure_directory(s.output_dir);
+      PetscViewer viewer;
+      PetscViewerASCIIOpen(comm_, (s.output_dir + "/options_used.txt").c_str(), &viewer);
+      PetscOptionsView(nullptr, viewer);
+      PetscViewerDestroy(&viewer);
+      series_ = std::make_unique<TimeSeries>(s.output_dir + "/series.csv", rank_, restarting_ ? sim_.step_count() : -1);
+    }
+    if (s.scene == "silo") {
+      silo_ = std::make_unique<SiloControl<D>>(s, comm_, restarting_ ? sim_.time() : -1.0);
+      if (restarting_) silo_->restore(resumed_.extras.scene_state);
+      sim_.set_outflow_level(silo_->geometry().removal_level());
+      sim_.set_outlet_level(0.0);
+      PetscPrintf(comm_, "  silo: outlet opens at t = %g s; open area %g m^%d; Beverloo W = %g kg/s%s\n",
+                  s.silo.open_time, silo_->geometry().open_area(), s.dim - 1,
+                  silo_->geometry().beverloo(s.material.density, s.gravity), s.dim == 2 ? " per m" : "");
+    }
+    peak_ke_ = resumed_.extras.peak_kinetic_energy;
+    checkpoints_ = std::make_unique<CheckpointSchedule>(s, comm_, sim_.time(), restarting_ ? sim_.step_count() : -1);
+    snapshots_ = std::make_unique<SnapshotSeries>(s, comm_, sim_.time(), sim_.step_count(), restarting_);
+  }
+
+  // ---- observers of the loop ----
+
+  void write_snapshot() {
+    LogScope ls(log_events().io);
+    snapshots_->write(sim_.particles(), sim_.time(), sim_.step_count());
+  }
+  void write_checkpoint() {
+    LogScope ls(log_events().io);
+    checkpoints_->write(sim_.view(), CheckpointExtras{peak_ke_, silo_ ? silo_->state() : std::vector<double>{}});
+  }
+  /// A particle file for cross-sections (-silo_particles_interval), when the silo says it is due.
+  void write_silo_particles() {
+    const auto rows = gather_particles(sim_.particles(), comm_);
+    if (rank_ != 0) return;
+    char name[64];
+    std::snprintf(name, sizeof name, "/particles_t%08.3f.csv", sim_.time());
+    write_particles_csv<D>(s_.output_dir + name, rows);
+  }
+  void rebalance(long n) {
+    const double imb = sim_.imbalance();
+    const auto before = sim_.rebalance_count();
+    const std::int64_t moved = sim_.rebalance_if_needed();
+    if (sim_.rebalance_count() != before)
+      PetscPrintf(comm_, "  rebalance at step %ld: imbalance %.3f > %.3f, %lld particles moved\n", n, imb,
+                  s_.rebalance_threshold, static_cast<long long>(moved));
+  }
+  /// Series row, progress line and the at-rest end condition; returns a stop reason or "".
+  std::string monitor(long n) {
+    const auto& s = s_;
+    const Diagnostics diag = sim_.diagnostics();
+    peak_ke_ = std::max(peak_ke_, diag.kinetic_energy);
+    if (series_ && n % s.series_every == 0) {
+      LogScope ls(log_events().io);
+      series_->write(diag, seconds_since(t0_));
+    }
+    if (n % s.progress_every == 0) {
+      const double wall = seconds_since(tstep_);
+      const double eta = sim_.time() > 0.0 ? wall * (s.time_end - sim_.time()) / sim_.time() : 0.0;
+      PetscPrintf(comm_, "step %7ld  t = %.5e s  dt = %.3e s  KE = %.4e J  vmax = %.3e m/s  "
+                  "wall %.1f s  eta %.0f s\n",
+                  n, sim_.time(), sim_.last_dt(), diag.kinetic_energy, diag.max_speed, wall, eta);
+    }
+    if (s.stop_at_rest && sim_.time() >= s.rest_min_time && peak_ke_ > 0.0 &&
+        diag.kinetic_energy < s.rest_ratio * peak_ke_)
+      return "at rest (kinetic energy below -stop_rest_ratio of its peak)";
+    return {};
+  }
+
+  // ---- the loop ----
+
+  void loop() {
+    const auto& s = s_;
+    if (series_) series_->write(sim_.diagnostics(), 0.0);
+    if (snapshots_->due(sim_.time())) write_snapshot();
+    tstep_ = std::chrono::steady_clock::now();
+    while (true) {
+      if (sim_.time() >= s.time_end) { stop_reason_ = "reached -time_end"; break; }
+      if (sim_.step_count() >= s.max_steps) { stop_reason_ = "reached -time_max_steps"; break; }
+      sim_.step();
+      if (silo_) {
+        const std::string why = silo_->after_step(sim_);
+        if (silo_->take_particles_due()) write_silo_particles();
+        if (!why.empty()) {
+          stop_reason_ = why;
+          break;
+        }
+      }
+      const long n = sim_.step_count();
+      if (n % s.rebalance_check_every == 0) rebalance(n);
+      if (n % s.series_every == 0 || n % s.progress_every == 0) {
+        const std::string why = monitor(n);
+        if (!why.empty()) {
+          stop_reason_ = why;
+          break;
+        }
+      }
+      if (snapshots_->due(sim_.time())) write_snapshot();
+      if (checkpoints_->due(sim_.time(), n)) write_checkpoint();
+      if (checkpoints_->stop_requested()) {
+        stop_reason_ = std::string("received ") + checkpoints_->signal_name() +
+                       (checkpoints_->enabled() ? " (checkpoint written; continue with -restart latest)" : "");
+        break;
+      }
+    }
+  }
+
+  // ---- output ----
+
+  RunSummary finish() {
+    const auto& s = s_;
+    if (snapshots_->enabled() && snapshots_->last_written() != sim_.step_count()) write_snapshot();
+    if (checkpoints_->enabled() && (s.checkpoint_at_end || checkpoints_->stop_requested()) &&
+        checkpoints_->last_written() != sim_.step_count())
+      write_checkpoint();
+    RunSummary out;
+    out.stop_reason = stop_reason_;
+    out.wall_seconds = seconds_since(tstep_);
+    out.final_state = sim_.diagnostics();
+    out.rebalances = sim_.rebalance_count();
+    const double work = sim_.material_particle_steps();
+    out.particle_steps_per_core_second = out.wall_seconds > 0.0 ? work / (out.wall_seconds * size_) : 0.0;
+    out.mean_neighbours = sim_.mean_neighbours();
+    measure_memory(out);
+    if (silo_) out.silo = silo_->report(sim_);
+    const auto rows = gather_particles(sim_.particles(), comm_);
+    if (rank_ == 0) {
+      for (const auto& r : rows) {
+        if (r[1] != 0.0) continue;
+        out.runout = std::max(out.runout, r[2] + 0.5 * s.spacing);
+        out.final_height = std::max(out.final_height, r[2 + D - 1] + 0.5 * s.spacing);
+      }
+    }
+    MPI_Bcast(&out.runout, 1, MPI_DOUBLE, 0, comm_);
+    MPI_Bcast(&out.final_height, 1, MPI_DOUBLE, 0, comm_);
+    if (s.write_output && rank_ == 0) {
+      LogScope ls(log_events().io);
+      write_particles_csv<D>(s.output_dir + "/particles_final.csv", rows);
+      write_summary(out);
+    }
+    print_done(out);
+    return out;
+  }
+
+  void measure_memory(RunSummary& out) const {
+    // Peak resident memory of this process over the particles it holds (owned and ghosts),
+    // worst rank. Includes the MPI/PETSc baseline, which dominates small runs.
+    rusage ru{};
+    getrusage(RUSAGE_SELF, &ru);
+    const double held = static_cast<double>(std::max<std::size_t>(1, sim_.particles().size()));
+    const double peak = static_cast<double>(ru.ru_maxrss) * 1024.0;
+    double per[2] = {peak / held, (peak - baseline_rss_) / held};
+    MPI_Allreduce(MPI_IN_PLACE, per, 2, MPI_DOUBLE, MPI_MAX, comm_);
+    out.peak_memory_per_particle = per[0];
+    out.marginal_memory_per_particle = per[1];
+    // What the main structures hold, over all ranks' particles.
+    const MemoryUse m = sim_.memory_use();
+    double parts[5] = {m.particles, m.neighbour_lists, m.cells, m.pair_passes, held};
+    MPI_Allreduce(MPI_IN_PLACE, parts, 5, MPI_DOUBLE, MPI_SUM, comm_);
+    out.memory_per_particle = {parts[0] / parts[4], parts[1] / parts[4], parts[2] / parts[4], parts[3] / parts[4]};
+  }
+
+  void write_summary(const RunSummary& out) const {
+    const std::string tmp = s_.output_dir + "/summary.txt.part";
+    if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+      std::fprintf(f, "geometry: %s\nscene: %s\nranks: %d\nsteps: %ld\nsimulated_time_s: %.6g\n"
+                   "stop_reason: %s\nwall_seconds: %.3f\nparticle_steps_per_core_second: %.4g\n"
+                   "n_material: %lld\nrunout_m: %.5g\nfinal_height_m: %.5g\ninitial_length_m: %.5g\n"
+                   "initial_height_m: %.5g\nkinetic_energy_J: %.6g\nrebalances: %lld\n"
+                   "mean_neighbours: %.4g\npeak_memory_bytes_per_particle: %.4g\n"
+                   "marginal_memory_bytes_per_particle: %.4g\nmemory_bytes_per_particle_state: %.4g\n"
+                   "memory_bytes_per_particle_neighbour_lists: %.4g\nmemory_bytes_per_particle_cells: %.4g\n"
+                   "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\nrings_split: %lld\n",
+                   Geo::name, s_.scene.c_str(), size_, sim_.step_count(), sim_.time(), out.stop_reason.c_str(),
+                   out.wall_seconds, out.particle_steps_per_core_second,
+                   static_cast<long long>(out.final_state.n_material), out.runout, out.final_height,
+                   s_.column.length, s_.column.height, out.final_state.kinetic_energy,
+                   static_cast<long long>(out.rebalances), out.mean_neighbours,
+                   out.peak_memory_per_particle, out.marginal_memory_per_particle, out.memory_per_particle.particles,
+                   out.memory_per_particle.neighbour_lists, out.memory_per_particle.cells,
+                   out.memory_per_particle.pair_passes, sim_.rebuild_count(),
+                   static_cast<long long>(sim_.split_count()));
+      if (out.silo) {
+        const auto& r = *out.silo;
+        std::fprintf(f, "initial_mass_kg: %.6g\ndischarged_mass_kg: %.6g\nresidual_mass_kg: %.6g\n"
+                     "mass_balance_error_kg: %.3g\nopen_time_s: %.6g\ndischarge_time_s: %.6g\n"
+                     "peak_flow_rate_kg_s: %.6g\nmean_flow_rate_kg_s: %.6g\nbeverloo_kg_s: %.6g\n"
+                     "residual_heap_angle_deg: %.4g\nparticles_over_open_outlet: %lld\n",
+                     r.initial_mass, r.discharged_mass, r.residual_mass,
+                     r.initial_mass - r.discharged_mass - r.residual_mass, r.open_time, r.discharge_time,
+                     r.peak_flow_rate, r.mean_flow_rate, r.beverloo, r.heap_angle_deg,
+                     static_cast<long long>(r.over_opening));
+      }
+      std::fclose(f);
+      commit_file(tmp, s_.output_dir + "/summary.txt");
+    }
+  }
+
+  void print_done(const RunSummary& out) const {
+    PetscPrintf(comm_, "done: %s after %ld steps, t = %.5g s, wall %.2f s, %.3g particle-steps/s/core; "
+                "run-out %.4g m, height %.4g m\n",
+                out.stop_reason.c_str(), sim_.step_count(), sim_.time(), out.wall_seconds,
+                out.particle_steps_per_core_second, out.runout, out.final_height);
+    if (out.silo) {
+      const auto& r = *out.silo;
+      PetscPrintf(comm_, "silo: discharged %.6g kg of %.6g kg in %.4g s (mean %.4g kg/s, peak %.4g kg/s, "
+                  "Beverloo %.4g kg/s); residual %.6g kg, heap angle %.3g deg\n",
+                  r.discharged_mass, r.initial_mass, r.discharge_time, r.mean_flow_rate, r.peak_flow_rate,
+                  r.beverloo, r.residual_mass, r.heap_angle_deg);
+    }
+  }
+
+  Settings s_;
+  MPI_Comm comm_;
+  int rank_ = 0, size_ = 1;
+  std::chrono::steady_clock::time_point t0_, tstep_;
+  double baseline_rss_;  // libraries and MPI/PETSc, before any particle
+  std::string restart_file_;
+  bool restarting_;
+  CheckpointHeader resumed_;
+  Simulation<Geo, Kernel> sim_;
+  std::unique_ptr<TimeSeries> series_;
+  std::unique_ptr<SiloControl<D>> silo_;
+  std::unique_ptr<CheckpointSchedule> checkpoints_;
+  std::unique_ptr<SnapshotSeries> snapshots_;
+  double peak_ke_ = 0.0;
+  std::string stop_reason_;
+};
+
+template <class Geo, class Kernel>
+RunSummary run_with(const Settings& s, MPI_Comm comm) {
+  return RunDriver<Geo, Kernel>(s, comm).run();
+}
+
+template <class Geo>
+RunSummary dispatch_kernel(const Settings& s, MPI_Comm comm) {
+  constexpr int D = Geo::dim;
+  switch (s.kernel) {
+    case KernelType::WendlandC2: return run_with<Geo, WendlandC2<D>>(s, comm);
+    case KernelType::CubicSpline: return run_with<Geo, CubicSpline<D>>(s, comm);
+    case KernelType::Quintic: return run_with<Geo, QuinticSpline<D>>(s, comm);
+  }
+  throw InputError("option -kernel_type: unknown kernel");
+}
+
+}  // namespace
+
+RunSummary run_simulation(const Settings& settings, MPI_Comm comm) {
+  Settings s = settings;
+  // A silo settles (damped) with its outlet closed, then discharges undamped.
+  if (s.scene == "silo") s.damping_end = std::min(s.damping_end, s.silo.open_time);
+  if (s.dim == 2) return dispatch_kernel<PlaneStrain>(s, comm);
+  const ModelChoice model = choose_model(s);
+  PetscPrintf(comm, "model: %s (%s)\n", to_string(model.model), model.reason.c_str());
+  return model.model == Model::Axisymmetric ? dispatch_kernel<Axisymmetric>(s, comm) : dispatch_kernel<ThreeD>(s, comm);
+}
+
+}  // namespace gransph
