@@ -14,7 +14,7 @@ set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 add_compile_options(-Wall -Wextra)
-# The pair loops mark their lane blocks with `#pragma omp simd` (physics/lanes.hpp); this
+# The pair loops mark their lane blocks with `#pragma omp simd` (core/lanes.hpp); this
 # honours the pragma without OpenMP threads or runtime; sqrt without errno lets them vectorise
 # (results are unchanged).
 add_compile_options(-fopenmp-simd -fno-math-errno)

@@ -75,3 +75,7 @@ add_test(NAME test_checkpoint_xdmf
          COMMAND ${GRANSPH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_checkpoint_xdmf.py $<TARGET_FILE:gransph>
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_checkpoint_cli test_checkpoint_xdmf PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)
+
+# The include graph follows the layers documented in the README.
+add_test(NAME test_layering
+         COMMAND ${GRANSPH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${CMAKE_SOURCE_DIR})

@@ -11,7 +11,7 @@
 
 #include "gransph/neighbours/cell_list.hpp"
 #include "gransph/particles/particle_set.hpp"
-#include "gransph/physics/lanes.hpp"
+#include "gransph/core/lanes.hpp"
 
 namespace gransph {
 

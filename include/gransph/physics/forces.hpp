@@ -11,7 +11,7 @@
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/artificial_stress.hpp"
-#include "gransph/physics/lanes.hpp"
+#include "gransph/core/lanes.hpp"
 #include "gransph/particles/particle_set.hpp"
 #include "gransph/physics/rates.hpp"
 
@@ -104,7 +104,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     if constexpr (kArtificialStress)
       for (int k = 0; k < nc; ++k) ri[k] = R[k][i];
     const double rho_i = ps.rho[i], r_i = ps.x[0][i];
-    // One partial sum per lane (physics/lanes.hpp); lanes past the list's end contribute nothing.
+    // One partial sum per lane (core/lanes.hpp); lanes past the list's end contribute nothing.
     // Material neighbours, then wall neighbours: the wall-only sums (a_wall, n_wall) stay out
     // of the long first part.
     double acc[D][kLanes] = {}, accw[D][kLanes] = {}, nw[D][kLanes] = {};

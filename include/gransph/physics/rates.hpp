@@ -11,7 +11,7 @@
 
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
-#include "gransph/physics/lanes.hpp"
+#include "gransph/core/lanes.hpp"
 
 namespace gransph {
 
@@ -84,7 +84,7 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
     const double hoop_i = 1.0 / (geom.ring(ps.x[0][i]) * ps.rho[i] * ps.rho[i]);
     std::array<double, D> xi, vi;
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
-    // One partial sum per lane (physics/lanes.hpp); lanes past the list's end contribute nothing.
+    // One partial sum per lane (core/lanes.hpp); lanes past the list's end contribute nothing.
     double gl[D * D][kLanes] = {}, ml[D * D][kLanes] = {};
     double rho_l[kLanes] = {}, unity_l[kLanes] = {}, hoop_l[kLanes] = {};
     const std::uint32_t* list = nl.index.data() + nl.start[i];
