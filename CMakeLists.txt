@@ -49,6 +49,7 @@ add_library(gransph_lib
   src/physics/material_registry.cpp
   src/physics/materials/drucker_prager.cpp
   src/physics/materials/elastic.cpp
+  src/physics/materials/viscoplastic_drucker_prager.cpp
   src/core/log_events.cpp
   src/scene/column.cpp
   src/scene/rings.cpp

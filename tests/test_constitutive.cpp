@@ -1,9 +1,12 @@
 // Jaumann rate and Drucker-Prager return (thesis eqs. 3.2.18-3.2.27).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "gransph/physics/materials/drucker_prager.hpp"
+#include "gransph/physics/materials/viscoplastic_drucker_prager.hpp"
 #include "gransph/physics/stress_invariants.hpp"
 
 using namespace gransph;
@@ -105,4 +108,97 @@ TEST(Material, ElasticConstantsUseCorrectYoungModulus) {
   EXPECT_NEAR(m.young_modulus(), 5.6e6, 1e-6);         // E = 2G(1+nu), not 2G(1-nu)
   EXPECT_NEAR(m.bulk_modulus(), 5.6e6 / 0.6, 1e-6);    // K = E / (3(1-2nu))
   EXPECT_NEAR(m.wave_speed(), std::sqrt((5.6e6 / 0.6 + 4.0 / 3.0 * 2e6) / 2260.0), 1e-9);
+}
+
+namespace {
+
+ViscoplasticDruckerPragerMaterial viscoplastic(double fluidity, double exponent) {
+  MaterialSettings m;  // thesis pellets
+  m.model = "viscoplastic_drucker_prager";
+  m.law.set("vp_fluidity", fluidity);
+  m.law.set("vp_exponent", exponent);
+  return ViscoplasticDruckerPragerMaterial(m);
+}
+
+/// Pure shear at rate e in the x-y plane (no volume change, no spin) from a stress state at
+/// pressure p: returns q - c1 p after n steps of dt.
+double pure_shear_overstress(const Material& m, double e, double dt, int n, double p) {
+  double s[6] = {-p, -p, -p, 0, 0, 0};
+  const double L[3][3] = {{e, 0, 0}, {0, -e, 0}, {0, 0, 0}};
+  for (int k = 0; k < n; ++k) m.update(s, L, dt);
+  return von_mises(s) - 1.05 * pressure(s);
+}
+
+}  // namespace
+
+// Steady pure shear: the plastic rate gamma u^N must carry the whole elastic loading rate
+// dq/dt = 2 sqrt(3) G e, so the overstress settles at u = (q - y)/G = (2 e / (sqrt(3) gamma))^(1/N).
+// Backward Euler reaches that exactly, at any step.
+TEST(ViscoplasticDruckerPrager, SteadyShearOverstressIsThePerzynaValue) {
+  const double e = 0.5, dt = 2e-5, p = 1e4, G = 2e6;
+  for (double N : {1.0, 2.0, 3.0}) {
+    const double gamma = 2e4;
+    const auto m = viscoplastic(gamma, N);
+    const double expected = G * std::pow(2.0 * e / (std::sqrt(3.0) * gamma), 1.0 / N);
+    const double got = pure_shear_overstress(m, e, dt, 40000, p);  // 0.8 s, many relaxation times
+    std::printf("N = %g: overstress %.6e Pa, Perzyna %.6e Pa\n", N, got, expected);
+    EXPECT_NEAR(got, expected, 1e-6 * expected) << "N = " << N;
+  }
+}
+
+// At rest above the cone (no strain rate), an overstress relaxes as 1/(1 + 3 gamma dt)^n per step,
+// exp(-3 gamma t) as dt -> 0 (N = 1).
+TEST(ViscoplasticDruckerPrager, OverstressRelaxesExponentially) {
+  const double gamma = 50.0, dt = 1e-5, p = 1e4;
+  const auto m = viscoplastic(gamma, 1.0);
+  // Deviator along pure shear with q = y + 3 kPa.
+  const double y = 1.05 * p, q0 = y + 3e3, a = q0 / std::sqrt(3.0);
+  double s[6] = {a - p, -a - p, -p, 0, 0, 0};
+  ASSERT_NEAR(von_mises(s), q0, 1e-6 * q0);
+  const double zero[3][3] = {};
+  const int n = 1000;  // t = 0.01 s, 3 gamma t = 1.5
+  for (int k = 0; k < n; ++k) m.update(s, zero, dt);
+  const double got = von_mises(s) - y;
+  EXPECT_NEAR(got, 3e3 / std::pow(1.0 + 3.0 * gamma * dt, n), 1e-9 * 3e3);
+  // Backward Euler's error against the exponential: n (3 gamma dt)^2 / 2 = 1.1e-3 relative.
+  EXPECT_NEAR(got, 3e3 * std::exp(-1.5), 2e-3 * 3e3 * std::exp(-1.5));
+}
+
+// gamma -> infinity: the rate-independent Drucker-Prager, step for step, on a loading path with
+// compression, shear and spin.
+TEST(ViscoplasticDruckerPrager, LargeFluidityRecoversTheRateIndependentLaw) {
+  const auto vp = viscoplastic(1e15, 1.0);
+  const DruckerPragerMaterial dp(pellets());
+  double a[6] = {-2e4, -1e4, -1.5e4, 0, 0, 0}, b[6];
+  std::copy(a, a + 6, b);
+  const double L[3][3] = {{-0.2, 1.0, 0.0}, {-0.3, 0.1, 0.0}, {0.0, 0.0, 0.05}};
+  double plastic_a = 0.0, plastic_b = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    plastic_a += vp.update(a, L, 1e-4);
+    plastic_b += dp.update(b, L, 1e-4);
+  }
+  ASSERT_GT(plastic_b, 0.01);  // the path yields
+  for (int c = 0; c < 6; ++c) EXPECT_NEAR(a[c], b[c], 1e-7 * std::abs(b[0])) << "component " << c;
+  EXPECT_NEAR(plastic_a, plastic_b, 1e-6 * plastic_b);
+  // ... while a finite fluidity lets the stress stand above the cone.
+  const auto slow = viscoplastic(10.0, 1.0);
+  double c[6];
+  std::copy(b, b + 6, c);
+  slow.update(c, L, 1e-4);
+  EXPECT_GT(von_mises(c), 1.05 * pressure(c) * (1.0 + 1e-6));
+}
+
+TEST(MaterialRegistry, EveryLawIsRegisteredAndBuildsFromItsName) {
+  for (const char* name : {"drucker_prager", "elastic", "viscoplastic_drucker_prager"}) {
+    MaterialSettings m;
+    m.model = name;
+    EXPECT_NE(make_material(m), nullptr) << name;
+  }
+  MaterialSettings bad;
+  bad.model = "hookean";
+  EXPECT_THROW(make_material(bad), std::exception);
+  MaterialSettings elastic;
+  elastic.model = "elastic";
+  EXPECT_TRUE(carries_tension(elastic));
+  EXPECT_FALSE(carries_tension(MaterialSettings{}));  // cohesionless Drucker-Prager
 }
