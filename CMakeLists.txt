@@ -50,6 +50,7 @@ add_library(gransph_lib
   src/physics/materials/drucker_prager.cpp
   src/physics/materials/elastic.cpp
   src/physics/materials/viscoplastic_drucker_prager.cpp
+  src/physics/materials/mu_i.cpp
   src/core/log_events.cpp
   src/scene/column.cpp
   src/scene/rings.cpp

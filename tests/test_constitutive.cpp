@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "gransph/physics/materials/drucker_prager.hpp"
+#include "gransph/physics/materials/mu_i.hpp"
 #include "gransph/physics/materials/viscoplastic_drucker_prager.hpp"
 #include "gransph/physics/stress_invariants.hpp"
 
@@ -189,7 +190,7 @@ TEST(ViscoplasticDruckerPrager, LargeFluidityRecoversTheRateIndependentLaw) {
 }
 
 TEST(MaterialRegistry, EveryLawIsRegisteredAndBuildsFromItsName) {
-  for (const char* name : {"drucker_prager", "elastic", "viscoplastic_drucker_prager"}) {
+  for (const char* name : {"drucker_prager", "elastic", "viscoplastic_drucker_prager", "mu_i"}) {
     MaterialSettings m;
     m.model = name;
     EXPECT_NE(make_material(m), nullptr) << name;
@@ -201,4 +202,55 @@ TEST(MaterialRegistry, EveryLawIsRegisteredAndBuildsFromItsName) {
   elastic.model = "elastic";
   EXPECT_TRUE(carries_tension(elastic));
   EXPECT_FALSE(carries_tension(MaterialSettings{}));  // cohesionless Drucker-Prager
+}
+
+namespace {
+
+MuIMaterial glass_beads() {
+  MaterialSettings m;  // elastic constants of the pellets; mu(I) defaults: Jop et al.'s glass beads
+  m.model = "mu_i";
+  return MuIMaterial(m);
+}
+
+}  // namespace
+
+TEST(MuI, FrictionRisesFromStaticToLimitingValue) {
+  const auto m = glass_beads();
+  EXPECT_DOUBLE_EQ(m.mu(0.0), 0.38);
+  EXPECT_NEAR(m.mu(0.279), 0.5 * (0.38 + 0.64), 1e-15);  // half-way at I = I_0
+  EXPECT_NEAR(m.mu(1e9), 0.64, 1e-9);
+  // The published form mu_s + (mu_2 - mu_s) / (I_0/I + 1), at a few I.
+  for (double I : {1e-3, 0.05, 0.3, 2.0}) EXPECT_NEAR(m.mu(I), 0.38 + 0.26 / (0.279 / I + 1.0), 1e-14);
+}
+
+// Simple shear at a prescribed inertial number: once flowing, sqrt(J2)/p is mu(I) (closed form).
+TEST(MuI, SimpleShearAtPrescribedInertialNumberReturnsMuOfI) {
+  const auto m = glass_beads();
+  const double p = 2e3;  // Pa
+  for (double I : {0.01, 0.1, 0.5}) {
+    const double rate = I * std::sqrt(p / m.rho_s) / m.d;  // simple shear rate giving this I
+    double s[6] = {-p, -p, -p, 0, 0, 0};
+    const double L[3][3] = {{0, rate, 0}, {0, 0, 0}, {0, 0, 0}};
+    const double dt = 0.05 * p / (m.G * rate);  // the shear stress grows by 5% of p a step
+    double plastic = 0.0;
+    for (int k = 0; k < 200; ++k) plastic += m.update(s, L, dt);
+    const double tau = von_mises(s) / std::sqrt(3.0);
+    std::printf("I = %g: sqrt(J2)/p = %.6f, mu(I) = %.6f\n", I, tau / pressure(s), m.mu(I));
+    EXPECT_NEAR(pressure(s), p, 1e-9 * p);  // no volume change: the pressure stays
+    EXPECT_NEAR(tau / pressure(s), m.mu(I), 1e-9);
+    EXPECT_GT(plastic, 0.0);
+  }
+}
+
+TEST(MuI, StressBelowStaticFrictionIsUntouchedAndTensionIsCutOff) {
+  const auto m = glass_beads();
+  double s[6] = {-1.1e3, -0.9e3, -1e3, 50.0, 0, 0};  // sqrt(J2)/p ~ 0.1 < mu_s
+  double before[6];
+  std::copy(s, s + 6, before);
+  const double zero[3][3] = {};
+  EXPECT_EQ(m.update(s, zero, 1e-4), 0.0);
+  for (int c = 0; c < 6; ++c) EXPECT_NEAR(s[c], before[c], 1e-12 * 1e3);
+  double t[6] = {500.0, -200.0, 0.0, 10.0, 0, 0};  // mean stress tensile
+  m.update(t, zero, 1e-4);
+  for (int c = 0; c < 6; ++c) EXPECT_EQ(t[c], 0.0);
 }

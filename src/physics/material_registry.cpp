@@ -7,6 +7,7 @@
 // The registered laws: one include and one line below each.
 #include "gransph/physics/materials/drucker_prager.hpp"
 #include "gransph/physics/materials/elastic.hpp"
+#include "gransph/physics/materials/mu_i.hpp"
 #include "gransph/physics/materials/viscoplastic_drucker_prager.hpp"
 
 namespace gransph {
@@ -16,6 +17,7 @@ const std::vector<MaterialLaw>& material_laws() {
       drucker_prager_law(),
       elastic_law(),
       viscoplastic_drucker_prager_law(),
+      mu_i_law(),
   };
   return laws;
 }
