@@ -79,3 +79,8 @@ set_tests_properties(test_checkpoint_cli test_checkpoint_xdmf PROPERTIES ENVIRON
 # The include graph follows the layers documented in the README.
 add_test(NAME test_layering
          COMMAND ${GRANSPH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${CMAKE_SOURCE_DIR})
+
+# A full disk: one line naming the file, a non-zero exit, no crash or hang (skipped without mount).
+add_test(NAME test_disk_full
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_disk_full PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2 SKIP_RETURN_CODE 77)

@@ -4,7 +4,10 @@
 #include <petscviewer.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <memory>
 
@@ -88,6 +91,24 @@ class RunDriver {
     return r;
   }
 
+  /// Run f on every rank; if it throws on any (rank 0 writes the text outputs, and a full disk
+  /// fails there alone), every rank throws the first failing rank's error, so none is left
+  /// waiting in a collective. f may contain collectives only before anything that can throw.
+  template <class F>
+  void collectively(F&& f) {
+    char err[512] = "";
+    try {
+      f();
+    } catch (const std::exception& e) {
+      std::snprintf(err, sizeof err, "%s", e.what());
+    }
+    int first = err[0] ? rank_ : size_;
+    MPI_Allreduce(MPI_IN_PLACE, &first, 1, MPI_INT, MPI_MIN, comm_);
+    if (first == size_) return;
+    MPI_Bcast(err, sizeof err, MPI_CHAR, first, comm_);
+    throw RunError(err);
+  }
+
   // ---- setup ----
 
   /// The scene is valid: this run replaces any earlier one in the output directory.
@@ -129,7 +150,7 @@ class RunDriver {
   void relax_if_asked() {
     const auto& s = s_;
     if (s.relax.enabled && !restarting_) {
-      relax(sim_, s, comm_, [&](const RelaxationResult& r) { write_relaxation_outputs(r); });
+      relax(sim_, s, comm_, [&](const RelaxationResult& r) { collectively([&] { write_relaxation_outputs(r); }); });
       auto c = sim_.clock();
       c.time = 0.0;
       c.step = 0;
@@ -165,11 +186,10 @@ class RunDriver {
     const auto& s = s_;
     if (s.write_output) {
       ensure_directory(s.output_dir);
-      PetscViewer viewer;
-      PetscViewerASCIIOpen(comm_, (s.output_dir + "/options_used.txt").c_str(), &viewer);
-      PetscOptionsView(nullptr, viewer);
-      PetscViewerDestroy(&viewer);
-      series_ = std::make_unique<TimeSeries>(s.output_dir + "/series.csv", rank_, restarting_ ? sim_.step_count() : -1);
+      collectively([&] { write_options_used(); });
+      collectively([&] {
+        series_ = std::make_unique<TimeSeries>(s.output_dir + "/series.csv", rank_, restarting_ ? sim_.step_count() : -1);
+      });
     }
     if (s.scene == "silo") {
       silo_ = std::make_unique<SiloControl<D>>(s, comm_, restarting_ ? sim_.time() : -1.0);
@@ -185,6 +205,31 @@ class RunDriver {
     snapshots_ = std::make_unique<SnapshotSeries>(s, comm_, sim_.time(), sim_.step_count(), restarting_);
   }
 
+  /// options_used.txt: every option the run saw, one per line (rank 0).
+  void write_options_used() {
+    char* all = nullptr;
+    PetscOptionsGetAll(nullptr, &all);
+    const std::string text = all ? all : "";
+    PetscFree(all);
+    if (rank_ != 0) return;
+    OutputFile f(s_.output_dir + "/options_used.txt");
+    std::fprintf(f.get(), "#PETSc Option Table entries:\n");
+    // One option with its value per line, as an options file reads them back.
+    std::string line;
+    for (std::size_t i = 0; i <= text.size(); ++i) {
+      const bool option_starts = i == text.size() || (text[i] == '-' && (i == 0 || text[i - 1] == ' ') &&
+                                                      i + 1 < text.size() && std::isalpha(static_cast<unsigned char>(text[i + 1])));
+      if (option_starts && !line.empty()) {
+        while (!line.empty() && line.back() == ' ') line.pop_back();
+        std::fprintf(f.get(), "%s\n", line.c_str());
+        line.clear();
+      }
+      if (i < text.size()) line += text[i];
+    }
+    std::fprintf(f.get(), "#End of PETSc Option Table entries\n");
+    f.commit();
+  }
+
   // ---- observers of the loop ----
 
   void write_snapshot() {
@@ -197,11 +242,13 @@ class RunDriver {
   }
   /// A particle file for cross-sections (-silo_particles_interval), when the silo says it is due.
   void write_silo_particles() {
-    const auto rows = gather_particles(sim_.particles(), comm_);
-    if (rank_ != 0) return;
-    char name[64];
-    std::snprintf(name, sizeof name, "/particles_t%08.3f.csv", sim_.time());
-    write_particles_csv<D>(s_.output_dir + name, rows);
+    collectively([&] {
+      const auto rows = gather_particles(sim_.particles(), comm_);
+      if (rank_ != 0) return;
+      char name[64];
+      std::snprintf(name, sizeof name, "/particles_t%08.3f.csv", sim_.time());
+      write_particles_csv<D>(s_.output_dir + name, rows);
+    });
   }
   void rebalance(long n) {
     const double imb = sim_.imbalance();
@@ -218,7 +265,10 @@ class RunDriver {
     peak_ke_ = std::max(peak_ke_, diag.kinetic_energy);
     if (series_ && n % s.series_every == 0) {
       LogScope ls(log_events().io);
-      series_->write(diag, seconds_since(t0_));
+      const bool ok = series_->write(diag, seconds_since(t0_));
+      collectively([&] {
+        if (!ok) throw RunError("writing " + s.output_dir + "/series.csv failed: " + series_->error());
+      });
     }
     if (n % s.progress_every == 0) {
       const double wall = seconds_since(tstep_);
@@ -299,11 +349,13 @@ class RunDriver {
     }
     MPI_Bcast(&out.runout, 1, MPI_DOUBLE, 0, comm_);
     MPI_Bcast(&out.final_height, 1, MPI_DOUBLE, 0, comm_);
-    if (s.write_output && rank_ == 0) {
+    collectively([&] {
+      if (!s.write_output || rank_ != 0) return;
       LogScope ls(log_events().io);
+      if (series_) series_->close();
       write_particles_csv<D>(s.output_dir + "/particles_final.csv", rows);
       write_summary(out);
-    }
+    });
     print_done(out);
     return out;
   }
@@ -327,8 +379,9 @@ class RunDriver {
   }
 
   void write_summary(const RunSummary& out) const {
-    const std::string tmp = s_.output_dir + "/summary.txt.part";
-    if (std::FILE* f = std::fopen(tmp.c_str(), "w")) {
+    OutputFile file(s_.output_dir + "/summary.txt");
+    std::FILE* f = file.get();
+    {
       std::fprintf(f, "geometry: %s\nscene: %s\nranks: %d\nsteps: %ld\nsimulated_time_s: %.6g\n"
                    "stop_reason: %s\nwall_seconds: %.3f\nparticle_steps_per_core_second: %.4g\n"
                    "n_material: %lld\nrunout_m: %.5g\nfinal_height_m: %.5g\ninitial_length_m: %.5g\n"
@@ -357,8 +410,7 @@ class RunDriver {
                      r.peak_flow_rate, r.mean_flow_rate, r.beverloo, r.heap_angle_deg,
                      static_cast<long long>(r.over_opening));
       }
-      std::fclose(f);
-      commit_file(tmp, s_.output_dir + "/summary.txt");
+      file.commit();
     }
   }
 

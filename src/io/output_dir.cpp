@@ -5,6 +5,9 @@
 #include <cstring>
 #include <filesystem>
 #include <system_error>
+#include <utility>
+
+#include <unistd.h>
 #include <vector>
 
 #include "gransph/core/error.hpp"
@@ -53,6 +56,40 @@ int set_aside_earlier_run(const std::string& dir) {
 void commit_file(const std::string& tmp, const std::string& final_name) {
   if (std::rename(tmp.c_str(), final_name.c_str()) != 0)
     throw RunError("cannot rename " + tmp + " to " + final_name + ": " + std::strerror(errno));
+}
+
+OutputFile::OutputFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".part") {
+  file_ = std::fopen(tmp_.c_str(), "w");
+  if (!file_) throw RunError("cannot write " + tmp_ + ": " + std::strerror(errno));
+}
+
+OutputFile::~OutputFile() {
+  if (!file_) return;
+  std::fclose(file_);
+  std::remove(tmp_.c_str());
+}
+
+bool OutputFile::flush() {
+  errno = 0;
+  if (!failed_ && file_ && (std::fflush(file_) != 0 || std::ferror(file_))) {
+    failed_ = true;
+    error_ = errno ? std::strerror(errno) : "write error";
+  }
+  return !failed_;
+}
+
+void OutputFile::commit() {
+  if (!file_) throw RunError("writing " + path_ + " failed: already closed");
+  bool ok = flush();
+  std::string why = error_;
+  if (ok && fsync(fileno(file_)) != 0 && errno != EINVAL) ok = false, why = std::strerror(errno);
+  if (std::fclose(file_) != 0 && ok) ok = false, why = std::strerror(errno);
+  file_ = nullptr;
+  if (!ok) {
+    std::remove(tmp_.c_str());
+    throw RunError("writing " + path_ + " failed: " + why);
+  }
+  commit_file(tmp_, path_);
 }
 
 }  // namespace gransph

@@ -57,9 +57,8 @@ std::vector<std::vector<double>> gather_rows(const std::vector<double>& mine, in
 
 template <int D>
 void write_particles_csv(const std::string& path, const std::vector<std::vector<double>>& rows) {
-  const std::string tmp = path + ".part";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw RunError("cannot write " + tmp + ": " + std::strerror(errno));
+  OutputFile out(path);
+  std::FILE* f = out.get();
   const char* axes[] = {"x", "y", "z"};
   std::fprintf(f, "gid,kind");
   for (int d = 0; d < D; ++d) std::fprintf(f, ",%s", axes[d]);
@@ -70,8 +69,7 @@ void write_particles_csv(const std::string& path, const std::vector<std::vector<
     for (std::size_t c = 2; c < r.size(); ++c) std::fprintf(f, ",%.9g", r[c]);
     std::fprintf(f, "\n");
   }
-  std::fclose(f);
-  commit_file(tmp, path);
+  out.commit();
 }
 
 template std::vector<std::vector<double>> gather_particles<2>(const ParticleSet<2>&, MPI_Comm);

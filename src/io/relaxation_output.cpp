@@ -9,14 +9,12 @@
 namespace gransph {
 
 void write_relaxation_history(const std::string& path, const std::vector<std::array<double, 6>>& rows) {
-  const std::string tmp = path + ".part";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw RunError("cannot write " + tmp);
+  OutputFile out(path);
+  std::FILE* f = out.get();
   std::fprintf(f, "iteration,pseudo_time,dt,force_ratio,kinetic_energy,ke_ratio\n");
   for (const auto& h : rows)
     std::fprintf(f, "%ld,%.9e,%.6e,%.6e,%.6e,%.6e\n", static_cast<long>(h[0]), h[1], h[2], h[3], h[4], h[5]);
-  std::fclose(f);
-  commit_file(tmp, path);
+  out.commit();
 }
 
 template <int D>
@@ -36,9 +34,8 @@ void write_relaxed_state(const ParticleSet<D>& ps, const std::string& path, MPI_
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
   if (rank != 0) return;
-  const std::string tmp = path + ".part";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw RunError("cannot write " + tmp);
+  OutputFile out(path);
+  std::FILE* f = out.get();
   // Engine axes: the last one is vertical (y in plane strain and axisymmetric, z in 3D; x is
   // the radius and s_zz the hoop stress in axisymmetric runs); tension positive (Pa); mass in kg
   // (per unit depth in plane strain); velocity in m/s.
@@ -49,8 +46,7 @@ void write_relaxed_state(const ParticleSet<D>& ps, const std::string& path, MPI_
     for (int c = 1; c < cols; ++c) std::fprintf(f, ",%.9g", r[c]);
     std::fprintf(f, "\n");
   }
-  std::fclose(f);
-  commit_file(tmp, path);
+  out.commit();
 }
 
 template void write_relaxed_state<2>(const ParticleSet<2>&, const std::string&, MPI_Comm);

@@ -40,12 +40,9 @@ const Field kFields[] = {
 };
 
 void write_text_atomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".part";
-  std::FILE* f = std::fopen(tmp.c_str(), "w");
-  if (!f) throw RunError("cannot write " + tmp);
-  std::fwrite(text.data(), 1, text.size(), f);
-  std::fclose(f);
-  commit_file(tmp, path);
+  OutputFile f(path);
+  std::fwrite(text.data(), 1, text.size(), f.get());
+  f.commit();
 }
 
 std::string xml_header() {

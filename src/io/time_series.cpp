@@ -32,24 +32,31 @@ TimeSeries::TimeSeries(const std::string& path, int rank, long resume_step)
     }
     if (old) std::fclose(old);
   }
-  file_ = std::fopen(tmp_.c_str(), "w");
-  if (!file_) throw InputError("cannot write " + tmp_ + ": " + std::strerror(errno));
-  std::fputs(header.c_str(), file_);
-  std::fputs(kept.c_str(), file_);
+  file_ = std::make_unique<OutputFile>(path);
+  std::fputs(header.c_str(), file_->get());
+  std::fputs(kept.c_str(), file_->get());
 }
 
 TimeSeries::~TimeSeries() {
-  if (!file_) return;
-  std::fclose(file_);
-  std::rename(tmp_.c_str(), path_.c_str());
+  try {
+    close();
+  } catch (...) {
+    // the run is ending with another error already; the partial file is gone with the object
+  }
 }
 
-void TimeSeries::write(const Diagnostics& d, double wall) {
+void TimeSeries::close() {
   if (!file_) return;
-  std::fprintf(file_, "%.9e,%ld,%.6e,%.9e,%lld,%.6e,%.12e,%.9e,%.9e,%.9e,%.3f,%.6e\n", d.time, d.step,
+  auto file = std::move(file_);
+  file->commit();
+}
+
+bool TimeSeries::write(const Diagnostics& d, double wall) {
+  if (!file_) return true;
+  std::fprintf(file_->get(), "%.9e,%ld,%.6e,%.9e,%lld,%.6e,%.12e,%.9e,%.9e,%.9e,%.3f,%.6e\n", d.time, d.step,
                d.dt, d.kinetic_energy, static_cast<long long>(d.n_material), d.max_speed, d.mass,
                d.momentum[0], d.momentum[1], d.momentum[2], wall, d.pressure_noise);
-  std::fflush(file_);
+  return file_->flush();
 }
 
 }  // namespace gransph

@@ -115,8 +115,22 @@ void SiloControl<D>::monitor(double time, double, double, const ParticleSet<D>& 
   for (int k = 0; k < bins; ++k)
     if (count[k] > 0) std::fprintf(wall_, "%.6e,wall,%.6e,%.6e,%.0f\n", time, (k + 0.5) * bin, sum[k] / count[k], count[k]);
   if (count[bins] > 0) std::fprintf(wall_, "%.6e,bottom,0,%.6e,%.0f\n", time, sum[bins] / count[bins], count[bins]);
-  std::fflush(wall_);
-  if (series_) std::fflush(series_);
+}
+
+template <int D>
+void SiloControl<D>::check_files_written() {
+  char err[512] = "";
+  if (rank_ == 0) {
+    const std::pair<std::FILE*, const char*> files[] = {{series_, "/silo.csv"}, {wall_, "/silo_wall.csv"}};
+    for (const auto& [f, name] : files) {
+      errno = 0;
+      if (f && !err[0] && (std::fflush(f) != 0 || std::ferror(f)))
+        std::snprintf(err, sizeof err, "writing %s%s failed: %s", s_.output_dir.c_str(), name,
+                      errno ? std::strerror(errno) : "write error");
+    }
+  }
+  MPI_Bcast(err, sizeof err, MPI_CHAR, 0, comm_);
+  if (err[0]) throw RunError(err);
 }
 
 template class SiloControl<2>;

@@ -1,6 +1,7 @@
 #pragma once
 // Output files are written under a temporary name and renamed when complete, so a killed run
 // never leaves a half-written file under the final name.
+#include <cstdio>
 #include <string>
 
 namespace gransph {
@@ -16,5 +17,35 @@ int set_aside_earlier_run(const std::string& dir);
 
 /// Rename tmp -> final atomically; throws RunError on failure.
 void commit_file(const std::string& tmp, const std::string& final_name);
+
+/// A text output written under `path.part` and renamed to `path` once complete. A full disk
+/// shows up only when buffered data reach it, so commit() flushes, syncs and closes, checks every
+/// step, and only then renames; any failure throws RunError "writing PATH failed: why" and
+/// removes the partial file, leaving an earlier `path` untouched. A file never committed is
+/// removed when the object goes away.
+class OutputFile {
+ public:
+  /// Throws RunError naming the file if it cannot be created.
+  explicit OutputFile(std::string path);
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  std::FILE* get() { return file_; }
+  /// Push buffered rows to the file (a series written as the run goes); false once a write has
+  /// failed.
+  bool flush();
+  bool failed() const { return failed_; }
+  /// Why the first failed write failed.
+  const std::string& error() const { return error_; }
+  const std::string& path() const { return path_; }
+  void commit();
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* file_ = nullptr;
+  bool failed_ = false;
+  std::string error_;
+};
 
 }  // namespace gransph

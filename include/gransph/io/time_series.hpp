@@ -1,8 +1,10 @@
 #pragma once
 // Per-step time series (CSV), written by rank 0.
 #include <cstdio>
+#include <memory>
 #include <string>
 
+#include "gransph/io/output_dir.hpp"
 #include "gransph/particles/run_state.hpp"
 
 namespace gransph {
@@ -16,10 +18,16 @@ class TimeSeries {
   TimeSeries(const TimeSeries&) = delete;
   TimeSeries& operator=(const TimeSeries&) = delete;
 
-  void write(const Diagnostics& d, double wall_seconds);
+  /// Append a row and push it to the file; false if a write has failed (a full disk).
+  bool write(const Diagnostics& d, double wall_seconds);
+  /// Finish the file under its final name; throws RunError naming it if any write failed. The
+  /// destructor does the same without throwing (a run that failed keeps its series).
+  void close();
+  /// Why a write failed (empty if none has).
+  std::string error() const { return file_ ? file_->error() : std::string(); }
 
  private:
-  std::FILE* file_ = nullptr;
+  std::unique_ptr<OutputFile> file_;
   std::string tmp_, path_;
 };
 

@@ -59,6 +59,9 @@ class SiloControl {
   /// (collective). Where the flow has stopped with such particles, they form an arch.
   std::int64_t count_over_opening(const ParticleSet<D>& ps) const;
   void monitor(double time, double discharged, double in_silo, const ParticleSet<D>& ps, double support);
+  /// Rank 0 writes silo.csv and silo_wall.csv: a failed write (a full disk) throws RunError
+  /// naming the file, on every rank. Collective.
+  void check_files_written();
 
   Settings s_;
   MPI_Comm comm_;

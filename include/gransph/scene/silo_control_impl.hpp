@@ -42,6 +42,7 @@ std::string SiloControl<D>::after_step(Sim& sim) {
   if (series_)
     std::fprintf(series_, "%.6e,%.9e,%.6e,%.9e,%lld\n", t, discharged, rate, factor_ * diag.mass,
                  static_cast<long long>(diag.n_material));
+  check_files_written();
   if (s_.silo.particles_interval > 0.0 && t >= next_particles_time_ && s_.write_output) {
     particles_due_ = true;  // the run driver writes the file (take_particles_due)
     next_particles_time_ = t + s_.silo.particles_interval;
