@@ -84,3 +84,8 @@ add_test(NAME test_layering
 add_test(NAME test_disk_full
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/disk_full.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_disk_full PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2 SKIP_RETURN_CODE 77)
+
+# One run at a time per output directory (lock file with host and pid, stale locks taken over).
+add_test(NAME test_output_lock
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_lock.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_output_lock PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")

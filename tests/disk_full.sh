@@ -47,6 +47,8 @@ expect() {
 # The first checkpoint cannot be written (it used to crash inside MPI_Finalize, or hang on 2 ranks).
 expect "checkpoint, 1 rank" 1 8k "checkpoint" -time_max_steps 50 -checkpoint_every_steps 10
 expect "checkpoint, 2 ranks" 2 8k "checkpoint" -time_max_steps 50 -checkpoint_every_steps 10
+# A ParaView snapshot that does not fit (the same HDF5 path as checkpoints).
+expect "snapshot, 2 ranks" 2 64k "snapshot" -time_max_steps 50 -snapshot_every_time 0.001 -checkpoint_at_end false
 # The final outputs do not fit: CSV and summary were cut mid-record and the run exited 0.
 expect "final outputs, 2 MB" 1 2m "failed" -particle_spacing 0.0015 -time_max_steps 50
 expect "final outputs, no checkpoint, 1 MB" 1 1m "particles_final.csv" -particle_spacing 0.0015 -time_max_steps 50 \

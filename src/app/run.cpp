@@ -76,6 +76,7 @@ class RunDriver {
   }
 
   RunSummary run() {
+    if (s_.write_output) lock_output_dir();
     if (s_.write_output && !restarting_) set_aside_earlier_run_files();
     print_header();
     relax_if_asked();
@@ -110,6 +111,19 @@ class RunDriver {
   }
 
   // ---- setup ----
+
+  /// One run at a time in the output directory (before anything in it is touched).
+  void lock_output_dir() {
+    ensure_directory(s_.output_dir);
+    char err[512] = "";
+    if (rank_ == 0) try {
+        lock_ = OutputLock(s_.output_dir);
+      } catch (const std::exception& e) {
+        std::snprintf(err, sizeof err, "%s", e.what());
+      }
+    MPI_Bcast(err, sizeof err, MPI_CHAR, 0, comm_);
+    if (err[0]) throw InputError(err);
+  }
 
   /// The scene is valid: this run replaces any earlier one in the output directory.
   void set_aside_earlier_run_files() {
@@ -430,6 +444,7 @@ class RunDriver {
 
   Settings s_;
   MPI_Comm comm_;
+  OutputLock lock_;  // rank 0: held for the whole run
   int rank_ = 0, size_ = 1;
   std::chrono::steady_clock::time_point t0_, tstep_;
   double baseline_rss_;  // libraries and MPI/PETSc, before any particle

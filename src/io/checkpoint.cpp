@@ -94,34 +94,6 @@ bool sync_path(const std::string& path, bool directory) {
 /// Test hook: GRANSPH_TEST_KILL_IN_CHECKPOINT=k makes rank 0 kill itself (SIGKILL) half-way
 /// through writing the k-th checkpoint of the process, to check that an interrupted write
 /// leaves the previous checkpoint intact.
-/// A write into a full disk does not fail cleanly in parallel HDF5: one rank's failed write
-/// leaves the others waiting in a collective, and a file that cannot be flushed stays open and
-/// crashes HDF5's exit handler inside MPI_Finalize. So the space a checkpoint needs is checked
-/// first (rank 0, statvfs), and a checkpoint that would not fit is refused before HDF5 is
-/// called. Collective: every rank throws the same RunError.
-template <int D>
-void require_space(const std::string& tmp, std::uint64_t particles, ParticleSet<D> probe, std::size_t extra,
-                   int rank, MPI_Comm comm) {
-  double per_particle = 0.0;
-  probe.for_each_field([&](auto& field) { per_particle += sizeof(typename std::decay_t<decltype(field)>::value_type); });
-  // The arrays, the attributes, and HDF5's metadata for some twenty datasets (~100 kB measured
-  // on small files; 256 kB kept in hand).
-  const double need = 1.05 * (static_cast<double>(particles) * per_particle + static_cast<double>(extra)) + 256.0e3;
-  double avail = -1.0;  // unknown: no check
-  if (rank == 0) {
-    const fs::path dir = fs::path(tmp).parent_path().empty() ? fs::path(".") : fs::path(tmp).parent_path();
-    struct statvfs sv {};
-    if (statvfs(dir.c_str(), &sv) == 0) avail = static_cast<double>(sv.f_bavail) * static_cast<double>(sv.f_frsize);
-  }
-  MPI_Bcast(&avail, 1, MPI_DOUBLE, 0, comm);
-  if (avail >= 0.0 && avail < need) {
-    char b[512];
-    std::snprintf(b, sizeof b, "not enough space to write checkpoint %s: it needs about %.3g MB, %.3g MB are free",
-                  tmp.c_str(), need / 1e6, avail / 1e6);
-    throw RunError(b);
-  }
-}
-
 bool kill_hook_armed() {
   static int count = 0;
   static const char* env = std::getenv("GRANSPH_TEST_KILL_IN_CHECKPOINT");
@@ -146,7 +118,9 @@ void write_checkpoint(const std::string& path, const Settings& s, const Scene<D>
   MPI_Allreduce(&n, &total, 1, MPI_UINT64_T, MPI_SUM, comm);
   const std::string options = all_options(comm);
   const bool kill = kill_hook_armed();
-  require_space(tmp, total, ParticleSet<D>{}, options.size(), rank, comm);
+  double per_particle = 0.0;
+  ParticleSet<D>{}.for_each_field([&](auto& field) { per_particle += sizeof(typename std::decay_t<decltype(field)>::value_type); });
+  h5::require_space(tmp, static_cast<double>(total) * per_particle + static_cast<double>(options.size()), comm);
 
   int ok = 1;
   {

@@ -1,6 +1,35 @@
 #include "checkpoint_h5.hpp"
 
+#include <sys/statvfs.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "gransph/core/error.hpp"
+
 namespace gransph::h5 {
+
+void require_space(const std::string& path, double bytes, MPI_Comm comm) {
+  int rank = 0;
+  MPI_Comm_rank(comm, &rank);
+  // The arrays and attributes, and HDF5's metadata for some twenty datasets (~100 kB measured on
+  // small files; 256 kB kept in hand).
+  const double need = 1.05 * bytes + 256.0e3;
+  double avail = -1.0;  // unknown: no check
+  if (rank == 0) {
+    const std::filesystem::path p(path);
+    const std::filesystem::path dir = p.parent_path().empty() ? std::filesystem::path(".") : p.parent_path();
+    struct statvfs sv {};
+    if (statvfs(dir.c_str(), &sv) == 0) avail = static_cast<double>(sv.f_bavail) * static_cast<double>(sv.f_frsize);
+  }
+  MPI_Bcast(&avail, 1, MPI_DOUBLE, 0, comm);
+  if (avail >= 0.0 && avail < need) {
+    char b[512];
+    std::snprintf(b, sizeof b, "not enough space to write %s: it needs about %.3g MB, %.3g MB are free", path.c_str(),
+                  need / 1e6, avail / 1e6);
+    throw RunError(b);
+  }
+}
 
 void quiet() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 

@@ -45,6 +45,13 @@ class Id {
   herr_t (*close_)(hid_t) = nullptr;
 };
 
+/// A write into a full disk does not fail cleanly in parallel HDF5: one rank's failed write
+/// leaves the others waiting in a collective, and a file that cannot be flushed stays open and
+/// crashes HDF5's exit handler inside MPI_Finalize. So the space a file of `bytes` of data needs
+/// is checked first (rank 0, statvfs on its directory), and one that would not fit is refused
+/// before HDF5 is called. Collective: every rank throws the same RunError naming `path`.
+void require_space(const std::string& path, double bytes, MPI_Comm comm);
+
 /// Turn off HDF5's automatic error-stack printing: failures are reported as one-line errors.
 void quiet();
 

@@ -7,6 +7,8 @@
 #include <system_error>
 #include <utility>
 
+#include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 #include <vector>
 
@@ -90,6 +92,58 @@ void OutputFile::commit() {
     throw RunError("writing " + path_ + " failed: " + why);
   }
   commit_file(tmp_, path_);
+}
+
+OutputLock::OutputLock(const std::string& dir) {
+  const std::string path = dir + "/.gransph.lock";
+  char host[256] = "";
+  gethostname(host, sizeof host - 1);
+  const std::string mine = std::string(host) + " " + std::to_string(getpid()) + "\n";
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL, 0644);
+    if (fd >= 0) {
+      const bool ok = write(fd, mine.data(), mine.size()) == static_cast<ssize_t>(mine.size());
+      close(fd);
+      if (!ok) {
+        std::remove(path.c_str());
+        throw RunError("cannot write the lock file " + path);
+      }
+      path_ = path;
+      return;
+    }
+    if (errno != EEXIST) throw InputError("option -output_dir: cannot create the lock file " + path + ": " + std::strerror(errno));
+    // Held: by a live run, or left by one that was killed?
+    std::string holder_host;
+    long holder_pid = -1;
+    if (std::FILE* f = std::fopen(path.c_str(), "r")) {
+      char h[256] = "";
+      if (std::fscanf(f, "%255s %ld", h, &holder_pid) == 2) holder_host = h;
+      std::fclose(f);
+    }
+    const bool here = holder_host == host;
+    const bool gone = here && holder_pid > 0 && kill(static_cast<pid_t>(holder_pid), 0) != 0 && errno == ESRCH;
+    if (gone && attempt == 0) {
+      std::remove(path.c_str());  // stale: its run is gone
+      continue;
+    }
+    throw InputError("option -output_dir: " + dir + " is in use by another run (pid " + std::to_string(holder_pid) +
+                     " on host " + (holder_host.empty() ? "?" : holder_host) + ", lock file " + path +
+                     "; remove it if that run is gone)");
+  }
+  throw InputError("option -output_dir: cannot take the lock file " + path);
+}
+
+OutputLock& OutputLock::operator=(OutputLock&& o) noexcept {
+  if (this != &o) {
+    if (!path_.empty()) std::remove(path_.c_str());
+    path_ = std::move(o.path_);
+    o.path_.clear();
+  }
+  return *this;
+}
+
+OutputLock::~OutputLock() {
+  if (!path_.empty()) std::remove(path_.c_str());
 }
 
 }  // namespace gransph

@@ -98,6 +98,9 @@ std::string write_snapshot(const std::string& dir, const ParticleSet<D>& ps, dou
     q[i] = von_mises(s);
   }
   std::vector<std::int32_t> owner(n, rank);
+  // position, velocity (3 each), pressure, von Mises, density, plastic strain, marker (8 bytes),
+  // kind (1), rank (4), gid (8)
+  h5::require_space(tmp, static_cast<double>(total) * (11 * 8 + 1 + 4 + 8), comm);
   int ok = 1;
   {
     h5::Id file = h5::create_parallel(tmp, comm);

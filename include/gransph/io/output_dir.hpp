@@ -18,6 +18,24 @@ int set_aside_earlier_run(const std::string& dir);
 /// Rename tmp -> final atomically; throws RunError on failure.
 void commit_file(const std::string& tmp, const std::string& final_name);
 
+/// One run at a time in an output directory: the lock file DIR/.gransph.lock holds the host and
+/// pid of the run that owns it, and goes when that run ends (normally or by an error). A lock
+/// whose process is gone from this host is stale and taken over; any other lock is refused with
+/// InputError naming the directory and the holder. Rank 0 only (the caller broadcasts).
+class OutputLock {
+ public:
+  OutputLock() = default;
+  explicit OutputLock(const std::string& dir);
+  ~OutputLock();
+  OutputLock(const OutputLock&) = delete;
+  OutputLock& operator=(const OutputLock&) = delete;
+  OutputLock(OutputLock&& o) noexcept : path_(std::move(o.path_)) { o.path_.clear(); }
+  OutputLock& operator=(OutputLock&& o) noexcept;
+
+ private:
+  std::string path_;
+};
+
 /// A text output written under `path.part` and renamed to `path` once complete. A full disk
 /// shows up only when buffered data reach it, so commit() flushes, syncs and closes, checks every
 /// step, and only then renames; any failure throws RunError "writing PATH failed: why" and
