@@ -43,5 +43,25 @@ check_case axisymmetric 2400 -options_file "$src/inputs/edinburgh-axi.opts" -sil
   -silo_fill_height 0.8 -silo_outlet_width 0.3 -particle_spacing 0.025 -silo_open_time 0.02 \
   -silo_particles_interval 0 -checkpoint_every_wall_minutes 0 -output_progress_every 100000
 grep -q "^rings_split: [1-9]" "$work/axisymmetric/straight/summary.txt" || { echo "FAIL: no ring split in the axisymmetric case"; fail=1; }
+# A restart must keep every option that shaped the scene: a changed geometry is refused by name
+# (it used to run, reporting diagnostics of the new geometry on the old walls).
+slot_opts=(-options_file "$src/inputs/silo-plane-strain.opts" -particle_spacing 0.04 -silo_open_time 0.05
+           -silo_particles_interval 0 -output_progress_every 100000)
+for change in "-silo_outlet_width 0.4" "-silo_diameter 1.4" "-silo_grain_diameter 0.02" "-material_density 2000"; do
+  # shellcheck disable=SC2086
+  mpiexec -n 1 "$exe" "${slot_opts[@]}" -time_max_steps 2600 -output_dir "$work/slot/split" -restart latest $change \
+    > "$work/changed.log" 2> "$work/changed.err"
+  rc=$?
+  name=${change%% *}
+  line=$(grep "^gransph:" "$work/changed.err")
+  if [ $rc -ne 2 ] || [ "$(grep -c "^gransph:" "$work/changed.err")" -ne 1 ] || ! grep -q -- "written with $name" <<< "$line"; then
+    echo "FAIL: restart with $change: exit $rc:"; cat "$work/changed.err"; fail=1
+  else
+    echo "ok   restart with $change refused: $line"
+  fi
+done
+# ... while an option that may change on a restart (the end) is taken.
+mpiexec -n 1 "$exe" "${slot_opts[@]}" -time_max_steps 2500 -output_dir "$work/slot/split" -restart latest \
+  > "$work/longer.log" 2>&1 || { echo "FAIL: restart with a later end refused:"; tail -2 "$work/longer.log"; fail=1; }
 [ $fail -eq 0 ] && echo "ok: restarted silo discharges identical to the straight runs"
 exit $fail

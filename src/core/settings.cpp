@@ -3,6 +3,10 @@
 #include <petscsys.h>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <initializer_list>
+#include <utility>
 #include <cmath>
 #include <numbers>
 #include <sstream>
@@ -20,6 +24,57 @@ int Settings::effective_wall_layers() const {
   if (wall_layers > 0) return wall_layers;
   // Enough layers that a particle touching the wall sees a full kernel support of wall.
   return static_cast<int>(std::ceil(kernel_support_factor(kernel) * h_ratio - 1e-9));
+}
+
+std::vector<std::pair<std::string, std::string>> scene_shaping_options(const Settings& s) {
+  auto num = [](double v) {  // shortest form that reads back exactly
+    char b[64];
+    for (int prec = 6; prec <= 17; ++prec) {
+      std::snprintf(b, sizeof b, "%.*g", prec, v);
+      if (std::strtod(b, nullptr) == v) break;
+    }
+    return std::string(b);
+  };
+  auto pick = [](int i, std::initializer_list<const char*> names) { return std::string(names.begin()[i]); };
+  std::vector<std::pair<std::string, std::string>> o = {
+      {"-scene_type", s.scene},
+      {"-scene_dim", std::to_string(s.dim)},
+      {"-model", pick(static_cast<int>(s.model), {"auto", "3d", "half", "quarter", "axisymmetric"})},
+      {"-particle_spacing", num(s.spacing)},
+      {"-kernel_type", to_string(s.kernel)},
+      {"-kernel_h_ratio", num(s.h_ratio)},
+      {"-wall_layers", std::to_string(s.wall_layers)},
+      {"-material_density", num(s.material.density)},
+  };
+  if (s.scene == "column") {
+    o.insert(o.end(), {{"-column_length", num(s.column.length)},
+                       {"-column_height", num(s.column.height)},
+                       {"-column_width", num(s.column.width)},
+                       {"-column_domain_length", num(s.column.domain_length)},
+                       {"-column_right_wall", s.column.right_wall ? "true" : "false"}});
+  } else if (s.scene == "silo") {
+    const auto& g = s.silo;
+    o.insert(o.end(), {{"-silo_shape", pick(static_cast<int>(g.shape), {"cylinder", "box"})},
+                       {"-silo_diameter", num(g.diameter)},
+                       {"-silo_depth", num(g.depth)},
+                       {"-silo_height", num(g.height)},
+                       {"-silo_fill_height", num(g.fill_height)},
+                       {"-silo_bottom", pick(static_cast<int>(g.bottom), {"flat", "hopper"})},
+                       {"-silo_hopper_half_angle", num(g.hopper_half_angle)},
+                       {"-silo_outlet_shape", pick(static_cast<int>(g.outlet), {"circle", "slot"})},
+                       {"-silo_outlet_width", num(g.outlet_width)},
+                       {"-silo_outlet_offset", num(g.outlet_offset)},
+                       {"-silo_valve_opening", num(g.valve_opening)},
+                       {"-silo_open_time", num(g.open_time)},
+                       {"-silo_removal_depth", num(g.removal_depth)},
+                       {"-silo_grain_diameter", num(g.grain_diameter)}});
+  } else if (s.scene == "rings") {
+    o.insert(o.end(), {{"-rings_inner_radius", num(s.rings.inner_radius)},
+                       {"-rings_outer_radius", num(s.rings.outer_radius)},
+                       {"-rings_gap", num(s.rings.gap)},
+                       {"-rings_speed", num(s.rings.speed)}});
+  }
+  return o;
 }
 
 const char* to_string(KernelType k) {

@@ -14,6 +14,8 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <map>
+#include <sstream>
 #include <system_error>
 
 #include "checkpoint_h5.hpp"
@@ -133,6 +135,9 @@ void write_checkpoint(const std::string& path, const Settings& s, const Scene<D>
     attr("code_version", std::string(GRANSPH_VERSION));
     attr("code_git", std::string(GRANSPH_GIT));
     attr("options", options);
+    std::string shaping;
+    for (const auto& [name, value] : scene_shaping_options(s)) shaping += name + " " + value + "\n";
+    attr("scene_options", shaping);
     attr("dim", std::int64_t{D});
     attr("scene", s.scene);
     attr("kernel", std::string(to_string(s.kernel)));
@@ -278,6 +283,22 @@ Scene<D> read_checkpoint(const std::string& path, const Settings& s, MPI_Comm co
   if (h.kernel != to_string(s.kernel)) mismatch("-kernel_type", h.kernel, to_string(s.kernel));
   if (h.spacing != s.spacing) mismatch("-particle_spacing", num(h.spacing), num(s.spacing));
   if (h.h_ratio != s.h_ratio) mismatch("-kernel_h_ratio", num(h.h_ratio), num(s.h_ratio));
+  // Every option that shaped the scene (written since format 1 gained it; older files have
+  // only the checks above).
+  std::string shaping;
+  if (h5::read_attr(f, "scene_options", shaping)) {
+    std::map<std::string, std::string> theirs;
+    std::istringstream in(shaping);
+    std::string line;
+    while (std::getline(in, line)) {
+      const auto sp = line.find(' ');
+      if (sp != std::string::npos) theirs[line.substr(0, sp)] = line.substr(sp + 1);
+    }
+    for (const auto& [name, value] : scene_shaping_options(s)) {
+      const auto it = theirs.find(name);
+      if (it != theirs.end() && it->second != value) mismatch(name.c_str(), it->second, value);
+    }
+  }
   if (lo.size() != D || hi.size() != D) fail("attribute 'box_lo'/'box_hi' has the wrong size");
   if (h.n_particles < 0) fail("attribute 'n_particles' is negative");
   for (int d = 0; d < D; ++d) sc.lo[d] = lo[d], sc.hi[d] = hi[d];

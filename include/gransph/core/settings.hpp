@@ -169,6 +169,10 @@ Settings read_settings(const std::vector<OptionSection>& sections = {});
 /// Check ranges and consistency; throws InputError naming the option.
 void validate(const Settings& s);
 
+/// The options that shape the scene (its geometry, particles and model), each with its value as
+/// text that reads back exactly. A checkpoint stores them; a restart must give the same.
+std::vector<std::pair<std::string, std::string>> scene_shaping_options(const Settings& s);
+
 const char* to_string(KernelType k);
 double kernel_support_factor(KernelType k);  // support radius / h
 
