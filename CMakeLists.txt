@@ -79,7 +79,7 @@ target_compile_definitions(gransph_lib PUBLIC GRANSPH_VERSION="${PROJECT_VERSION
 target_link_libraries(gransph_lib PUBLIC MPI::MPI_CXX PkgConfig::PETSC ${METIS_LIBRARY} ${HDF5_C_LIBRARIES})
 set_target_properties(gransph_lib PROPERTIES OUTPUT_NAME gransph)
 
-add_executable(gransph src/app/main.cpp)
+add_executable(gransph src/app/main.cpp src/app/command_line.cpp)
 target_link_libraries(gransph PRIVATE gransph_lib)
 
 if(GRANSPH_TESTS)

@@ -55,6 +55,29 @@ check -scene_dim -scene_type rings -scene_dim 3
 check -rings_outer_radius -scene_type rings -rings_outer_radius 0.031
 check -particle_spacing -particle_spacing 0.08
 check "does/not/exist.opts" -options_file "$work/does/not/exist.opts"
+# An option without a value would take the built-in default over the file's value.
+check "-particle_spacing: needs a value" -particle_spacing
+check "-material_friction_angle: needs a value" -material_friction_angle
+check "-particle_spacing: needs a value" -particle_spacing ""
+# Words PETSc would ignore, and a negative time.
+check "unexpected word 'stray'" stray
+check "unexpected word '1' on the command line after -time_end" -time_end 0.5 1
+check -stop_min_time -stop_min_time -1
+# Options files that cannot be options files: one line naming the file (and line).
+mkdir -p "$work/a_directory.opts"
+check "a_directory.opts' is a directory" -options_file "$work/a_directory.opts"
+: > "$work/empty.opts"
+check "empty.opts' is empty" -options_file "$work/empty.opts"
+printf 'abc\0\001\002binary' > "$work/binary.opts"
+check "binary.opts' is not a text file" -options_file "$work/binary.opts"
+printf -- '-time_end 0.5 1\n' > "$work/two_values.opts"
+check "two_values.opts' line 1 after -time_end" -options_file "$work/two_values.opts"
+printf 'time_end: 0.5\n\tparticle_spacing: 0.01\n' > "$work/tabs.yaml"
+check "tabs.yaml' line 2: a tab" -options_file_yaml "$work/tabs.yaml"
+printf 'time_end: 0.5\n{{{ not yaml ]]\n' > "$work/junk.yaml"
+check "junk.yaml' line 2" -options_file_yaml "$work/junk.yaml"
+: > "$work/empty.yaml"
+check "empty.yaml' is empty" -options_file_yaml "$work/empty.yaml"
 silo() { check "$1" -scene_type silo -scene_dim 3 -silo_diameter 4.2 -silo_height 7 -silo_fill_height 6.4 \
   -silo_outlet_width 0.48 -particle_spacing 0.1 "${@:2}"; }
 silo -silo_outlet_width -silo_outlet_width 5.0

@@ -17,8 +17,22 @@ std::string format_number(double v) {
   return o.str();
 }
 
+namespace {
+
+/// An option given with no value ("-particle_spacing" alone, or with "") would leave PETSc's
+/// reader at the default, silently replacing what an options file said: refuse it.
+void require_value(const char* name) {
+  const char* value = nullptr;
+  PetscBool found = PETSC_FALSE;
+  PetscOptionsFindPair(nullptr, nullptr, name, &value, &found);
+  if (found && (!value || !value[0])) option_error(name, "needs a value");
+}
+
+}  // namespace
+
 bool OptionReader::real(const char* name, const char* text, double& value) {
   known_->push_back(name + 1);
+  require_value(name);
   PetscReal v = value;
   PetscBool set = PETSC_FALSE;
   if (PetscOptionsReal(name, text, "", value, &v, &set)) option_error(name, "expects a real number");
@@ -29,6 +43,7 @@ bool OptionReader::real(const char* name, const char* text, double& value) {
 
 bool OptionReader::integer(const char* name, const char* text, long& value) {
   known_->push_back(name + 1);
+  require_value(name);
   PetscInt v = static_cast<PetscInt>(value);
   PetscBool set = PETSC_FALSE;
   if (PetscOptionsInt(name, text, "", v, &v, &set)) option_error(name, "expects an integer");
@@ -47,6 +62,7 @@ bool OptionReader::flag(const char* name, const char* text, bool& value) {
 
 bool OptionReader::text(const char* name, const char* help, std::string& value) {
   known_->push_back(name + 1);
+  require_value(name);
   char buf[PETSC_MAX_PATH_LEN];
   PetscBool set = PETSC_FALSE;
   if (PetscOptionsString(name, help, "", value.c_str(), buf, sizeof buf, &set)) option_error(name, "expects a string");
@@ -57,6 +73,7 @@ bool OptionReader::text(const char* name, const char* help, std::string& value) 
 bool OptionReader::choice_index(const char* name, const char* help, const std::vector<const char*>& names,
                                 int& index) {
   known_->push_back(name + 1);
+  require_value(name);
   char buf[256];
   PetscBool set = PETSC_FALSE;
   const char* def = names[static_cast<std::size_t>(index)];

@@ -360,6 +360,7 @@ void validate(const Settings& s) {
   if (!(s.cfl > 0.0 && s.cfl <= 10.0)) bad("-time_cfl", fmt(s.cfl) + " is outside (0, 10]");
   if (s.max_steps < 1) bad("-time_max_steps", "must be >= 1");
   if (!(s.damping >= 0.0)) bad("-time_damping", fmt(s.damping) + " must be >= 0");
+  if (!(s.rest_min_time >= 0.0)) bad("-stop_min_time", fmt(s.rest_min_time) + " must be >= 0");
   if (!(s.rest_ratio > 0.0 && s.rest_ratio < 1.0)) bad("-stop_rest_ratio", fmt(s.rest_ratio) + " is outside (0, 1)");
   if (s.series_every < 1) bad("-output_series_every", "must be >= 1");
   if (s.progress_every < 1) bad("-output_progress_every", "must be >= 1");
