@@ -57,6 +57,7 @@ add_library(gransph_lib
   src/scene/silo.cpp
   src/scene/silo_control.cpp
   src/scene/model.cpp
+  src/scene/scene_size.cpp
   src/parallel/decomposition.cpp
   src/parallel/halo.cpp
   src/io/output_dir.cpp

@@ -55,6 +55,10 @@ check -scene_dim -scene_type rings -scene_dim 3
 check -rings_outer_radius -scene_type rings -rings_outer_radius 0.031
 check -particle_spacing -particle_spacing 0.08
 check "does/not/exist.opts" -options_file "$work/does/not/exist.opts"
+# A scene far too big is refused from its estimate, before anything is allocated (it used to
+# allocate for 35-48 s, then std::bad_alloc).
+check "-particle_spacing: 1e-06 m gives about 2e+10 particles" -particle_spacing 1e-6
+check "more than -max_particles 1000" -max_particles 1000
 # An option without a value would take the built-in default over the file's value.
 check "-particle_spacing: needs a value" -particle_spacing
 check "-material_friction_angle: needs a value" -material_friction_angle

@@ -27,6 +27,7 @@
 #include "gransph/scene/column.hpp"
 #include "gransph/scene/model.hpp"
 #include "gransph/scene/rings.hpp"
+#include "gransph/scene/scene_size.hpp"
 #include "gransph/scene/silo.hpp"
 #include "gransph/scene/silo_control.hpp"
 #include "gransph/time/relaxation.hpp"
@@ -478,13 +479,48 @@ RunSummary dispatch_kernel(const Settings& s, MPI_Comm comm) {
 
 }  // namespace
 
+/// Physical memory of this node (bytes; 0 if unknown).
+double node_memory() {
+  const long pages = sysconf(_SC_PHYS_PAGES), size = sysconf(_SC_PAGESIZE);
+  return pages > 0 && size > 0 ? static_cast<double>(pages) * static_cast<double>(size) : 0.0;
+}
+
+/// The scene's size from its description, printed, and refused before anything is allocated if
+/// rank 0 could not build it or the ranks could not hold it (or beyond -max_particles).
+void check_scene_size(const Settings& s, MPI_Comm comm) {
+  int ranks = 1;
+  MPI_Comm_size(comm, &ranks);
+  const SceneSize n = estimate_scene_size(s);
+  const double build = n.total() * build_bytes_per_particle(s.dim);
+  const double run = n.total() * run_bytes_per_particle(s.dim);
+  const double mem = node_memory();
+  PetscPrintf(comm, "scene: about %.3g particles (%.3g material, %.3g wall): about %.3g MB to build on rank 0, %.3g MB "
+              "to run\n", n.total(), n.material, n.wall, build / 1e6, run / 1e6);
+  char why[512] = "";
+  if (s.max_particles > 0.0 && n.total() > s.max_particles)
+    std::snprintf(why, sizeof why, "more than -max_particles %.15g", s.max_particles);
+  else if (mem > 0.0 && build > mem)
+    std::snprintf(why, sizeof why, "%.3g GB to build on rank 0, beyond this node's %.3g GB of memory", build / 1e9, mem / 1e9);
+  else if (mem > 0.0 && run > ranks * mem)
+    std::snprintf(why, sizeof why, "%.3g GB to run, beyond %d rank(s) x %.3g GB of memory", run / 1e9, ranks, mem / 1e9);
+  if (why[0]) {
+    char b[768];
+    std::snprintf(b, sizeof b, "option -particle_spacing: %g m gives about %.3g particles, %s", s.spacing, n.total(), why);
+    throw InputError(b);
+  }
+}
+
 RunSummary run_simulation(const Settings& settings, MPI_Comm comm) {
   Settings s = settings;
   // A silo settles (damped) with its outlet closed, then discharges undamped.
   if (s.scene == "silo") s.damping_end = std::min(s.damping_end, s.silo.open_time);
+  if (s.dim == 3) {
+    const ModelChoice model = choose_model(s);
+    PetscPrintf(comm, "model: %s (%s)\n", to_string(model.model), model.reason.c_str());
+  }
+  if (s.restart.empty()) check_scene_size(s, comm);
   if (s.dim == 2) return dispatch_kernel<PlaneStrain>(s, comm);
   const ModelChoice model = choose_model(s);
-  PetscPrintf(comm, "model: %s (%s)\n", to_string(model.model), model.reason.c_str());
   return model.model == Model::Axisymmetric ? dispatch_kernel<Axisymmetric>(s, comm) : dispatch_kernel<ThreeD>(s, comm);
 }
 

@@ -166,6 +166,8 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   r.real("-time_end", "Simulated time to stop at (s)", s.time_end);
   r.real("-time_cfl", "CFL number on the elastic wave speed (-)", s.cfl);
   r.integer("-time_max_steps", "Maximum number of steps", s.max_steps);
+  r.real("-max_particles", "Refuse a scene estimated to hold more particles than this, 0 = limit by memory only",
+         s.max_particles);
   r.real("-time_damping", "Viscous damping rate during settling (1/s)", s.damping);
   r.real("-time_damping_end", "Simulated time at which damping stops (s)", s.damping_end);
   r.flag("-stop_at_rest", "Stop once kinetic energy has decayed below -stop_rest_ratio * peak",
@@ -359,6 +361,7 @@ void validate(const Settings& s) {
   // can be exercised, but no further.
   if (!(s.cfl > 0.0 && s.cfl <= 10.0)) bad("-time_cfl", fmt(s.cfl) + " is outside (0, 10]");
   if (s.max_steps < 1) bad("-time_max_steps", "must be >= 1");
+  if (!(s.max_particles >= 0.0)) bad("-max_particles", fmt(s.max_particles) + " must be >= 0");
   if (!(s.damping >= 0.0)) bad("-time_damping", fmt(s.damping) + " must be >= 0");
   if (!(s.rest_min_time >= 0.0)) bad("-stop_min_time", fmt(s.rest_min_time) + " must be >= 0");
   if (!(s.rest_ratio > 0.0 && s.rest_ratio < 1.0)) bad("-stop_rest_ratio", fmt(s.rest_ratio) + " is outside (0, 1)");

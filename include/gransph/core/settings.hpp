@@ -133,6 +133,7 @@ struct Settings {
   double time_end = 1.0;                  // s
   double cfl = 0.3;
   long max_steps = 1000000000L;
+  double max_particles = 0.0;             // refuse a scene estimated above this many particles (0: memory only)
   double damping = 0.0;                   // 1/s, viscous damping a -= damping * v
   double damping_end = 1e30;              // s, damping switched off after this time
   bool stop_at_rest = false;              // end the run once kinetic energy has decayed

@@ -1,0 +1,63 @@
+#include "gransph/scene/scene_size.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "gransph/scene/model.hpp"
+
+namespace gransph {
+
+SceneSize estimate_scene_size(const Settings& s) {
+  const double dx = s.spacing, pi = std::numbers::pi;
+  const double layers = s.effective_wall_layers(), depth = layers * dx;
+  SceneSize n;
+  if (s.scene == "rings") {
+    const auto& r = s.rings;
+    n.material = 2.0 * pi * (r.outer_radius * r.outer_radius - r.inner_radius * r.inner_radius) / (dx * dx);
+    return n;
+  }
+  if (s.scene == "column") {
+    const auto& c = s.column;
+    const double floor = c.right_wall ? c.length : c.domain_length, wall_h = c.height + 2.0 * depth;
+    if (s.dim == 2) {
+      n.material = c.length * c.height / (dx * dx);
+      n.wall = layers * (floor + 2.0 * depth + wall_h * (c.right_wall ? 2.0 : 1.0)) / dx;
+    } else {
+      n.material = c.length * c.height * c.width / (dx * dx * dx);
+      const double w = c.width + 2.0 * depth;
+      n.wall = layers * ((floor + 2.0 * depth) * w + wall_h * w * (c.right_wall ? 2.0 : 1.0) +
+                         2.0 * wall_h * (floor + 2.0 * depth)) / (dx * dx);
+    }
+    return n;
+  }
+  // A silo: the fill and the walls of the part that is simulated.
+  const auto& g = s.silo;
+  const double R = 0.5 * g.diameter, H = g.height + depth, fill = g.fill_height;
+  if (s.dim == 2) {
+    n.material = g.diameter * fill / (dx * dx);
+    n.wall = layers * (2.0 * H + g.diameter + 2.0 * depth) / dx;
+    return n;
+  }
+  const ModelChoice m = choose_model(s);
+  if (m.model == Model::Axisymmetric) {
+    n.material = R * fill / (dx * dx);
+    n.wall = layers * (H + R + depth) / dx;
+    return n;
+  }
+  const bool box = g.shape == SiloShape::Box;
+  const double section = box ? g.diameter * g.depth : pi * R * R;
+  const double perimeter = box ? 2.0 * (g.diameter + g.depth) : 2.0 * pi * R;
+  n.material = section * fill / (dx * dx * dx) / m.symmetry_factor;
+  n.wall = layers * (perimeter * H + section) / (dx * dx) / m.symmetry_factor;
+  return n;
+}
+
+double build_bytes_per_particle(int dim) {
+  // gid, kind, x, x_ref, v, n, mass, rho, six stresses, plastic strain, marker; doubled for the
+  // arrays' growth while the builder appends.
+  return 2.0 * (8 + 1 + 4 * dim * 8 + 2 * 8 + 6 * 8 + 2 * 8);
+}
+
+double run_bytes_per_particle(int dim) { return dim == 3 ? 600.0 : 400.0; }
+
+}  // namespace gransph
