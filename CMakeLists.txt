@@ -25,6 +25,9 @@ if(CMAKE_BUILD_TYPE STREQUAL "Release")
   endif()
 endif()
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 find_package(MPI REQUIRED COMPONENTS C CXX)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
@@ -75,13 +78,29 @@ add_library(gransph_lib
   src/app/run.cpp
   src/time/relaxation.cpp
 )
-target_include_directories(gransph_lib PUBLIC include ${METIS_INCLUDE_DIR} ${HDF5_INCLUDE_DIRS})
+target_include_directories(gransph_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> ${METIS_INCLUDE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(gransph_lib PUBLIC GRANSPH_VERSION="${PROJECT_VERSION}" GRANSPH_GIT="${GRANSPH_GIT}")
 target_link_libraries(gransph_lib PUBLIC MPI::MPI_CXX PkgConfig::PETSC ${METIS_LIBRARY} ${HDF5_C_LIBRARIES})
 set_target_properties(gransph_lib PROPERTIES OUTPUT_NAME gransph)
 
 add_executable(gransph src/app/main.cpp src/app/command_line.cpp)
 target_link_libraries(gransph PRIVATE gransph_lib)
+
+# `cmake --install build --prefix DIR` installs the solver, the library and its headers, and a
+# CMake package: find_package(gransph) then gives gransph::gransph_lib (doc/options.md).
+install(TARGETS gransph gransph_lib EXPORT gransphTargets
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/gransph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT gransphTargets NAMESPACE gransph:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gransph)
+configure_package_config_file(cmake/gransphConfig.cmake.in ${CMAKE_BINARY_DIR}/gransphConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gransph)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/gransphConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/gransphConfig.cmake ${CMAKE_BINARY_DIR}/gransphConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gransph)
+install(FILES README.md LICENSE CHANGELOG.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 if(GRANSPH_TESTS)
   enable_testing()

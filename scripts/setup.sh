@@ -7,9 +7,13 @@ cd "$(dirname "$0")/.."
 packages=(build-essential cmake pkg-config libopenmpi-dev openmpi-bin petsc-dev libhdf5-openmpi-dev
           libmetis-dev libgtest-dev python3-h5py python3-matplotlib python3-numpy)
 
+# The test path also opens snapshots in ParaView (tests/snapshot_paraview.sh); xvfb lets
+# scripts/render_snapshot.py render without a display.
+test_packages=(paraview xvfb)
+
 install_missing() {
   local missing=()
-  for p in "${packages[@]}"; do
+  for p in "${packages[@]}" "$@"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
   [ ${#missing[@]} -eq 0 ] && return
@@ -40,7 +44,7 @@ case "${1:-}" in
     "$py" scripts/plot_silo.py out/thesis-silo-3d
     ;;
   test)
-    install_missing
+    install_missing "${test_packages[@]}"
     build
     ctest --test-dir build --output-on-failure
     ;;

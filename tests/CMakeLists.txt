@@ -14,9 +14,15 @@ endfunction()
 foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric
         test_stability)
   gransph_test(${t})
+endforeach()
+foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric)
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 endforeach()
+# The stability suite, less the case that pins a known defect (below, label known-issue).
+add_test(NAME test_stability COMMAND test_stability --gtest_filter=-CurvedWallMode.*)
+add_test(NAME test_stability_known_curved_wall_mode COMMAND test_stability --gtest_filter=CurvedWallMode.*)
+set_tests_properties(test_stability test_stability_known_curved_wall_mode PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 
 # Dynamic relaxation: frictionless column, Janssen silo, no drift, tricks, non-convergence.
 gransph_test(test_relaxation)
@@ -89,3 +95,34 @@ set_tests_properties(test_disk_full PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}"
 add_test(NAME test_output_lock
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/output_lock.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_output_lock PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
+
+# ParaView opens the snapshots and finds cells and arrays (skipped where pvpython is missing).
+find_program(GRANSPH_PVPYTHON pvpython)
+if(GRANSPH_PVPYTHON)
+  add_test(NAME test_snapshot_paraview
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/snapshot_paraview.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR}
+                   ${GRANSPH_PVPYTHON})
+  set_tests_properties(test_snapshot_paraview PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2
+                       SKIP_RETURN_CODE 77)
+endif()
+
+# Labels: `ctest -L unit` is the quick check (about a minute); `mpi` runs on several ranks;
+# `validation` compares with analytic or published results; `known-issue` pins a documented
+# defect (doc/stability.md case 7, the jam at 3 particles across an outlet).
+set_tests_properties(test_kernels test_neighbours test_constitutive test_momentum test_bad_options test_layering
+                     test_checkpoint PROPERTIES LABELS unit)
+set_tests_properties(test_column_rest test_axisymmetric test_stability test_relaxation test_pressure_noise
+                     test_blowup_detected PROPERTIES LABELS validation)
+set_tests_properties(test_relaxation_parallel_2ranks test_relaxation_parallel_3ranks_oversubscribed
+                     test_parallel_2ranks test_parallel_4ranks_oversubscribed test_checkpoint_2ranks
+                     test_checkpoint_3ranks_oversubscribed PROPERTIES LABELS mpi)
+set_tests_properties(test_relaxation_cli test_inputs_run test_silo_restart test_checkpoint_cli test_checkpoint_xdmf
+                     test_disk_full test_output_lock PROPERTIES LABELS "integration;mpi")
+set_tests_properties(test_stability_known_curved_wall_mode test_silo_stop PROPERTIES LABELS known-issue)
+if(GRANSPH_PVPYTHON)
+  set_tests_properties(test_snapshot_paraview PROPERTIES LABELS integration)
+endif()
+
+# The installed CMake package works for another project.
+add_test(NAME test_install_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_package.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(test_install_package PROPERTIES LABELS integration)

@@ -16,6 +16,12 @@ static const char help[] =
     "Usage: mpirun -n 2 gransph -options_file inputs/column-bui2008.opts [options]\n";
 
 int main(int argc, char** argv) {
+  // -version: this build, before PETSc (whose own -version prints PETSc's).
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "-version") {
+      std::printf("gransph %s (%s)\n", GRANSPH_VERSION, GRANSPH_GIT);
+      return 0;
+    }
   if (!gransph::check_command_line(argc, argv)) return 2;
   if (PetscInitialize(&argc, &argv, nullptr, help)) return 1;
   int status = 0;

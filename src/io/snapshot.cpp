@@ -37,6 +37,7 @@ const Field kFields[] = {
     {"velocity", "Float", 8, 3},     {"pressure", "Float", 8, 1},       {"von_mises", "Float", 8, 1},
     {"density", "Float", 8, 1},      {"plastic_strain", "Float", 8, 1}, {"marker", "Float", 8, 1},
     {"kind", "UChar", 1, 1},         {"rank", "Int", 4, 1},             {"gid", "Int", 8, 1},
+    {"stress", "Float", 8, 6},
 };
 
 void write_text_atomically(const std::string& path, const std::string& text) {
@@ -63,12 +64,17 @@ std::string snapshot_grid_xml(const std::string& prefix, const std::string& h5_n
   };
   o << in << "<Grid Name=\"particles\" GridType=\"Uniform\">\n";
   o << in << "  <Time Value=\"" << time << "\"/>\n";
-  o << in << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\"/>\n";
+  // One vertex cell per particle, with its connectivity spelled out: without it ParaView's XDMF3
+  // readers load the points and arrays but no cells, and render nothing.
+  o << in << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n";
+  item("connectivity", "Int", 8, 1);
+  o << in << "  </Topology>\n";
   o << in << "  <Geometry GeometryType=\"XYZ\">\n";
   item("position", "Float", 8, 3);
   o << in << "  </Geometry>\n";
   for (const Field& f : kFields) {
-    o << in << "  <Attribute Name=\"" << f.name << "\" AttributeType=\"" << (f.cols == 3 ? "Vector" : "Scalar")
+    o << in << "  <Attribute Name=\"" << f.name << "\" AttributeType=\""
+      << (f.cols == 6 ? "Tensor6" : f.cols == 3 ? "Vector" : "Scalar")
       << "\" Center=\"Node\">\n";
     item(f.name, f.number_type, f.precision, f.cols);
     o << in << "  </Attribute>\n";
@@ -98,9 +104,18 @@ std::string write_snapshot(const std::string& dir, const ParticleSet<D>& ps, dou
     q[i] = von_mises(s);
   }
   std::vector<std::int32_t> owner(n, rank);
-  // position, velocity (3 each), pressure, von Mises, density, plastic strain, marker (8 bytes),
-  // kind (1), rank (4), gid (8)
-  h5::require_space(tmp, static_cast<double>(total) * (11 * 8 + 1 + 4 + 8), comm);
+  // The vertex cells (global point indices) and the full stress as XDMF's Tensor6 orders it:
+  // xx, xy, xz, yy, yz, zz (tension positive, Pa).
+  std::vector<std::int64_t> connectivity(n);
+  std::vector<double> stress(6 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    connectivity[i] = static_cast<std::int64_t>(offset + i);
+    const double t[6] = {ps.s[0][i], ps.s[3][i], ps.s[5][i], ps.s[1][i], ps.s[4][i], ps.s[2][i]};
+    for (int c = 0; c < 6; ++c) stress[6 * i + c] = t[c];
+  }
+  // position, velocity (3 each), stress (6), pressure, von Mises, density, plastic strain, marker
+  // (8 bytes each), kind (1), rank (4), gid and connectivity (8 each)
+  h5::require_space(tmp, static_cast<double>(total) * (17 * 8 + 1 + 4 + 8 + 8), comm);
   int ok = 1;
   {
     h5::Id file = h5::create_parallel(tmp, comm);
@@ -121,6 +136,8 @@ std::string write_snapshot(const std::string& dir, const ParticleSet<D>& ps, dou
     ok &= h5::write_block(f, "kind", H5T_NATIVE_UINT8, ps.kind.data(), n, offset, total);
     ok &= h5::write_block(f, "rank", H5T_NATIVE_INT32, owner.data(), n, offset, total);
     ok &= h5::write_block(f, "gid", H5T_NATIVE_INT64, ps.gid.data(), n, offset, total);
+    ok &= h5::write_block(f, "connectivity", H5T_NATIVE_INT64, connectivity.data(), n, offset, total);
+    ok &= h5::write_block(f, "stress", H5T_NATIVE_DOUBLE, stress.data(), n, offset, total, 6);
   }
   MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, comm);
   char err[512] = "";
