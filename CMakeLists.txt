@@ -63,6 +63,7 @@ add_library(gransph_lib
   src/scene/scene_size.cpp
   src/parallel/decomposition.cpp
   src/parallel/halo.cpp
+  src/parallel/exact_sum.cpp
   src/io/output_dir.cpp
   src/io/time_series.cpp
   src/io/particle_output.cpp

@@ -36,7 +36,11 @@ std::vector<double> run_on(MPI_Comm comm, const Settings& s, int steps) {
   std::int64_t material = 0;
   for (std::size_t i = 0; i < sim.particles().n_owned; ++i) material += sim.particles().kind[i] == Kind::Material;
   EXPECT_GT(material, 0);
-  return test::gathered_state(sim.particles(), comm);
+  // The global totals too: the same bits on any number of ranks (series.csv, the at-rest rule).
+  const Diagnostics d = sim.diagnostics();
+  auto state = test::gathered_state(sim.particles(), comm);
+  state.insert(state.end(), {d.kinetic_energy, d.momentum[0], d.momentum[1], d.momentum[2], d.mass});
+  return state;
 }
 
 template <class Geo, class Kernel>

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "gransph/core/log_events.hpp"
+#include "gransph/parallel/exact_sum.hpp"
 #include "gransph/physics/kernels.hpp"
 
 #include "simulation_instances.hpp"
@@ -23,15 +25,15 @@ void Simulation<Geo, Kernel>::filter_and_measure_stress() {
   if (measure) {
     // Interior particles only (a full material neighbourhood): near a free surface or a wall the
     // one-sided average differs from a smooth linear field too, and that is not noise.
-    double sums[2] = {0.0, 0.0};
+    std::vector<double> terms;  // (d^2, 1) per interior particle: sums independent of the ranks
     for (std::size_t i = 0; i < ps_.n_owned; ++i) {
       if (ps_.kind[i] != Kind::Material || shepard_.completeness[i] < 0.95) continue;
       const double d = (shepard_.s[0][i] + shepard_.s[1][i] + shepard_.s[2][i] - ps_.s[0][i] - ps_.s[1][i] -
                         ps_.s[2][i]) / 3.0;
-      sums[0] += d * d;
-      sums[1] += 1.0;
+      terms.push_back(d * d);
+      terms.push_back(1.0);
     }
-    MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);
+    const std::vector<double> sums = exact_global_sums(terms, 2, comm_);
     pressure_noise_ = sums[1] > 0.0 ? std::sqrt(sums[0] / sums[1]) : 0.0;
   }
   if (filter) {
@@ -49,22 +51,24 @@ Diagnostics Simulation<Geo, Kernel>::diagnostics() const {
   g.time = time_;
   g.dt = dt_;
   g.step = step_;
-  double sums[5] = {0, 0, 0, 0, 0};  // KE, momentum x3, mass
+  // Per material particle: KE, momentum x3, mass; summed exactly, so the totals (series.csv, the
+  // at-rest rule's peak) are the same bits on any number of ranks.
+  std::vector<double> terms;
+  terms.reserve(5 * ps_.n_owned);
   double vmax = 0.0;
   std::int64_t counts[2] = {0, static_cast<std::int64_t>(ps_.n_owned)};
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {
     if (ps_.kind[i] != Kind::Material) continue;
     ++counts[0];
-    double v2 = 0.0;
+    double v2 = 0.0, p[3] = {0.0, 0.0, 0.0};
     for (int d = 0; d < D; ++d) {
       v2 += ps_.v[d][i] * ps_.v[d][i];
-      sums[1 + d] += ps_.mass[i] * ps_.v[d][i];
+      p[d] = ps_.mass[i] * ps_.v[d][i];
     }
-    sums[0] += 0.5 * ps_.mass[i] * v2;
-    sums[4] += ps_.mass[i];
+    terms.insert(terms.end(), {0.5 * ps_.mass[i] * v2, p[0], p[1], p[2], ps_.mass[i]});
     vmax = std::max(vmax, std::sqrt(v2));
   }
-  MPI_Allreduce(MPI_IN_PLACE, sums, 5, MPI_DOUBLE, MPI_SUM, comm_);
+  const std::vector<double> sums = exact_global_sums(terms, 5, comm_);
   MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_SUM, comm_);
   MPI_Allreduce(MPI_IN_PLACE, &vmax, 1, MPI_DOUBLE, MPI_MAX, comm_);
   g.kinetic_energy = sums[0];
