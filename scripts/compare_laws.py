@@ -1,10 +1,13 @@
 #!/usr/bin/env python3
-"""The Bui et al. (2008) column collapse with each constitutive law, against Lube's scaling.
-
-Runs the plane-strain column of inputs/column-bui2008.opts (geometry, elastic constants, floor,
-stop rule) on 2 ranks with each law at each spacing, measures the deposit with
-scripts/column_profile.py, prints a table and writes it into doc/validation.md between the
-markers <!-- compare_laws:begin --> and <!-- compare_laws:end -->.
+"""The constitutive laws side by side on three cases, each against an independent reference:
+  column  the Bui et al. (2008) column collapse (inputs/column-bui2008.opts): the deposit against
+          Lube et al.'s (2005) run-out scaling;
+  silo    the thesis silo (inputs/thesis-silo-3d.opts, axisymmetric, 7.5 cm): W from 2 to 12 s
+          after opening against Beverloo;
+  janssen the plane-strain slot relaxed to rest (inputs/silo-plane-strain-wall-slip.opts):
+          the vertical stress against Janssen (scripts/plot_janssen.py).
+Runs on 2 ranks, prints the tables and writes them into doc/validation.md between the markers
+<!-- compare_laws:begin --> and <!-- compare_laws:end -->.
 
 The laws share the static cone of the Drucker-Prager plane-strain fit to phi = 19.8 deg
 (c1 = 0.5758, q = c1 p): the viscoplastic law takes the same c1; mu(I) takes
@@ -12,7 +15,12 @@ mu_s = c1 / sqrt(3) (sqrt(J2) = mu p is q = sqrt(3) mu p), mu_2 = mu_s + 0.26 an
 (the spread and I_0 of Jop et al.'s glass beads), grain diameter 1.5 mm and grain density
 2650 kg/m^3 (assumed for the rods, not fitted).
 
-  python3 scripts/compare_laws.py [--spacings 0.005 0.002] [--binary build/gransph]
+For the pellets (silo, Janssen) the laws share the thesis cone c1 = 1.05: viscoplastic with the
+same c1 and fluidity 1000 1/s; mu(I) with mu_s = 1.05/sqrt(3) = 0.606, mu_2 = mu_s + 0.26,
+I_0 = 0.279, d = 12 mm and rho_s = 2260/0.6 kg/m^3 (the bulk density over a packing of 0.6),
+assumed, not fitted.
+
+  python3 scripts/compare_laws.py [--cases column silo janssen] [--spacings 0.005 0.002]
 """
 import argparse
 import math
@@ -43,8 +51,86 @@ LAWS = [
 ]
 
 
+C1_PELLETS = 1.05
+MU_S_PELLETS = C1_PELLETS / math.sqrt(3.0)
+PELLET_LAWS = [
+    ("drucker_prager", "c1 = 1.05", ["-material_model", "drucker_prager", "-material_dp_c1", "1.05"]),
+    ("viscoplastic_drucker_prager", "c1 = 1.05, fluidity 1000 1/s, N = 1",
+     ["-material_model", "viscoplastic_drucker_prager", "-material_vp_c1", "1.05", "-material_vp_fluidity", "1000"]),
+    ("mu_i", "mu_s = %.3f, mu_2 = %.3f, I_0 = 0.279, d = 12 mm" % (MU_S_PELLETS, MU_S_PELLETS + 0.26),
+     ["-material_model", "mu_i", "-material_mui_mu_s", repr(MU_S_PELLETS), "-material_mui_mu_2",
+      repr(MU_S_PELLETS + 0.26), "-material_mui_i0", "0.279", "-material_mui_grain_diameter", "0.012",
+      "-material_mui_grain_density", repr(2260 / 0.6)]),
+]
+
+
+def options_without_law(path):
+    """The options of an input file, less its Drucker-Prager parameters (the law is set here)."""
+    words = []
+    for line in open(os.path.join(ROOT, path), encoding="utf-8"):
+        line = line.split("#", 1)[0].split()
+        if line and not line[0].startswith("-material_dp_"):
+            words += line
+    return words
+
+
+def run(binary, args, env):
+    log = subprocess.run(["mpiexec", "-n", "2", binary] + args, env=env, capture_output=True, text=True)
+    if log.returncode != 0:
+        sys.exit("run failed: %s\n%s" % (" ".join(args), log.stderr))
+    return log.stdout
+
+
+def silo_rows(a, env):
+    rows = ["| law | parameters | W, 2 to 12 s after opening | Beverloo | discharged | dead heap | wall time |",
+            "|---|---|---|---|---|---|---|"]
+    base = options_without_law("inputs/thesis-silo-3d.opts")
+    for k, (law, text, opts) in enumerate(PELLET_LAWS):
+        out = os.path.join(a.work, "silo-%s-%d" % (law, k))
+        stdout = run(a.binary, base + ["-output_dir", out, "-silo_particles_interval", "0"] + opts, env)
+        done = [line for line in stdout.splitlines() if line.startswith("done:")][0]
+        wall = float(re.search(r"wall ([0-9.]+) s", done).group(1))
+        summary = dict(line.strip().split(": ", 1) for line in open(os.path.join(out, "summary.txt")) if ": " in line)
+        t, m = [], []
+        for line in open(os.path.join(out, "silo.csv")).read().splitlines()[1:]:
+            f = line.split(",")
+            t.append(float(f[0]))
+            m.append(float(f[1]))
+        opened = float(summary["open_time_s"])
+        def at(x):
+            i = min(range(len(t)), key=lambda j: abs(t[j] - x))
+            return t[i], m[i]
+        (t2, m2), (t12, m12) = at(opened + 2.0), at(opened + 12.0)
+        w = (m12 - m2) / (t12 - t2) if t12 > t2 else float("nan")
+        rows.append("| `%s` | %s | %.2f t/s | %.2f t/s | %.1f t of %.1f t | %.1f t at %s° | %.0f s |" % (
+            law, text, w / 1000, float(summary["beverloo_kg_s"]) / 1000, float(summary["discharged_mass_kg"]) / 1000,
+            float(summary["initial_mass_kg"]) / 1000, float(summary["residual_mass_kg"]) / 1000,
+            summary["residual_heap_angle_deg"], wall))
+        print(rows[-1], flush=True)
+    return rows
+
+
+def janssen_rows(a, env, py):
+    rows = ["| law | parameters | measured K | worst \\|σ_v/Janssen − 1\\| below one width | relaxation iterations |",
+            "|---|---|---|---|---|"]
+    base = options_without_law("inputs/silo-plane-strain-wall-slip.opts")
+    for k, (law, text, opts) in enumerate(PELLET_LAWS):
+        out = os.path.join(a.work, "janssen-%s-%d" % (law, k))
+        stdout = run(a.binary, base + ["-output_dir", out, "-time_end", "0.01"] + opts, env)
+        iterations = re.search(r"relaxation converged in (\d+) iterations", stdout).group(1)
+        plot = subprocess.run([py, os.path.join(ROOT, "scripts", "plot_janssen.py"), out, "--diameter", "0.4",
+                               "--fill", "1.2", "--mu", "0.49", "--spacing", "0.02"], capture_output=True, text=True)
+        K = re.search(r"measured K = ([0-9.]+)", plot.stdout).group(1)
+        worst = float(re.search(r"below one diameter of depth: ([0-9.]+)", plot.stdout).group(1))
+        rows.append("| `%s` | %s | %s | %.1f%% | %s |" % (law, text, K, 100 * worst, iterations))
+        print(rows[-1], flush=True)
+    return rows
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cases", nargs="+", default=["column", "silo", "janssen"],
+                    choices=["column", "silo", "janssen"])
     ap.add_argument("--spacings", type=float, nargs="+", default=[0.005, 0.002])
     ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
     ap.add_argument("--work", default=os.path.join(ROOT, "out", "compare-laws"))
@@ -53,6 +139,29 @@ def main():
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1")
     lube = 0.2 * (1.0 + 1.2 * 0.5)
+    py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    tables = []
+    if "column" in a.cases:
+        tables.append("**Column collapse** (Bui et al. 2008 geometry; reference: Lube et al. 2005):\n\n" +
+                      "\n".join(column_rows(a, env)) +
+                      "\n\nLube et al. (2005): (L∞ − L0)/L0 ≈ 1.2 a = 0.60, L∞ ≈ %.2f m.\n" % lube)
+    if "silo" in a.cases:
+        tables.append("**Thesis silo** (axisymmetric, 7.5 cm; reference: Beverloo et al. 1961):\n\n" +
+                      "\n".join(silo_rows(a, env)) + "\n")
+    if "janssen" in a.cases:
+        tables.append("**Slot at rest** (relaxed with wall slip, dx 2 cm; reference: Janssen's curve with the "
+                      "measured K):\n\n" + "\n".join(janssen_rows(a, env, py)) + "\n")
+    table = "\n".join(tables)
+    text = open(a.doc, encoding="utf-8").read()
+    begin, end = "<!-- compare_laws:begin -->", "<!-- compare_laws:end -->"
+    if begin in text and end in text and set(a.cases) == {"column", "silo", "janssen"}:
+        head, rest = text.split(begin, 1)
+        text = head + begin + "\n" + table + end + rest.split(end, 1)[1]
+        open(a.doc, "w", encoding="utf-8").write(text)
+        print("wrote the tables into", a.doc)
+
+
+def column_rows(a, env):
     rows = ["| law | parameters | spacing | steps to rest | wall time (2 ranks) | height at the wall | "
             "toe (> 2 layers) | (L_toe − L0)/L0 | connected front |",
             "|---|---|---|---|---|---|---|---|---|"]
@@ -71,14 +180,7 @@ def main():
             rows.append("| `%s` | %s | %g mm | %d (%.2f s) | %.1f s | %.4f m | %.3f m | %.2f | %.3f m |" % (
                 law, text, dx * 1000, steps, t_end, wall, height, toe, (toe - L0) / L0, front))
             print(rows[-1], flush=True)
-    table = "\n".join(rows) + "\n\nLube et al. (2005): (L∞ − L0)/L0 ≈ 1.2 a = 0.60, L∞ ≈ %.2f m.\n" % lube
-    text = open(a.doc, encoding="utf-8").read()
-    begin, end = "<!-- compare_laws:begin -->", "<!-- compare_laws:end -->"
-    if begin in text and end in text:
-        head, rest = text.split(begin, 1)
-        text = head + begin + "\n" + table + end + rest.split(end, 1)[1]
-        open(a.doc, "w", encoding="utf-8").write(text)
-        print("wrote the table into", a.doc)
+    return rows
 
 
 if __name__ == "__main__":
