@@ -29,6 +29,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(MPI REQUIRED COMPONENTS C CXX)
+find_package(Threads REQUIRED)  # the output lock's heartbeat
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
 set(HDF5_PREFER_PARALLEL TRUE)
@@ -82,7 +83,7 @@ add_library(gransph_lib
 target_include_directories(gransph_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> ${METIS_INCLUDE_DIR} ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(gransph_lib PUBLIC GRANSPH_VERSION="${PROJECT_VERSION}" GRANSPH_GIT="${GRANSPH_GIT}")
-target_link_libraries(gransph_lib PUBLIC MPI::MPI_CXX PkgConfig::PETSC ${METIS_LIBRARY} ${HDF5_C_LIBRARIES})
+target_link_libraries(gransph_lib PUBLIC MPI::MPI_CXX Threads::Threads PkgConfig::PETSC ${METIS_LIBRARY} ${HDF5_C_LIBRARIES})
 set_target_properties(gransph_lib PROPERTIES OUTPUT_NAME gransph)
 
 add_executable(gransph src/app/main.cpp src/app/command_line.cpp)

@@ -38,9 +38,14 @@ else echo "FAIL: stale lock not taken over:"; tail -2 "$work/third.log"; fail=1;
 # A run that fails (bad restart file) releases the lock too.
 run -time_max_steps 5 -restart "$work/none.h5" > /dev/null 2>&1
 [ -f "$out/.gransph.lock" ] && { echo "FAIL: lock left after an error"; fail=1; }
-# A lock held on another host is never taken over.
+# A lock held on another host is respected while fresh ...
 printf 'another-host 1\n' > "$out/.gransph.lock"
 run -time_max_steps 5 > /dev/null 2> "$work/fourth.err"
 if [ $? -eq 2 ] && grep -q "on host another-host" "$work/fourth.err"; then echo "ok   a lock from another host is respected"
 else echo "FAIL: lock from another host:"; cat "$work/fourth.err"; fail=1; fi
+# ... and taken over once it has not been touched for 10 minutes (a job killed hard on another
+# node: the owner touches its lock every minute).
+touch -d "-11 minutes" "$out/.gransph.lock"
+if run -time_max_steps 5 > "$work/fifth.log" 2>&1; then echo "ok   a silent lock from another host is taken over"
+else echo "FAIL: silent lock from another host not taken over:"; tail -2 "$work/fifth.log"; fail=1; fi
 exit $fail

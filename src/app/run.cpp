@@ -118,7 +118,7 @@ class RunDriver {
     ensure_directory(s_.output_dir);
     char err[512] = "";
     if (rank_ == 0) try {
-        lock_ = OutputLock(s_.output_dir);
+        lock_ = std::make_unique<OutputLock>(s_.output_dir);
       } catch (const std::exception& e) {
         std::snprintf(err, sizeof err, "%s", e.what());
       }
@@ -445,7 +445,7 @@ class RunDriver {
 
   Settings s_;
   MPI_Comm comm_;
-  OutputLock lock_;  // rank 0: held for the whole run
+  std::unique_ptr<OutputLock> lock_;  // rank 0: held for the whole run
   int rank_ = 0, size_ = 1;
   std::chrono::steady_clock::time_point t0_, tstep_;
   double baseline_rss_;  // libraries and MPI/PETSc, before any particle

@@ -1,6 +1,10 @@
 #include "gransph/io/output_dir.hpp"
 
 #include <cerrno>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -94,6 +98,13 @@ void OutputFile::commit() {
   commit_file(tmp_, path_);
 }
 
+struct OutputLock::Heartbeat {
+  std::mutex m;
+  std::condition_variable stop;
+  bool done = false;
+  std::thread thread;
+};
+
 OutputLock::OutputLock(const std::string& dir) {
   const std::string path = dir + "/.gransph.lock";
   char host[256] = "";
@@ -109,6 +120,15 @@ OutputLock::OutputLock(const std::string& dir) {
         throw RunError("cannot write the lock file " + path);
       }
       path_ = path;
+      // The heartbeat: touch the lock every lock_heartbeat_seconds until released.
+      heartbeat_ = std::make_unique<Heartbeat>();
+      heartbeat_->thread = std::thread([hb = heartbeat_.get(), path] {
+        std::unique_lock<std::mutex> g(hb->m);
+        while (!hb->stop.wait_for(g, std::chrono::duration<double>(lock_heartbeat_seconds), [hb] { return hb->done; })) {
+          std::error_code ec;
+          std::filesystem::last_write_time(path, std::filesystem::file_time_type::clock::now(), ec);
+        }
+      });
       return;
     }
     if (errno != EEXIST) throw InputError("option -output_dir: cannot create the lock file " + path + ": " + std::strerror(errno));
@@ -122,8 +142,12 @@ OutputLock::OutputLock(const std::string& dir) {
     }
     const bool here = holder_host == host;
     const bool gone = here && holder_pid > 0 && kill(static_cast<pid_t>(holder_pid), 0) != 0 && errno == ESRCH;
-    if (gone && attempt == 0) {
-      std::remove(path.c_str());  // stale: its run is gone
+    std::error_code ec;
+    const auto touched = std::filesystem::last_write_time(path, ec);
+    const double age = ec ? 0.0
+                          : std::chrono::duration<double>(std::filesystem::file_time_type::clock::now() - touched).count();
+    if ((gone || age > lock_stale_seconds) && attempt == 0) {
+      std::remove(path.c_str());  // stale: its run is gone, or silent for too long
       continue;
     }
     throw InputError("option -output_dir: " + dir + " is in use by another run (pid " + std::to_string(holder_pid) +
@@ -133,17 +157,20 @@ OutputLock::OutputLock(const std::string& dir) {
   throw InputError("option -output_dir: cannot take the lock file " + path);
 }
 
-OutputLock& OutputLock::operator=(OutputLock&& o) noexcept {
-  if (this != &o) {
-    if (!path_.empty()) std::remove(path_.c_str());
-    path_ = std::move(o.path_);
-    o.path_.clear();
+void OutputLock::release() {
+  if (heartbeat_) {
+    {
+      std::lock_guard<std::mutex> g(heartbeat_->m);
+      heartbeat_->done = true;
+    }
+    heartbeat_->stop.notify_all();
+    heartbeat_->thread.join();
+    heartbeat_.reset();
   }
-  return *this;
+  if (!path_.empty()) std::remove(path_.c_str());
+  path_.clear();
 }
 
-OutputLock::~OutputLock() {
-  if (!path_.empty()) std::remove(path_.c_str());
-}
+OutputLock::~OutputLock() { release(); }
 
 }  // namespace gransph

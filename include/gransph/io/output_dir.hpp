@@ -2,6 +2,7 @@
 // Output files are written under a temporary name and renamed when complete, so a killed run
 // never leaves a half-written file under the final name.
 #include <cstdio>
+#include <memory>
 #include <string>
 
 namespace gransph {
@@ -19,9 +20,15 @@ int set_aside_earlier_run(const std::string& dir);
 void commit_file(const std::string& tmp, const std::string& final_name);
 
 /// One run at a time in an output directory: the lock file DIR/.gransph.lock holds the host and
-/// pid of the run that owns it, and goes when that run ends (normally or by an error). A lock
-/// whose process is gone from this host is stale and taken over; any other lock is refused with
-/// InputError naming the directory and the holder. Rank 0 only (the caller broadcasts).
+/// pid of the run that owns it, and goes when that run ends (normally or by an error). A thread
+/// of the owner touches it every lock_heartbeat_seconds for as long as the process lives (also
+/// through a long relaxation or checkpoint write). A lock is stale, and taken over, when
+/// its process is gone from this host, or when it was not touched for lock_stale_seconds (a job
+/// killed hard on another node of a cluster); any other lock is refused with InputError naming
+/// the directory and the holder. Rank 0 only (the caller broadcasts).
+inline constexpr double lock_heartbeat_seconds = 60.0;
+inline constexpr double lock_stale_seconds = 600.0;
+
 class OutputLock {
  public:
   OutputLock() = default;
@@ -29,11 +36,14 @@ class OutputLock {
   ~OutputLock();
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;
-  OutputLock(OutputLock&& o) noexcept : path_(std::move(o.path_)) { o.path_.clear(); }
-  OutputLock& operator=(OutputLock&& o) noexcept;
+  OutputLock(OutputLock&&) = delete;
+  OutputLock& operator=(OutputLock&&) = delete;
 
  private:
+  void release();
   std::string path_;
+  struct Heartbeat;
+  std::unique_ptr<Heartbeat> heartbeat_;
 };
 
 /// A text output written under `path.part` and renamed to `path` once complete. A full disk
