@@ -8,9 +8,14 @@ namespace gransph {
 
 std::vector<double> exact_global_sums(const std::vector<double>& terms, int k, MPI_Comm comm) {
   const std::size_t n = k > 0 ? terms.size() / static_cast<std::size_t>(k) : 0;
+  // A non-finite term makes its quantity's largest term infinite (NaN counts as infinite here):
+  // the sum is then reported as it is, and the state check names the particle.
   std::vector<double> largest(k, 0.0);
   for (std::size_t j = 0; j < n; ++j)
-    for (int c = 0; c < k; ++c) largest[c] = std::max(largest[c], std::abs(terms[j * k + c]));
+    for (int c = 0; c < k; ++c) {
+      const double t = std::abs(terms[j * k + c]);
+      largest[c] = std::isfinite(t) ? std::max(largest[c], t) : HUGE_VAL;
+    }
   MPI_Allreduce(MPI_IN_PLACE, largest.data(), k, MPI_DOUBLE, MPI_MAX, comm);  // exact
   // Per quantity, the scale 2^(96 - e) with largest < 2^e: every scaled term is below 2^96 and up
   // to 2^31 of them fit in a signed 128-bit sum.
@@ -22,7 +27,8 @@ std::vector<double> exact_global_sums(const std::vector<double>& terms, int k, M
   }
   std::vector<__int128> local(k, 0);
   for (std::size_t j = 0; j < n; ++j)
-    for (int c = 0; c < k; ++c) local[c] += static_cast<__int128>(std::ldexp(terms[j * k + c], shift[c]));
+    for (int c = 0; c < k; ++c)
+      if (std::isfinite(largest[c])) local[c] += static_cast<__int128>(std::ldexp(terms[j * k + c], shift[c]));
   // The ranks' 128-bit partial sums as two 64-bit words each, added in one fixed order.
   int ranks = 1;
   MPI_Comm_size(comm, &ranks);
