@@ -1,6 +1,8 @@
 #include "gransph/core/options.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 
 #include "gransph/core/error.hpp"
@@ -29,6 +31,15 @@ void require_value(const char* name) {
 }
 
 }  // namespace
+
+std::string format_exact(double v) {
+  char b[64];
+  for (int prec = 6; prec <= 17; ++prec) {
+    std::snprintf(b, sizeof b, "%.*g", prec, v);
+    if (std::strtod(b, nullptr) == v) break;
+  }
+  return b;
+}
 
 bool OptionReader::real(const char* name, const char* text, double& value) {
   known_->push_back(name + 1);

@@ -27,14 +27,7 @@ int Settings::effective_wall_layers() const {
 }
 
 std::vector<std::pair<std::string, std::string>> scene_shaping_options(const Settings& s) {
-  auto num = [](double v) {  // shortest form that reads back exactly
-    char b[64];
-    for (int prec = 6; prec <= 17; ++prec) {
-      std::snprintf(b, sizeof b, "%.*g", prec, v);
-      if (std::strtod(b, nullptr) == v) break;
-    }
-    return std::string(b);
-  };
+  const auto num = format_exact;
   auto pick = [](int i, std::initializer_list<const char*> names) { return std::string(names.begin()[i]); };
   std::vector<std::pair<std::string, std::string>> o = {
       {"-scene_type", s.scene},

@@ -270,14 +270,7 @@ Scene<D> read_checkpoint(const std::string& path, const Settings& s, MPI_Comm co
     fail(std::string("written with ") + option + " " + theirs + " but this run has " + option + " " + ours +
          " (a restart must keep it)");
   };
-  auto num = [](double v) {  // shortest form that reads back exactly
-    char b[64];
-    for (int prec = 6; prec <= 17; ++prec) {
-      std::snprintf(b, sizeof b, "%.*g", prec, v);
-      if (std::strtod(b, nullptr) == v) break;
-    }
-    return std::string(b);
-  };
+  const auto num = format_exact;
   if (h.dim != D) mismatch("-scene_dim", std::to_string(h.dim), std::to_string(D));
   if (scene_name != s.scene) mismatch("-scene_type", scene_name, s.scene);
   if (h.kernel != to_string(s.kernel)) mismatch("-kernel_type", h.kernel, to_string(s.kernel));

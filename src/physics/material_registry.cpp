@@ -38,6 +38,16 @@ std::string law_names() {
 
 }  // namespace
 
+std::vector<std::string> read_law_options(OptionReader& r, MaterialSettings& m, const std::vector<LawOption>& options) {
+  std::vector<std::string> given;
+  for (const auto& o : options) {
+    double v = m.law.get(o.key, o.fallback);
+    if (r.real(o.name, o.text, v)) given.push_back(o.name);
+    m.law.set(o.key, v);
+  }
+  return given;
+}
+
 std::unique_ptr<Material> make_material(const MaterialSettings& m) {
   const MaterialLaw* law = find_law(m.model);
   if (!law) option_error("-material_model", "unknown value '" + m.model + "' (expected " + law_names() + ")");

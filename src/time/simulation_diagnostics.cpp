@@ -25,7 +25,8 @@ void Simulation<Geo, Kernel>::filter_and_measure_stress() {
   if (measure) {
     // Interior particles only (a full material neighbourhood): near a free surface or a wall the
     // one-sided average differs from a smooth linear field too, and that is not noise.
-    std::vector<double> terms;  // (d^2, 1) per interior particle: sums independent of the ranks
+    auto& terms = sum_terms_;  // (d^2, 1) per interior particle: sums independent of the ranks
+    terms.clear();
     for (std::size_t i = 0; i < ps_.n_owned; ++i) {
       if (ps_.kind[i] != Kind::Material || shepard_.completeness[i] < 0.95) continue;
       const double d = (shepard_.s[0][i] + shepard_.s[1][i] + shepard_.s[2][i] - ps_.s[0][i] - ps_.s[1][i] -
@@ -53,8 +54,8 @@ Diagnostics Simulation<Geo, Kernel>::diagnostics() const {
   g.step = step_;
   // Per material particle: KE, momentum x3, mass; summed exactly, so the totals (series.csv, the
   // at-rest rule's peak) are the same bits on any number of ranks.
-  std::vector<double> terms;
-  terms.reserve(5 * ps_.n_owned);
+  auto& terms = sum_terms_;
+  terms.clear();
   double vmax = 0.0;
   std::int64_t counts[2] = {0, static_cast<std::int64_t>(ps_.n_owned)};
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {

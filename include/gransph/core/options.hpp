@@ -19,6 +19,9 @@ struct Settings;
 /// A number as options print it (shortest form).
 std::string format_number(double v);
 
+/// The shortest form of v that reads back exactly (for comparing option values).
+std::string format_exact(double v);
+
 /// Reads options inside a PetscOptionsBegin/End block. Each call returns whether the option was
 /// given; the value is left as it was (the default) when it was not.
 class OptionReader {

@@ -40,6 +40,16 @@ struct MaterialLaw {
   std::function<std::unique_ptr<Material>(const MaterialSettings& m)> create;
 };
 
+/// One real option of a law: its name, the key it is kept under in MaterialSettings::law, its
+/// help text and its default.
+struct LawOption {
+  const char *name, *key, *text;
+  double fallback;
+};
+
+/// Read a law's real options into m.law (defaults where not given); returns those given.
+std::vector<std::string> read_law_options(OptionReader& r, MaterialSettings& m, const std::vector<LawOption>& options);
+
 /// Every law, in the order -help lists them.
 const std::vector<MaterialLaw>& material_laws();
 

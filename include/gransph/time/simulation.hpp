@@ -262,6 +262,7 @@ class Simulation {
   double wall_rise_ = 0.0;
   ShepardAverage<D> shepard_;
   double pressure_noise_ = 0.0;
+  mutable std::vector<double> sum_terms_;  // per-particle terms of the exact global sums (scratch)
   // Energy the run can ever turn into motion: kinetic plus elastic at the start (gravity's
   // share is counted as it is released); negative until measured.
   double energy_budget_ = -1.0;

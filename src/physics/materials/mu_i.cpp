@@ -17,12 +17,7 @@ MaterialLaw mu_i_law() {
   law.name = "mu_i";
   law.summary = "mu(I) rheology of dense granular flow with an elastic predictor (Jop et al. 2006)";
   law.read_options = [](OptionReader& r, MaterialSettings& m) {
-    std::vector<std::string> given;
-    struct Option {
-      const char *name, *key, *text;
-      double fallback;
-    };
-    const Option options[] = {
+    return read_law_options(r, m, {
         {"-material_mui_mu_s", "mui_mu_s", "mu(I): static friction coefficient mu_s (-)", Law::default_mu_s},
         {"-material_mui_mu_2", "mui_mu_2", "mu(I): limiting friction coefficient mu_2 at large I (-)", Law::default_mu_2},
         {"-material_mui_i0", "mui_i0", "mu(I): inertial number I_0 at which mu is half-way from mu_s to mu_2 (-)",
@@ -31,13 +26,7 @@ MaterialLaw mu_i_law() {
          Law::default_grain_diameter},
         {"-material_mui_grain_density", "mui_grain_density", "mu(I): density of the grains rho_s in I (kg/m^3)",
          Law::default_grain_density},
-    };
-    for (const auto& o : options) {
-      double v = m.law.get(o.key, o.fallback);
-      if (r.real(o.name, o.text, v)) given.push_back(o.name);
-      m.law.set(o.key, v);
-    }
-    return given;
+    });
   };
   law.finish = [](MaterialSettings& m) {
     const Law mi(m);

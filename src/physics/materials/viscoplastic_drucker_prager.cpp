@@ -17,25 +17,14 @@ MaterialLaw viscoplastic_drucker_prager_law() {
   law.name = "viscoplastic_drucker_prager";
   law.summary = "elastic-viscoplastic Drucker-Prager (Perzyna overstress, fluidity and exponent)";
   law.read_options = [](OptionReader& r, MaterialSettings& m) {
-    std::vector<std::string> given;
-    struct Option {
-      const char *name, *key, *text;
-      double fallback;
-    };
-    const Option options[] = {
+    return read_law_options(r, m, {
         {"-material_vp_c1", "vp_c1", "Viscoplastic Drucker-Prager slope c1 in q = c1 p + c2 (-)", Law::default_c1},
         {"-material_vp_c2", "vp_c2", "Viscoplastic Drucker-Prager intercept c2 (Pa)", Law::default_c2},
         {"-material_vp_fluidity", "vp_fluidity",
          "Perzyna fluidity gamma: plastic shear rate gamma ((q - y)/G)^N (1/s); large = rate-independent",
          Law::default_fluidity},
         {"-material_vp_exponent", "vp_exponent", "Perzyna exponent N >= 1 (-)", Law::default_exponent},
-    };
-    for (const auto& o : options) {
-      double v = m.law.get(o.key, o.fallback);
-      if (r.real(o.name, o.text, v)) given.push_back(o.name);
-      m.law.set(o.key, v);
-    }
-    return given;
+    });
   };
   law.finish = [](MaterialSettings& m) {
     const Law vp(m);

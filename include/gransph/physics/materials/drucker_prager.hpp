@@ -45,16 +45,8 @@ class DruckerPragerMaterial final : public Material {
 
   /// Scale the deviator t back onto the yield surface; cut off tension beyond the apex.
   double return_to_yield(double t[3][3], double& p) const {
-    double j2 = 0.0;
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) j2 += 0.5 * t[a][b] * t[a][b];
-    const double q = std::sqrt(3.0 * j2);
-    if (p < apex_pressure()) {
-      p = apex_pressure();
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) t[a][b] = 0.0;
-      return q / (3.0 * G);
-    }
+    const double q = deviator_q(t);
+    if (cut_off_at_apex(t, p, apex_pressure())) return q / (3.0 * G);
     const double y = c1 * p + c2;
     if (q <= y) return 0.0;
     const double f = y / q;

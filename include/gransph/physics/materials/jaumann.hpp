@@ -2,6 +2,8 @@
 // The elastic predictor every law starts from: Jaumann-rate hypoelasticity (thesis eq. 3.2.18)
 // with the pressure from the volumetric strain rate (3.2.23-25), on the deviator t and the
 // pressure p separately so that a law can return t to its yield surface before reassembling.
+#include <cmath>
+
 namespace gransph {
 
 /// Split s = [xx yy zz xy yz zx] into deviator t and pressure p, and advance both over dt with
@@ -37,6 +39,24 @@ inline void assemble_stress(const double t[3][3], double p, double s[6]) {
   s[3] = 0.5 * (t[0][1] + t[1][0]);
   s[4] = 0.5 * (t[1][2] + t[2][1]);
   s[5] = 0.5 * (t[2][0] + t[0][2]);
+}
+
+/// The von Mises stress q = sqrt(3 J2) of a deviator t.
+inline double deviator_q(const double t[3][3]) {
+  double j2 = 0.0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) j2 += 0.5 * t[a][b] * t[a][b];
+  return std::sqrt(3.0 * j2);
+}
+
+/// Tension cut-off of a cone law: below the apex pressure the material carries nothing (p set to
+/// the apex, t to zero). Returns whether it cut.
+inline bool cut_off_at_apex(double t[3][3], double& p, double apex) {
+  if (!(p < apex)) return false;
+  p = apex;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) t[a][b] = 0.0;
+  return true;
 }
 
 }  // namespace gransph
