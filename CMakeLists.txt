@@ -59,6 +59,8 @@ add_library(gransph_lib
   src/scene/column.cpp
   src/scene/rings.cpp
   src/scene/silo.cpp
+  src/scene/silo_fitted.cpp
+  src/scene/wall_profile.cpp
   src/scene/silo_control.cpp
   src/scene/model.cpp
   src/scene/scene_size.cpp

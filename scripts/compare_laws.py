@@ -31,6 +31,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
 from column_profile import deposit_profile  # noqa: E402
+import run_output  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 COLUMN = ("-scene_type column -scene_dim 2 -column_length 0.2 -column_height 0.1 -column_domain_length 0.6 "
@@ -90,18 +91,8 @@ def silo_rows(a, env):
         stdout = run(a.binary, base + ["-output_dir", out, "-silo_particles_interval", "0"] + opts, env)
         done = [line for line in stdout.splitlines() if line.startswith("done:")][0]
         wall = float(re.search(r"wall ([0-9.]+) s", done).group(1))
-        summary = dict(line.strip().split(": ", 1) for line in open(os.path.join(out, "summary.txt")) if ": " in line)
-        t, m = [], []
-        for line in open(os.path.join(out, "silo.csv")).read().splitlines()[1:]:
-            f = line.split(",")
-            t.append(float(f[0]))
-            m.append(float(f[1]))
-        opened = float(summary["open_time_s"])
-        def at(x):
-            i = min(range(len(t)), key=lambda j: abs(t[j] - x))
-            return t[i], m[i]
-        (t2, m2), (t12, m12) = at(opened + 2.0), at(opened + 12.0)
-        w = (m12 - m2) / (t12 - t2) if t12 > t2 else float("nan")
+        summary = run_output.summary(out)
+        w = run_output.discharge_rate(out, 2.0, 12.0)
         rows.append("| `%s` | %s | %.2f t/s | %.2f t/s | %.1f t of %.1f t | %.1f t at %s° | %.0f s |" % (
             law, text, w / 1000, float(summary["beverloo_kg_s"]) / 1000, float(summary["discharged_mass_kg"]) / 1000,
             float(summary["initial_mass_kg"]) / 1000, float(summary["residual_mass_kg"]) / 1000,

@@ -27,6 +27,21 @@ def read_rows(run_dir, name):
         return list(csv.DictReader(f))
 
 
+def summary(run_dir):
+    """summary.txt of a run as a dict of strings."""
+    with open(os.path.join(run_dir, "summary.txt")) as f:
+        return dict(line.strip().split(": ", 1) for line in f if ": " in line)
+
+
+def discharge_rate(run_dir, start, end):
+    """Mean discharge rate (kg/s) from `start` to `end` seconds after the outlet opened, from
+    silo.csv's discharged mass at the rows nearest those times."""
+    opened = float(summary(run_dir)["open_time_s"])
+    rows = [(float(r["time"]), float(r["discharged_mass"])) for r in read_rows(run_dir, "silo.csv")]
+    (t0, m0), (t1, m1) = [min(rows, key=lambda row: abs(row[0] - (opened + x))) for x in (start, end)]
+    return (m1 - m0) / (t1 - t0) if t1 > t0 else float("nan")
+
+
 def final_material(run_dir):
     """Material rows of particles_final.csv and the name of the vertical coordinate column."""
     rows = [r for r in read_rows(run_dir, "particles_final.csv") if r["kind"] == "0"]

@@ -12,10 +12,11 @@ function(gransph_test name)
 endfunction()
 
 foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric
-        test_stability)
+        test_scenes test_stability)
   gransph_test(${t})
 endforeach()
-foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric)
+foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric
+        test_scenes)
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 endforeach()
@@ -110,7 +111,7 @@ endif()
 # `validation` compares with analytic or published results; `known-issue` pins a documented
 # defect (doc/stability.md case 7, the jam at 3 particles across an outlet).
 set_tests_properties(test_kernels test_neighbours test_constitutive test_momentum test_bad_options test_layering
-                     test_checkpoint PROPERTIES LABELS unit)
+                     test_checkpoint test_scenes PROPERTIES LABELS unit)
 set_tests_properties(test_column_rest test_axisymmetric test_stability test_relaxation test_pressure_noise
                      test_blowup_detected PROPERTIES LABELS validation)
 set_tests_properties(test_relaxation_parallel_2ranks test_relaxation_parallel_3ranks_oversubscribed

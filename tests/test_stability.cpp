@@ -295,8 +295,9 @@ namespace {
 
 /// Kinetic energy of the material of the closed thesis silo (quarter 3D, 30 cm) after `steps`
 /// undamped steps from its relaxed state, over the kinetic energy at the end of relaxation.
-double closed_cylinder_energy_growth(double alpha, long steps) {
+double closed_cylinder_energy_growth(double alpha, long steps, SiloBuild build = SiloBuild::Lattice) {
   Settings s = test::closed_cylinder(3.8, 8.6, 8.2, 0.3);
+  s.silo.build = build;
   s.model = Model::Quarter;
   s.wall = WallCondition::Coulomb;
   s.wall_friction = 0.49;
@@ -319,8 +320,8 @@ double closed_cylinder_energy_growth(double alpha, long steps) {
   const double ke0 = kinetic();
   for (long k = 0; k < steps; ++k) sim.step();
   const double growth = kinetic() / ke0;
-  std::printf("closed 3D cylinder, alpha %.1f: kinetic energy x %.3g after %ld undamped steps (%.2f s)\n", alpha,
-              growth, steps, sim.time());
+  std::printf("closed 3D cylinder (%s), alpha %.1f: kinetic energy x %.3g after %ld undamped steps (%.2f s)\n",
+              build == SiloBuild::Fitted ? "fitted" : "lattice", alpha, growth, steps, sim.time());
   return growth;
 }
 
@@ -330,4 +331,13 @@ double closed_cylinder_energy_growth(double alpha, long steps) {
 TEST(CurvedWallMode, ClosedCylinderAtRestGrowsAtLowViscosityAndDecaysAtHigh) {
   EXPECT_GT(closed_cylinder_energy_growth(0.1, 2500), 100.0) << "the mode of doc/stability.md case 7 no longer grows";
   EXPECT_LT(closed_cylinder_energy_growth(1.0, 2500), 1.0) << "alpha = 1 should damp it";
+}
+
+// Body-fitted walls (-silo_build fitted) slow the mode but do not stop it. Measured: x 21 against
+// x 1.8e3 on the lattice after 2,500 steps.
+TEST(CurvedWallMode, FittedWallsSlowTheGrowthButDoNotStopIt) {
+  const double fitted = closed_cylinder_energy_growth(0.1, 2500, SiloBuild::Fitted);
+  const double lattice = closed_cylinder_energy_growth(0.1, 2500, SiloBuild::Lattice);
+  EXPECT_LT(fitted, 0.1 * lattice) << "fitted walls no longer slow the mode";
+  EXPECT_GT(fitted, 1.0) << "the closed cylinder on fitted walls now stays at rest: move this out of known-issue";
 }

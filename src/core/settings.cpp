@@ -60,7 +60,8 @@ std::vector<std::pair<std::string, std::string>> scene_shaping_options(const Set
                        {"-silo_valve_opening", num(g.valve_opening)},
                        {"-silo_open_time", num(g.open_time)},
                        {"-silo_removal_depth", num(g.removal_depth)},
-                       {"-silo_grain_diameter", num(g.grain_diameter)}});
+                       {"-silo_grain_diameter", num(g.grain_diameter)},
+                       {"-silo_build", pick(static_cast<int>(g.build), {"lattice", "fitted"})}});
   } else if (s.scene == "rings") {
     o.insert(o.end(), {{"-rings_inner_radius", num(s.rings.inner_radius)},
                        {"-rings_outer_radius", num(s.rings.outer_radius)},
@@ -196,6 +197,10 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   r.real("-silo_fill_height", "Fill level above the outlet level (m)", o.fill_height);
   r.choice("-silo_bottom", "Silo bottom: flat|hopper", {"flat", "hopper"}, o.bottom);
   r.real("-silo_hopper_half_angle", "Hopper half-angle from the vertical (degrees)", o.hopper_half_angle);
+  r.choice("-silo_build",
+           "Particle layout: lattice (cut from a Cartesian lattice) | fitted (wall layers parallel to the walls, "
+           "material in rings about the axis)",
+           {"lattice", "fitted"}, o.build);
   r.choice("-silo_outlet_shape", "Outlet shape: circle|slot", {"circle", "slot"}, o.outlet);
   r.real("-silo_outlet_width", "Outlet diameter (circle) or width (slot) (m)", o.outlet_width);
   r.real("-silo_outlet_offset", "Outlet centre offset along x from the silo axis (m)", o.outlet_offset);
@@ -312,6 +317,8 @@ void validate_silo(const Settings& s) {
   }
   if (s.dim == 3 && o.shape == SiloShape::Cylinder && o.outlet == OutletShape::Slot)
     bad("-silo_outlet_shape", "a slot outlet needs -silo_shape box (or plane strain)");
+  if (o.build == SiloBuild::Fitted && s.dim == 3 && o.shape == SiloShape::Box)
+    bad("-silo_build", "fitted is built for cylindrical and plane-strain silos; a box silo needs -silo_build lattice");
   if (o.valve_opening < 0.0) bad("-silo_valve_opening", fmt(o.valve_opening) + " must be >= 0");
   if (o.valve_opening > o.outlet_width)
     bad("-silo_valve_opening", fmt(o.valve_opening) + " is wider than the outlet " + fmt(o.outlet_width));

@@ -116,6 +116,77 @@ double SiloGeometry<D>::beverloo(double rho, double g) const {
 }
 
 template <int D>
+std::array<double, D> SiloGeometry<D>::inward_normal(const std::array<double, D>& p, double probe) const {
+  std::array<double, D> n{};
+  double nn = 0.0;
+  for (int d = 0; d < D; ++d) {
+    auto a = p, b = p;
+    a[d] += probe;
+    b[d] -= probe;
+    n[d] = -(distance(a) - distance(b));
+    nn += n[d] * n[d];
+  }
+  if (nn == 0.0) n[D - 1] = 1.0, nn = 1.0;
+  for (int d = 0; d < D; ++d) n[d] /= std::sqrt(nn);
+  return n;
+}
+
+namespace {
+
+/// The material cut from a Cartesian lattice by the container's signed distance, and with
+/// `walls` the wall shell cut from the same lattice.
+template <int D>
+void lay_lattice_silo(Scene<D>& scene, const Settings& s, const SiloLayout<D>& layout,
+                      const std::array<double, D>& lo, const std::array<double, D>& hi, bool walls) {
+  const double dx = s.spacing, depth = layout.wall_depth;
+  const auto& geo = layout.geometry;
+  const auto& o = s.silo;
+  constexpr int up = D - 1;
+  std::array<int, D> nlo{}, nhi{};
+  for (int d = 0; d < D; ++d) {
+    nlo[d] = static_cast<int>(std::floor(lo[d] / dx));
+    nhi[d] = static_cast<int>(std::ceil(hi[d] / dx));
+  }
+  const double rho0 = s.material.density, mass = rho0 * std::pow(dx, D);
+  const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
+  const double probe = 0.25 * dx;  // step for the wall normal (gradient of the distance)
+  auto& ps = scene.particles;
+  std::int64_t id = static_cast<std::int64_t>(ps.size());
+  std::array<int, D> k = nlo;
+  while (true) {
+    std::array<double, D> p{};
+    for (int d = 0; d < D; ++d) p[d] = (k[d] + 0.5) * dx;
+    const double phi = geo.distance(p);
+    bool kept = true;
+    for (int a : layout.mirror_axes) kept = kept && p[a] > 0.0;
+    // A ring's mass in the axisymmetric model: rho0 2 pi r dr dz.
+    const double m = layout.axisymmetric ? mass * 2.0 * std::numbers::pi * p[0] : mass;
+    if (!kept) {
+    } else if (phi < 0.0 && p[up] < o.fill_height) {
+      ps.push_back(id++, Kind::Material, p, m, rho0, p[up]);
+      if (s.geostatic) {
+        const double sv = -rho0 * s.gravity * (o.fill_height - p[up]);
+        for (int c = 0; c < 3; ++c) ps.s[c].back() = k0 * sv;
+        ps.s[up].back() = sv;
+      }
+      ++scene.n_material;
+    } else if (walls && phi >= 0.0 && phi < depth) {
+      // Wall shell, including the gate across the outlet (removed when it opens) and the
+      // slide-valve plate over the part of the outlet that stays closed.
+      ps.push_back(id++, Kind::Wall, p, m, rho0, 0.0);
+      const auto n = geo.inward_normal(p, probe);
+      for (int d = 0; d < D; ++d) ps.n[d].back() = n[d];
+      ++scene.n_wall;
+    }
+    int d = 0;
+    while (d < D && ++k[d] >= nhi[d]) k[d] = nlo[d], ++d;
+    if (d == D) break;
+  }
+}
+
+}  // namespace
+
+template <int D>
 Scene<D> build_silo(const Settings& s, int rank) {
   Scene<D> scene;
   const double dx = s.spacing;
@@ -125,9 +196,10 @@ Scene<D> build_silo(const Settings& s, int rank) {
   const bool axisymmetric = D == 2 && s.dim == 3;
   const std::vector<int> mirrors = s.dim == 3 ? choose_model(s).mirror_axes : std::vector<int>{};
   const SiloGeometry<D> geo(s.silo, dx, depth, axisymmetric);
+  const SiloLayout<D> layout{geo, axisymmetric, mirrors, depth};
   const auto& o = s.silo;
   constexpr int up = D - 1;
-  // Lattice bounds: the container plus its wall shell.
+  // The container plus its wall shell.
   std::array<double, D> lo{}, hi{};
   lo[0] = -0.5 * o.diameter - depth;
   hi[0] = 0.5 * o.diameter + depth;
@@ -138,56 +210,10 @@ Scene<D> build_silo(const Settings& s, int rank) {
   }
   lo[up] = -depth;
   hi[up] = o.height;
-  std::array<int, D> nlo{}, nhi{};
-  for (int d = 0; d < D; ++d) {
-    nlo[d] = static_cast<int>(std::floor(lo[d] / dx));
-    nhi[d] = static_cast<int>(std::ceil(hi[d] / dx));
-  }
-  const double rho0 = s.material.density, mass = rho0 * std::pow(dx, D);
-  const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
-  const double probe = 0.25 * dx;  // step for the wall normal (gradient of the distance)
-  auto& ps = scene.particles;
-  std::int64_t id = 0;
   if (rank == 0) {
-    std::array<int, D> k = nlo;
-    while (true) {
-      std::array<double, D> p{};
-      for (int d = 0; d < D; ++d) p[d] = (k[d] + 0.5) * dx;
-      const double phi = geo.distance(p);
-      bool kept = true;
-      for (int a : mirrors) kept = kept && p[a] > 0.0;
-      // A ring's mass in the axisymmetric model: rho0 2 pi r dr dz.
-      const double m = axisymmetric ? mass * 2.0 * std::numbers::pi * p[0] : mass;
-      if (!kept) {
-      } else if (phi < 0.0 && p[up] < o.fill_height) {
-        ps.push_back(id++, Kind::Material, p, m, rho0, p[up]);
-        if (s.geostatic) {
-          const double sv = -rho0 * s.gravity * (o.fill_height - p[up]);
-          for (int c = 0; c < 3; ++c) ps.s[c].back() = k0 * sv;
-          ps.s[up].back() = sv;
-        }
-        ++scene.n_material;
-      } else if (phi >= 0.0 && phi < depth) {
-        // Wall shell, including the gate across the outlet (removed when it opens) and the
-        // slide-valve plate over the part of the outlet that stays closed.
-        ps.push_back(id++, Kind::Wall, p, m, rho0, 0.0);
-        std::array<double, D> n{};
-        double nn = 0.0;
-        for (int d = 0; d < D; ++d) {
-          auto a = p, b = p;
-          a[d] += probe;
-          b[d] -= probe;
-          n[d] = -(geo.distance(a) - geo.distance(b));  // into the material
-          nn += n[d] * n[d];
-        }
-        if (nn == 0.0) n[up] = 1.0, nn = 1.0;
-        for (int d = 0; d < D; ++d) ps.n[d].back() = n[d] / std::sqrt(nn);
-        ++scene.n_wall;
-      }
-      int d = 0;
-      while (d < D && ++k[d] >= nhi[d]) k[d] = nlo[d], ++d;
-      if (d == D) break;
-    }
+    const bool fitted = o.build == SiloBuild::Fitted;
+    lay_lattice_silo<D>(scene, s, layout, lo, hi, !fitted);
+    if (fitted) lay_fitted_walls(scene, s, layout);
   }
   for (int d = 0; d < D; ++d) {
     scene.lo[d] = lo[d] - depth;

@@ -53,6 +53,10 @@ enum class SiloShape { Cylinder, Box };
 enum class Model { Auto, ThreeD, Half, Quarter, Axisymmetric };
 enum class SiloBottom { Flat, Hopper };
 enum class OutletShape { Circle, Slot };
+/// How a silo's particles are laid: cut from one Cartesian lattice (curved and inclined walls are
+/// staircases), or body-fitted (wall layers parallel to the container surface, material in rings
+/// about the axis; scene/wall_profile.hpp).
+enum class SiloBuild { Lattice, Fitted };
 
 /// A silo: vertical walls (a cylinder, or a box in 3D; in plane strain a channel of the given
 /// width), a flat bottom or a hopper converging to the outlet at z = 0, an outlet closed by a
@@ -76,6 +80,7 @@ struct SiloSettings {
   double stop_duration = 1.0;      // s: stopped flow for this long ends the run
   double monitor_interval = 0.05;  // s: silo diagnostics cadence (and flow-rate window)
   double particles_interval = 0.0; // s: particle files for cross-sections; 0 = none
+  SiloBuild build = SiloBuild::Lattice;
 };
 
 /// Two elastic rings moving at each other (plane strain): the tensile-instability benchmark.

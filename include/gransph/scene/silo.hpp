@@ -5,6 +5,7 @@
 // the outlet opens, and at which level discharged material leaves the simulation.
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "gransph/core/settings.hpp"
 #include "gransph/scene/scene.hpp"
@@ -35,6 +36,9 @@ class SiloGeometry {
   double beverloo(double rho, double gravity) const;
   /// Height of the hopper (0 for a flat bottom).
   double hopper_height() const { return hopper_height_; }
+  /// Unit normal of the wall at p, into the material (the distance's gradient by central
+  /// differences of step `probe`).
+  std::array<double, D> inward_normal(const std::array<double, D>& p, double probe) const;
 
  private:
   /// Horizontal distance from the silo axis (cylinder), or the box-norm distance.
@@ -45,8 +49,23 @@ class SiloGeometry {
   double removal_depth_;
 };
 
-/// Build the filled silo on rank 0 (other ranks get an empty set and the same box).
+/// Build the filled silo on rank 0 (other ranks get an empty set and the same box), laid as
+/// -silo_build asks.
 template <int D>
 Scene<D> build_silo(const Settings& s, int rank);
+
+/// What a silo layout needs to know besides the settings.
+template <int D>
+struct SiloLayout {
+  const SiloGeometry<D>& geometry;
+  bool axisymmetric;             // a 2D build standing for the 3D silo: x is the radius
+  std::vector<int> mirror_axes;  // 3D symmetric models keep only x_a > 0
+  double wall_depth;             // thickness of the wall shell (m)
+};
+
+/// Body-fitted wall layers (silo_fitted.cpp) on offsets of the container's profile, appended to
+/// scene.particles.
+template <int D>
+void lay_fitted_walls(Scene<D>& scene, const Settings& s, const SiloLayout<D>& layout);
 
 }  // namespace gransph

@@ -1,0 +1,120 @@
+#!/usr/bin/env python3
+"""Walls cut from the lattice against body-fitted walls (-silo_build lattice|fitted), each case
+against an independent reference or a property that must hold:
+  silo     the thesis silo (inputs/thesis-silo-3d.opts, axisymmetric, 7.5 cm), flat and with a
+           30-degree hopper: W from 2 to 12 s after opening against Beverloo;
+  rest     the closed thesis silo in 3D (quarter, 30 cm) relaxed, then 2,500 and 10,000 steps
+           undamped at alpha = 0.1: a bed at rest must stay at rest (doc/stability.md case 7);
+  janssen  the plane-strain slot relaxed to rest (inputs/silo-plane-strain-wall-slip.opts): the
+           vertical stress against Janssen's curve (scripts/plot_janssen.py).
+Runs on 2 ranks, prints the table and writes it into doc/validation.md between the markers
+<!-- compare_walls:begin --> and <!-- compare_walls:end --> (all cases only).
+
+  python3 scripts/compare_walls.py [--cases silo rest janssen]
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(__file__))
+import run_output  # noqa: E402
+from compare_laws import ROOT, run  # noqa: E402
+
+BUILDS = ["lattice", "fitted"]
+HOPPER = ["-silo_bottom", "hopper", "-silo_hopper_half_angle", "30"]
+
+
+def silo_rows(a, env):
+    rows = ["| silo | walls | W, 2 to 12 s after opening | W / Beverloo | discharged | dead heap | wall time |",
+            "|---|---|---|---|---|---|---|"]
+    for key, name, extra in [("flat", "flat", []), ("hopper", "30° hopper", HOPPER)]:
+        for build in BUILDS:
+            out = os.path.join(a.work, "silo-%s-%s" % (key, build))
+            stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"),
+                                    "-output_dir", out, "-silo_particles_interval", "0", "-silo_build", build] + extra,
+                         env)
+            done = [line for line in stdout.splitlines() if line.startswith("done:")][0]
+            wall = float(re.search(r"wall ([0-9.]+) s", done).group(1))
+            s = run_output.summary(out)
+            w = run_output.discharge_rate(out, 2.0, 12.0)
+            rows.append("| %s | %s | %.2f t/s | %.3f | %.1f t of %.1f t | %.1f t at %s° | %.0f s |" % (
+                name, build, w / 1000, w / float(s["beverloo_kg_s"]), float(s["discharged_mass_kg"]) / 1000,
+                float(s["initial_mass_kg"]) / 1000, float(s["residual_mass_kg"]) / 1000,
+                s["residual_heap_angle_deg"], wall))
+            print(rows[-1], flush=True)
+    return rows
+
+
+def rest_rows(a, env):
+    rows = ["| walls | KE after relaxation | after 2,500 undamped steps | after 10,000 | largest on the way |",
+            "|---|---|---|---|---|"]
+    for build in BUILDS:
+        out = os.path.join(a.work, "rest-%s" % build)
+        log = subprocess.run(["mpiexec", "-n", "2", a.binary, "-options_file",
+                              os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"), "-particle_spacing", "0.3",
+                              "-model", "quarter", "-silo_open_time", "1000", "-time_damping", "0", "-time_end", "1e9",
+                              "-time_max_steps", "10000", "-output_progress_every", "500", "-silo_build", build,
+                              "-silo_particles_interval", "0", "-output_dir", out], env=env, capture_output=True,
+                             text=True)
+        # The energy check may end a growing run early; the steps it reached are in the table.
+        relaxed = float(re.search(r"relaxation converged .* KE = ([0-9.e+-]+) J", log.stdout).group(1))
+        ke = {int(m.group(1)): float(m.group(2))
+              for m in re.finditer(r"^step\s+(\d+) .* KE = ([0-9.e+-]+) J", log.stdout, re.M)}
+        def at(step):
+            return "%.2g J (× %.2g)" % (ke[step], ke[step] / relaxed) if step in ke else "stopped at step %d" % max(ke)
+        rows.append("| %s | %.2g J | %s | %s | %.2g J |" % (build, relaxed, at(2500), at(10000), max(ke.values())))
+        print(rows[-1], flush=True)
+    return rows
+
+
+def janssen_rows(a, env, py):
+    rows = ["| walls | measured K | worst \\|σ_v/Janssen − 1\\| below one width | relaxation iterations |",
+            "|---|---|---|---|"]
+    for build in BUILDS:
+        out = os.path.join(a.work, "janssen-%s" % build)
+        stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "silo-plane-strain-wall-slip.opts"),
+                                "-output_dir", out, "-time_end", "0.01", "-silo_build", build], env)
+        iterations = re.search(r"relaxation converged in (\d+) iterations", stdout).group(1)
+        plot = subprocess.run([py, os.path.join(ROOT, "scripts", "plot_janssen.py"), out, "--diameter", "0.4",
+                               "--fill", "1.2", "--mu", "0.49", "--spacing", "0.02"], capture_output=True, text=True)
+        K = re.search(r"measured K = ([0-9.]+)", plot.stdout).group(1)
+        worst = float(re.search(r"below one diameter of depth: ([0-9.]+)", plot.stdout).group(1))
+        rows.append("| %s | %s | %.1f%% | %s |" % (build, K, 100 * worst, iterations))
+        print(rows[-1], flush=True)
+    return rows
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    cases = ["silo", "rest", "janssen"]
+    ap.add_argument("--cases", nargs="+", default=cases, choices=cases)
+    ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
+    ap.add_argument("--work", default=os.path.join(ROOT, "out", "compare-walls"))
+    ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "validation.md"))
+    a = ap.parse_args()
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    tables = []
+    if "silo" in a.cases:
+        tables.append("**Thesis silo** (axisymmetric, 7.5 cm; reference: Beverloo et al. 1961):\n\n" +
+                      "\n".join(silo_rows(a, env)) + "\n")
+    if "rest" in a.cases:
+        tables.append("**Closed 3D silo at rest** (quarter, 30 cm, α = 0.1 undamped after relaxation; it must "
+                      "stay at rest):\n\n" + "\n".join(rest_rows(a, env)) + "\n")
+    if "janssen" in a.cases:
+        tables.append("**Slot at rest** (relaxed with wall slip, dx 2 cm; reference: Janssen's curve with the "
+                      "measured K):\n\n" + "\n".join(janssen_rows(a, env, py)) + "\n")
+    table = "\n".join(tables)
+    text = open(a.doc, encoding="utf-8").read()
+    begin, end = "<!-- compare_walls:begin -->", "<!-- compare_walls:end -->"
+    if begin in text and end in text and set(a.cases) == set(cases):
+        head, rest = text.split(begin, 1)
+        open(a.doc, "w", encoding="utf-8").write(head + begin + "\n" + table + end + rest.split(end, 1)[1])
+        print("wrote the tables into", a.doc)
+
+
+if __name__ == "__main__":
+    main()

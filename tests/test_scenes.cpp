@@ -1,0 +1,124 @@
+// Silo scenes laid two ways: walls cut from the Cartesian lattice (staircases on curved and
+// inclined walls) and body-fitted wall layers (-silo_build fitted). The fitted layers must lie
+// on the container's offsets at (k + 1/2) dx, carry the shell's volume, and have the level
+// set's normals; the profile offsets must mitre their corners so nested layers leave no gap.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "gransph/scene/silo.hpp"
+#include "gransph/scene/wall_profile.hpp"
+#include "test_support.hpp"
+
+using namespace gransph;
+
+namespace {
+
+/// The closed 3D thesis silo (quarter) at 30 cm with a 30-degree hopper, or flat.
+Settings thesis_quarter(SiloBuild build, SiloBottom bottom) {
+  Settings s = test::closed_cylinder(3.8, 8.6, 8.2, 0.3);
+  s.model = Model::Quarter;
+  s.silo.bottom = bottom;
+  s.silo.build = build;
+  return s;
+}
+
+/// Largest distance of a wall particle from the nearest layer surface (k + 1/2) dx, over dx,
+/// and the share of wall particles more than 1% of dx off a layer.
+template <int D>
+std::pair<double, double> layer_error(const Settings& s, const Scene<D>& scene) {
+  const double dx = s.spacing;
+  const SiloGeometry<D> geo(s.silo, dx, s.effective_wall_layers() * dx, D == 2 && s.dim == 3);
+  const auto& ps = scene.particles;
+  double worst = 0.0;
+  long off = 0, walls = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != Kind::Wall) continue;
+    std::array<double, D> p;
+    for (int d = 0; d < D; ++d) p[d] = ps.x[d][i];
+    const double layer = geo.distance(p) / dx - 0.5;
+    const double e = std::abs(layer - std::round(layer));
+    worst = std::max(worst, e);
+    off += e > 0.01;
+    ++walls;
+  }
+  return {worst, static_cast<double>(off) / static_cast<double>(walls)};
+}
+
+}  // namespace
+
+TEST(WallProfile, OffsetMitresCornersAndSamplesEvenly) {
+  const WallProfile cup({{0.0, 0.0}, {1.0, 0.0}, {1.0, 2.0}});  // floor, then the wall up
+  const auto out = cup.offset(0.25);
+  ASSERT_EQ(out.vertices().size(), 3u);
+  EXPECT_NEAR(out.vertices()[0][1], -0.25, 1e-15);
+  EXPECT_NEAR(out.vertices()[1][0], 1.25, 1e-15);  // the mitred corner
+  EXPECT_NEAR(out.vertices()[1][1], -0.25, 1e-15);
+  EXPECT_NEAR(out.vertices()[2][0], 1.25, 1e-15);
+  EXPECT_NEAR(out.length(), 1.25 + 2.25, 1e-14);
+  const auto pts = out.sample(0.1);
+  ASSERT_EQ(pts.size(), 35u);
+  for (const auto& q : pts) EXPECT_NEAR(q.ds, 0.1, 1e-14);
+  EXPECT_NEAR(pts.front().x[0], 0.05, 1e-14);
+  EXPECT_NEAR(pts.back().x[1], 2.0 - 0.05, 1e-14);
+}
+
+TEST(FittedWalls, LayersLieOnTheContainerOffsetsWhereTheLatticeStaircases) {
+  for (const auto bottom : {SiloBottom::Flat, SiloBottom::Hopper}) {
+    const Settings fitted = thesis_quarter(SiloBuild::Fitted, bottom);
+    const auto [worst, off] = layer_error<3>(fitted, build_silo<3>(fitted, 0));
+    EXPECT_LT(worst, 1e-9) << "fitted wall particle off its layer";
+    EXPECT_EQ(off, 0.0);
+    const Settings lattice = thesis_quarter(SiloBuild::Lattice, bottom);
+    const auto [lworst, loff] = layer_error<3>(lattice, build_silo<3>(lattice, 0));
+    std::printf("3D quarter %s: lattice walls %.0f%% off their layers (worst %.2f dx); fitted worst %.1e dx\n",
+                bottom == SiloBottom::Flat ? "flat" : "hopper", 100.0 * loff, lworst, worst);
+    EXPECT_GT(loff, 0.5) << "the lattice's cylinder should be a staircase";
+  }
+  // Plane strain and axisymmetric hoppers.
+  Settings plane = thesis_quarter(SiloBuild::Fitted, SiloBottom::Hopper);
+  plane.dim = 2;
+  EXPECT_LT(layer_error<2>(plane, build_silo<2>(plane, 0)).first, 1e-9);
+  Settings axi = thesis_quarter(SiloBuild::Fitted, SiloBottom::Hopper);
+  axi.model = Model::Axisymmetric;
+  EXPECT_LT(layer_error<2>(axi, build_silo<2>(axi, 0)).first, 1e-9);
+}
+
+TEST(FittedWalls, CarryTheShellVolumeAndTheLevelSetNormals) {
+  const Settings s = thesis_quarter(SiloBuild::Fitted, SiloBottom::Flat);
+  const auto scene = build_silo<3>(s, 0);
+  const auto& ps = scene.particles;
+  const double R = 1.9, H = 8.6, dx = s.spacing, t = s.effective_wall_layers() * dx;
+  double volume = 0.0, normal_error = 0.0, r_min = 1e30, r_max = 0.0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != Kind::Wall) continue;
+    volume += ps.mass[i] / s.material.density;
+    const double x = ps.x[0][i], y = ps.x[1][i], z = ps.x[2][i], r = std::hypot(x, y);
+    if (z > 0.0) {  // the vertical wall: the normal points to the axis
+      normal_error = std::max({normal_error, std::abs(ps.n[0][i] + x / r), std::abs(ps.n[1][i] + y / r),
+                               std::abs(ps.n[2][i])});
+      r_min = std::min(r_min, r);
+      r_max = std::max(r_max, r);
+    }
+  }
+  // Quarter of the floor disk (with the corner ring) and of the wall shell.
+  const double shell = 0.25 * std::numbers::pi * ((R + t) * (R + t) * t + ((R + t) * (R + t) - R * R) * H);
+  std::printf("fitted quarter shell: volume %.5g m^3 against %.5g (%.3f%%)\n", volume, shell,
+              100.0 * (volume / shell - 1.0));
+  EXPECT_NEAR(volume / shell, 1.0, 0.005);
+  EXPECT_LT(normal_error, 1e-6);
+  EXPECT_NEAR(r_min, R + 0.5 * dx, 1e-9);
+  EXPECT_NEAR(r_max, R + t - 0.5 * dx, 1e-9);
+}
+
+TEST(FittedWalls, BoxSiloIsRefusedByName) {
+  Settings s = thesis_quarter(SiloBuild::Fitted, SiloBottom::Flat);
+  s.silo.shape = SiloShape::Box;
+  try {
+    validate(s);
+    FAIL() << "a fitted box silo was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("-silo_build"), std::string::npos) << e.what();
+  }
+}
