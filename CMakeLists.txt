@@ -60,6 +60,7 @@ add_library(gransph_lib
   src/scene/rings.cpp
   src/scene/silo.cpp
   src/scene/silo_fitted.cpp
+  src/scene/wall_packing.cpp
   src/scene/wall_profile.cpp
   src/scene/silo_control.cpp
   src/scene/model.cpp

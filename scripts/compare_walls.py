@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""Walls cut from the lattice against body-fitted walls (-silo_build lattice|fitted), each case
+"""Walls cut from the lattice against body-fitted walls (-silo_build lattice|fitted), and fitted
+walls with the material packed against them (-silo_packing_iterations 200), each case
 against an independent reference or a property that must hold:
   silo     the thesis silo (inputs/thesis-silo-3d.opts, axisymmetric, 7.5 cm), flat and with a
-           30-degree hopper: W from 2 to 12 s after opening against Beverloo;
+           30-degree hopper: W from 2 to 12 s (flat) or 2 to 8 s (hopper) after opening against
+           Beverloo;
   rest     the closed thesis silo in 3D (quarter, 30 cm) relaxed, then 2,500 and 10,000 steps
            undamped at alpha = 0.1: a bed at rest must stay at rest (doc/stability.md case 7);
   janssen  the plane-strain slot relaxed to rest (inputs/silo-plane-strain-wall-slip.opts): the
@@ -22,25 +24,29 @@ sys.path.insert(0, os.path.dirname(__file__))
 import run_output  # noqa: E402
 from compare_laws import ROOT, run  # noqa: E402
 
-BUILDS = ["lattice", "fitted"]
+BUILDS = [("lattice", ["-silo_build", "lattice"]), ("fitted", ["-silo_build", "fitted"]),
+          ("fitted, packed", ["-silo_build", "fitted", "-silo_packing_iterations", "200"])]
 HOPPER = ["-silo_bottom", "hopper", "-silo_hopper_half_angle", "30"]
+# W over the steady part of the discharge: the hopper silo is empty about 10 s after opening.
+WINDOWS = {"flat": (2.0, 12.0), "hopper": (2.0, 8.0)}
 
 
 def silo_rows(a, env):
-    rows = ["| silo | walls | W, 2 to 12 s after opening | W / Beverloo | discharged | dead heap | wall time |",
+    rows = ["| silo | walls | W (window after opening) | W / Beverloo | discharged | dead heap | wall time |",
             "|---|---|---|---|---|---|---|"]
     for key, name, extra in [("flat", "flat", []), ("hopper", "30° hopper", HOPPER)]:
-        for build in BUILDS:
-            out = os.path.join(a.work, "silo-%s-%s" % (key, build))
+        for k, (build, build_args) in enumerate(BUILDS):
+            out = os.path.join(a.work, "silo-%s-%d" % (key, k))
             stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"),
-                                    "-output_dir", out, "-silo_particles_interval", "0", "-silo_build", build] + extra,
+                                    "-output_dir", out, "-silo_particles_interval", "0"] + build_args + extra,
                          env)
             done = [line for line in stdout.splitlines() if line.startswith("done:")][0]
             wall = float(re.search(r"wall ([0-9.]+) s", done).group(1))
             s = run_output.summary(out)
-            w = run_output.discharge_rate(out, 2.0, 12.0)
-            rows.append("| %s | %s | %.2f t/s | %.3f | %.1f t of %.1f t | %.1f t at %s° | %.0f s |" % (
-                name, build, w / 1000, w / float(s["beverloo_kg_s"]), float(s["discharged_mass_kg"]) / 1000,
+            start, end = WINDOWS[key]
+            w = run_output.discharge_rate(out, start, end)
+            rows.append("| %s | %s | %.2f t/s (%g–%g s) | %.3f | %.1f t of %.1f t | %.1f t at %s° | %.0f s |" % (
+                name, build, w / 1000, start, end, w / float(s["beverloo_kg_s"]), float(s["discharged_mass_kg"]) / 1000,
                 float(s["initial_mass_kg"]) / 1000, float(s["residual_mass_kg"]) / 1000,
                 s["residual_heap_angle_deg"], wall))
             print(rows[-1], flush=True)
@@ -50,13 +56,13 @@ def silo_rows(a, env):
 def rest_rows(a, env):
     rows = ["| walls | KE after relaxation | after 2,500 undamped steps | after 10,000 | largest on the way |",
             "|---|---|---|---|---|"]
-    for build in BUILDS:
-        out = os.path.join(a.work, "rest-%s" % build)
+    for k, (build, build_args) in enumerate(BUILDS):
+        out = os.path.join(a.work, "rest-%d" % k)
         log = subprocess.run(["mpiexec", "-n", "2", a.binary, "-options_file",
                               os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"), "-particle_spacing", "0.3",
                               "-model", "quarter", "-silo_open_time", "1000", "-time_damping", "0", "-time_end", "1e9",
-                              "-time_max_steps", "10000", "-output_progress_every", "500", "-silo_build", build,
-                              "-silo_particles_interval", "0", "-output_dir", out], env=env, capture_output=True,
+                              "-time_max_steps", "10000", "-output_progress_every", "500",
+                              "-silo_particles_interval", "0", "-output_dir", out] + build_args, env=env, capture_output=True,
                              text=True)
         # The energy check may end a growing run early; the steps it reached are in the table.
         relaxed = float(re.search(r"relaxation converged .* KE = ([0-9.e+-]+) J", log.stdout).group(1))
@@ -72,10 +78,10 @@ def rest_rows(a, env):
 def janssen_rows(a, env, py):
     rows = ["| walls | measured K | worst \\|σ_v/Janssen − 1\\| below one width | relaxation iterations |",
             "|---|---|---|---|"]
-    for build in BUILDS:
-        out = os.path.join(a.work, "janssen-%s" % build)
+    for k, (build, build_args) in enumerate(BUILDS):
+        out = os.path.join(a.work, "janssen-%d" % k)
         stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "silo-plane-strain-wall-slip.opts"),
-                                "-output_dir", out, "-time_end", "0.01", "-silo_build", build], env)
+                                "-output_dir", out, "-time_end", "0.01"] + build_args, env)
         iterations = re.search(r"relaxation converged in (\d+) iterations", stdout).group(1)
         plot = subprocess.run([py, os.path.join(ROOT, "scripts", "plot_janssen.py"), out, "--diameter", "0.4",
                                "--fill", "1.2", "--mu", "0.49", "--spacing", "0.02"], capture_output=True, text=True)

@@ -25,6 +25,9 @@ import os
 import subprocess
 import sys
 
+import needs  # noqa: E402
+
+needs.require("matplotlib")
 import matplotlib
 
 matplotlib.use("Agg")

@@ -6,6 +6,9 @@ import csv
 import os
 import sys
 
+import needs  # noqa: E402
+
+needs.require("matplotlib")
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt

@@ -8,6 +8,9 @@ import argparse
 import os
 import sys
 
+import needs  # noqa: E402
+
+needs.require("matplotlib")
 import matplotlib
 
 matplotlib.use("Agg")

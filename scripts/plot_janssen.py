@@ -21,6 +21,9 @@ import math
 import os
 import sys
 
+import needs  # noqa: E402
+
+needs.require("matplotlib")
 import matplotlib
 
 matplotlib.use("Agg")

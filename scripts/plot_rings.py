@@ -10,6 +10,9 @@ import argparse
 import os
 import sys
 
+import needs  # noqa: E402
+
+needs.require("matplotlib", "numpy")
 import matplotlib
 
 matplotlib.use("Agg")

@@ -12,6 +12,9 @@ import csv
 import glob
 import os
 
+import needs  # noqa: E402
+
+needs.require("matplotlib")
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt

@@ -11,6 +11,9 @@ xvfb)."""
 import argparse
 import os
 
+import needs  # noqa: E402
+
+needs.require("paraview")
 from paraview import simple as pv
 
 

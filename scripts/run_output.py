@@ -10,6 +10,9 @@ import csv
 import glob
 import os
 
+import needs  # noqa: E402
+
+needs.require("numpy", "h5py")
 import h5py
 import numpy as np
 

@@ -87,6 +87,10 @@ silo() { check "$1" -scene_type silo -scene_dim 3 -silo_diameter 4.2 -silo_heigh
 silo -silo_outlet_width -silo_outlet_width 5.0
 silo -silo_hopper_half_angle -silo_bottom hopper -silo_hopper_half_angle 90
 silo -silo_valve_opening -silo_valve_opening 0.6
+silo -silo_build -silo_shape box -silo_depth 2 -silo_build fitted
+silo -silo_packing_iterations -silo_packing_iterations 50
+silo -silo_packing_iterations -silo_build fitted -silo_packing_iterations -3
+check -material_dp_fit -material_friction_angle 30 -material_dp_fit extension
 silo -silo_fill_height -silo_fill_height 7.5
 silo -silo_outlet_offset -silo_bottom hopper -silo_outlet_offset 0.5
 silo -silo_outlet_shape -silo_outlet_shape slot

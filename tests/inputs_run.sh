@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Every input in inputs/ (and its subfolders) parses and runs a few steps (on 2 ranks), writing its outputs.
+# Every input in inputs/ (and its subfolders) parses and runs a few steps (on 2 ranks), writing its outputs;
+# each summary.txt carries the figures of its own scene only (a silo's no run-out).
 set -u
 exe=$1
 src=$2
@@ -16,7 +17,14 @@ for f in "$src"/inputs/*.opts "$src"/inputs/*.yaml "$src"/inputs/*/*.opts; do
        > "$work/$name.log" 2>&1 \
      && [ -s "$work/$name/series.csv" ] && [ -s "$work/$name/particles_final.csv" ] \
      && [ -s "$work/$name/summary.txt" ]; then
-    echo "ok   $name"
+    # The summary carries the figures of its own scene only.
+    if grep -q "^scene: silo" "$work/$name/summary.txt" && grep -q "^runout_m:" "$work/$name/summary.txt"; then
+      echo "FAIL $name: a silo's summary carries the column's run-out"; fail=1
+    elif grep -q "^scene: column" "$work/$name/summary.txt" && ! grep -q "^runout_m:" "$work/$name/summary.txt"; then
+      echo "FAIL $name: a column's summary lacks its run-out"; fail=1
+    else
+      echo "ok   $name"
+    fi
   else
     echo "FAIL $name"; tail -5 "$work/$name.log"; fail=1
   fi

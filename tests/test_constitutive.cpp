@@ -104,6 +104,26 @@ TEST(DruckerPrager, MohrCoulombMatchesTriaxialCompressionSlope) {
   EXPECT_NEAR(p1, 3.0 * std::sqrt(3.0) * std::tan(M_PI / 6) / std::sqrt(9.0 + 12.0 / 3.0), 1e-12);
 }
 
+// Independent of the fit's formula: on the Mohr-Coulomb surface sigma_1 = N sigma_3 with
+// N = (1 + sin phi)/(1 - sin phi) (c = 0); triaxial compression (sigma_2 = sigma_3) has
+// q/p = 3 (N - 1)/(N + 2), extension (sigma_2 = sigma_1) 3 (N - 1)/(2 N + 1).
+TEST(DruckerPrager, MeanFitLiesHalfwayBetweenTheCompressionAndExtensionMeridians) {
+  for (const double phi : {20.0, 30.0, 36.0}) {
+    const double s = std::sin(phi * M_PI / 180.0), N = (1.0 + s) / (1.0 - s);
+    const double compression = 3.0 * (N - 1.0) / (N + 2.0), extension = 3.0 * (N - 1.0) / (2.0 * N + 1.0);
+    double c1 = 0, c2 = 0, k1 = 0, k2 = 0;
+    drucker_prager_from_mohr_coulomb(phi, 0.0, DruckerPragerFit::Mean, c1, c2);
+    EXPECT_NEAR(c1, 0.5 * (compression + extension), 1e-12) << phi;
+    EXPECT_EQ(c2, 0.0);
+    drucker_prager_from_mohr_coulomb(phi, 0.0, DruckerPragerFit::Compression, k1, k2);
+    EXPECT_NEAR(k1, compression, 1e-12) << phi;
+    // Cohesion: the mean of the two cones' intercepts.
+    drucker_prager_from_mohr_coulomb(phi, 1000.0, DruckerPragerFit::Mean, c1, c2);
+    const double cs = 6.0 * 1000.0 * std::cos(phi * M_PI / 180.0);
+    EXPECT_NEAR(c2, 0.5 * (cs / (3.0 - s) + cs / (3.0 + s)), 1e-9) << phi;
+  }
+}
+
 TEST(Material, ElasticConstantsUseCorrectYoungModulus) {
   MaterialSettings m;  // G = 2 MPa, nu = 0.4
   EXPECT_NEAR(m.young_modulus(), 5.6e6, 1e-6);         // E = 2G(1+nu), not 2G(1-nu)

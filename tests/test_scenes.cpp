@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "gransph/physics/kernels.hpp"
 #include "gransph/scene/silo.hpp"
 #include "gransph/scene/wall_profile.hpp"
 #include "test_support.hpp"
@@ -121,4 +122,48 @@ TEST(FittedWalls, BoxSiloIsRefusedByName) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("-silo_build"), std::string::npos) << e.what();
   }
+}
+
+namespace {
+
+/// Spread (standard deviation over mean) of the kernel-sum density of the material particles
+/// within two supports of the wall and below the free surface's support, in the plane-strain
+/// thesis silo with a 30-degree hopper on fitted walls; and the particles' smallest distance
+/// inside the wall, in spacings.
+std::pair<double, double> band_density_spread(long packing_iterations) {
+  Settings s = thesis_quarter(SiloBuild::Fitted, SiloBottom::Hopper);
+  s.dim = 2;
+  s.spacing = 0.1;
+  s.silo.packing_iterations = packing_iterations;
+  const auto scene = build_silo<2>(s, 0);
+  const auto& ps = scene.particles;
+  const double h = s.smoothing_length(), support = 2.0 * h;
+  const SiloGeometry<2> geo(s.silo, s.spacing, s.effective_wall_layers() * s.spacing);
+  const WendlandC2<2> kernel(h);
+  double sum = 0.0, sum2 = 0.0, closest = 1e30;
+  long n = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    const double phi = geo.distance({ps.x[0][i], ps.x[1][i]});
+    closest = std::min(closest, -phi / s.spacing);
+    if (phi < -2.0 * support || ps.x[1][i] > s.silo.fill_height - 2.0 * support) continue;
+    double rho = 0.0;
+    for (std::size_t j = 0; j < ps.size(); ++j)
+      rho += ps.mass[j] * kernel.W(std::hypot(ps.x[0][i] - ps.x[0][j], ps.x[1][i] - ps.x[1][j]));
+    sum += rho, sum2 += rho * rho, ++n;
+  }
+  const double mean = sum / n;
+  return {std::sqrt(std::max(0.0, sum2 / n - mean * mean)) / mean, closest};
+}
+
+}  // namespace
+
+TEST(FittedWalls, PackingEvensOutTheMaterialAgainstAHopper) {
+  const auto [cut, cut_closest] = band_density_spread(0);
+  const auto [packed, packed_closest] = band_density_spread(200);
+  std::printf("plane-strain 30-degree hopper, 10 cm: kernel-sum density spread next to the walls %.2f%% cut from the "
+              "lattice, %.2f%% after 200 packing iterations; closest particle %.2f / %.2f dx inside the wall\n",
+              100.0 * cut, 100.0 * packed, cut_closest, packed_closest);
+  EXPECT_LT(packed, 0.5 * cut);
+  EXPECT_GE(packed_closest, 0.25 - 1e-9);
 }

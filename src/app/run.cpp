@@ -399,21 +399,23 @@ class RunDriver {
     {
       std::fprintf(f, "geometry: %s\nscene: %s\nranks: %d\nsteps: %ld\nsimulated_time_s: %.6g\n"
                    "stop_reason: %s\nwall_seconds: %.3f\nparticle_steps_per_core_second: %.4g\n"
-                   "n_material: %lld\nrunout_m: %.5g\nfinal_height_m: %.5g\ninitial_length_m: %.5g\n"
-                   "initial_height_m: %.5g\nkinetic_energy_J: %.6g\nrebalances: %lld\n"
+                   "n_material: %lld\nkinetic_energy_J: %.6g\nrebalances: %lld\n"
                    "mean_neighbours: %.4g\npeak_memory_bytes_per_particle: %.4g\n"
                    "marginal_memory_bytes_per_particle: %.4g\nmemory_bytes_per_particle_state: %.4g\n"
                    "memory_bytes_per_particle_neighbour_lists: %.4g\nmemory_bytes_per_particle_cells: %.4g\n"
                    "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\nrings_split: %lld\n",
                    Geo::name, s_.scene.c_str(), size_, sim_.step_count(), sim_.time(), out.stop_reason.c_str(),
                    out.wall_seconds, out.particle_steps_per_core_second,
-                   static_cast<long long>(out.final_state.n_material), out.runout, out.final_height,
-                   s_.column.length, s_.column.height, out.final_state.kinetic_energy,
+                   static_cast<long long>(out.final_state.n_material), out.final_state.kinetic_energy,
                    static_cast<long long>(out.rebalances), out.mean_neighbours,
                    out.peak_memory_per_particle, out.marginal_memory_per_particle, out.memory_per_particle.particles,
                    out.memory_per_particle.neighbour_lists, out.memory_per_particle.cells,
                    out.memory_per_particle.pair_passes, sim_.rebuild_count(),
                    static_cast<long long>(sim_.split_count()));
+      // Only the figures that belong to the scene: the column's deposit, or the silo's discharge.
+      if (s_.scene == "column")
+        std::fprintf(f, "runout_m: %.5g\nfinal_height_m: %.5g\ninitial_length_m: %.5g\ninitial_height_m: %.5g\n",
+                     out.runout, out.final_height, s_.column.length, s_.column.height);
       if (out.silo) {
         const auto& r = *out.silo;
         std::fprintf(f, "initial_mass_kg: %.6g\ndischarged_mass_kg: %.6g\nresidual_mass_kg: %.6g\n"
@@ -430,10 +432,11 @@ class RunDriver {
   }
 
   void print_done(const RunSummary& out) const {
-    PetscPrintf(comm_, "done: %s after %ld steps, t = %.5g s, wall %.2f s, %.3g particle-steps/s/core; "
-                "run-out %.4g m, height %.4g m\n",
+    PetscPrintf(comm_, "done: %s after %ld steps, t = %.5g s, wall %.2f s, %.3g particle-steps/s/core",
                 out.stop_reason.c_str(), sim_.step_count(), sim_.time(), out.wall_seconds,
-                out.particle_steps_per_core_second, out.runout, out.final_height);
+                out.particle_steps_per_core_second);
+    if (s_.scene == "column") PetscPrintf(comm_, "; run-out %.4g m, height %.4g m", out.runout, out.final_height);
+    PetscPrintf(comm_, "\n");
     if (out.silo) {
       const auto& r = *out.silo;
       PetscPrintf(comm_, "silo: discharged %.6g kg of %.6g kg in %.4g s (mean %.4g kg/s, peak %.4g kg/s, "

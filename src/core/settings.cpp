@@ -61,7 +61,8 @@ std::vector<std::pair<std::string, std::string>> scene_shaping_options(const Set
                        {"-silo_open_time", num(g.open_time)},
                        {"-silo_removal_depth", num(g.removal_depth)},
                        {"-silo_grain_diameter", num(g.grain_diameter)},
-                       {"-silo_build", pick(static_cast<int>(g.build), {"lattice", "fitted"})}});
+                       {"-silo_build", pick(static_cast<int>(g.build), {"lattice", "fitted"})},
+                       {"-silo_packing_iterations", std::to_string(g.packing_iterations)}});
   } else if (s.scene == "rings") {
     o.insert(o.end(), {{"-rings_inner_radius", num(s.rings.inner_radius)},
                        {"-rings_outer_radius", num(s.rings.outer_radius)},
@@ -201,6 +202,9 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
            "Particle layout: lattice (cut from a Cartesian lattice) | fitted (wall layers parallel to the walls, "
            "material in rings about the axis)",
            {"lattice", "fitted"}, o.build);
+  r.integer("-silo_packing_iterations",
+            "Fitted walls: iterations evening out the material within two supports of the walls, 0 = none",
+            o.packing_iterations);
   r.choice("-silo_outlet_shape", "Outlet shape: circle|slot", {"circle", "slot"}, o.outlet);
   r.real("-silo_outlet_width", "Outlet diameter (circle) or width (slot) (m)", o.outlet_width);
   r.real("-silo_outlet_offset", "Outlet centre offset along x from the silo axis (m)", o.outlet_offset);
@@ -319,6 +323,9 @@ void validate_silo(const Settings& s) {
     bad("-silo_outlet_shape", "a slot outlet needs -silo_shape box (or plane strain)");
   if (o.build == SiloBuild::Fitted && s.dim == 3 && o.shape == SiloShape::Box)
     bad("-silo_build", "fitted is built for cylindrical and plane-strain silos; a box silo needs -silo_build lattice");
+  if (o.packing_iterations < 0) bad("-silo_packing_iterations", std::to_string(o.packing_iterations) + " must be >= 0");
+  if (o.packing_iterations > 0 && o.build != SiloBuild::Fitted)
+    bad("-silo_packing_iterations", "packs the material against fitted walls only (-silo_build fitted)");
   if (o.valve_opening < 0.0) bad("-silo_valve_opening", fmt(o.valve_opening) + " must be >= 0");
   if (o.valve_opening > o.outlet_width)
     bad("-silo_valve_opening", fmt(o.valve_opening) + " is wider than the outlet " + fmt(o.outlet_width));

@@ -213,7 +213,10 @@ Scene<D> build_silo(const Settings& s, int rank) {
   if (rank == 0) {
     const bool fitted = o.build == SiloBuild::Fitted;
     lay_lattice_silo<D>(scene, s, layout, lo, hi, !fitted);
-    if (fitted) lay_fitted_walls(scene, s, layout);
+    if (fitted) {
+      lay_fitted_walls(scene, s, layout);
+      pack_near_walls(scene, s, layout);
+    }
   }
   for (int d = 0; d < D; ++d) {
     scene.lo[d] = lo[d] - depth;

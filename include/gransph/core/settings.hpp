@@ -81,6 +81,7 @@ struct SiloSettings {
   double monitor_interval = 0.05;  // s: silo diagnostics cadence (and flow-rate window)
   double particles_interval = 0.0; // s: particle files for cross-sections; 0 = none
   SiloBuild build = SiloBuild::Lattice;
+  long packing_iterations = 0;     // fitted: iterations evening out the material next to the walls
 };
 
 /// Two elastic rings moving at each other (plane strain): the tensile-instability benchmark.

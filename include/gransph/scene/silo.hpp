@@ -68,4 +68,16 @@ struct SiloLayout {
 template <int D>
 void lay_fitted_walls(Scene<D>& scene, const Settings& s, const SiloLayout<D>& layout);
 
+/// What the packing of the material near a fitted wall did.
+struct PackingReport {
+  long moved = 0;          // material particles in the band next to the walls
+  long iterations = 0;
+  double last_step = 0.0;  // largest move of the last iteration, in spacings
+};
+
+/// Body-fitted material start (wall_packing.cpp): -silo_packing_iterations iterations moving the
+/// material within two supports of a fitted wall to an even distribution against it.
+template <int D>
+PackingReport pack_near_walls(Scene<D>& scene, const Settings& s, const SiloLayout<D>& layout);
+
 }  // namespace gransph

@@ -14,6 +14,11 @@ void drucker_prager_from_mohr_coulomb(double phi_deg, double c, DruckerPragerFit
     const double d = 3.0 - std::sin(phi);
     c1 = 6.0 * std::sin(phi) / d;
     c2 = 6.0 * c * std::cos(phi) / d;
+  } else if (fit == DruckerPragerFit::Mean) {
+    // Mean of the compression (3 - sin phi) and extension (3 + sin phi) cones.
+    const double s = std::sin(phi), d = 9.0 - s * s;
+    c1 = 18.0 * s / d;
+    c2 = 18.0 * c * std::cos(phi) / d;
   } else {
     // Plane-strain match: same collapse load as Mohr-Coulomb in plane strain.
     const double t = std::tan(phi);
@@ -52,8 +57,8 @@ MaterialLaw drucker_prager_law() {
       given.push_back("-material_friction_angle");
     if (r.real("-material_cohesion", "Cohesion c (Pa), used with -material_friction_angle", cohesion))
       given.push_back("-material_cohesion");
-    if (r.choice("-material_dp_fit", "Mohr-Coulomb match for phi, c: compression|plane_strain",
-                 {"compression", "plane_strain"}, fit))
+    if (r.choice("-material_dp_fit", "Mohr-Coulomb match for phi, c: compression|plane_strain|mean (of compression and extension)",
+                 {"compression", "plane_strain", "mean"}, fit))
       given.push_back("-material_dp_fit");
     m.law.set("dp_c1", c1);
     m.law.set("dp_c2", c2);

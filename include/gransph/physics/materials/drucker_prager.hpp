@@ -12,7 +12,10 @@
 
 namespace gransph {
 
-enum class DruckerPragerFit { Compression, PlaneStrain };
+/// How the Drucker-Prager cone meets the Mohr-Coulomb pyramid: through its compression meridian
+/// (outer cone), with the same plane-strain collapse load, or halfway between the compression
+/// and extension cones (the mean cone of MPM and FEM silo codes).
+enum class DruckerPragerFit { Compression, PlaneStrain, Mean };
 
 /// Drucker-Prager (c1, c2) matched to Mohr-Coulomb (friction angle in degrees, cohesion in Pa).
 void drucker_prager_from_mohr_coulomb(double friction_angle_deg, double cohesion, DruckerPragerFit fit,
