@@ -19,7 +19,7 @@ namespace gransph {
 namespace {
 
 template <int D>
-struct CellGrid {
+struct PackingGrid {
   double size;
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> cells;
   std::array<std::int64_t, D> cell_of(const std::array<double, D>& p) const {
@@ -83,13 +83,13 @@ PackingReport pack_near_walls(Scene<D>& scene, const Settings& s, const SiloLayo
       pts[n_real + k] = p;
     }
   };
-  CellGrid<D> grid{support, {}};
+  PackingGrid<D> grid{support, {}};
   std::vector<std::array<double, D>> step(moved.size());
   const double max_step = 0.1 * dx, keep_inside = -0.25 * dx;
   for (long it = 0; it < iterations; ++it) {
     place_images();
     grid.cells.clear();
-    for (std::size_t j = 0; j < pts.size(); ++j) grid.cells[CellGrid<D>::key(grid.cell_of(pts[j]))].push_back(j);
+    for (std::size_t j = 0; j < pts.size(); ++j) grid.cells[PackingGrid<D>::key(grid.cell_of(pts[j]))].push_back(j);
     double largest = 0.0;
     for (std::size_t k = 0; k < moved.size(); ++k) {
       const std::uint32_t i = moved[k];
@@ -104,7 +104,7 @@ PackingReport pack_near_walls(Scene<D>& scene, const Settings& s, const SiloLayo
       while (true) {
         std::array<std::int64_t, D> cc;
         for (int d = 0; d < D; ++d) cc[d] = c[d] + o[d];
-        const auto found = grid.cells.find(CellGrid<D>::key(cc));
+        const auto found = grid.cells.find(PackingGrid<D>::key(cc));
         if (found != grid.cells.end())
           for (const std::uint32_t j : found->second) {
             if (j == i) continue;
