@@ -82,6 +82,40 @@ def run(binary, args, env):
     return log.stdout
 
 
+def mpi_env():
+    """The environment for mpiexec as root and oversubscribed."""
+    return dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+                OMPI_MCA_rmaps_base_oversubscribe="1")
+
+
+def silo_figures(out, stdout, start, end):
+    """A silo run's summary, its W from `start` to `end` s after opening, and its wall time."""
+    done = [line for line in stdout.splitlines() if line.startswith("done:")][0]
+    wall = float(re.search(r"wall ([0-9.]+) s", done).group(1))
+    return run_output.summary(out), run_output.discharge_rate(out, start, end), wall
+
+
+def janssen_figures(out, stdout, py):
+    """The relaxed slot's measured K, worst deviation from Janssen below one width, and the
+    relaxation's iterations (scripts/plot_janssen.py on inputs/silo-plane-strain-wall-slip.opts)."""
+    iterations = re.search(r"relaxation converged in (\d+) iterations", stdout).group(1)
+    plot = subprocess.run([py, os.path.join(ROOT, "scripts", "plot_janssen.py"), out, "--diameter", "0.4",
+                           "--fill", "1.2", "--mu", "0.49", "--spacing", "0.02"], capture_output=True, text=True)
+    K = re.search(r"measured K = ([0-9.]+)", plot.stdout).group(1)
+    worst = float(re.search(r"below one diameter of depth: ([0-9.]+)", plot.stdout).group(1))
+    return K, worst, iterations
+
+
+def write_tables(doc, name, table):
+    """Replace the text between <!-- name:begin --> and <!-- name:end --> in doc by table."""
+    text = open(doc, encoding="utf-8").read()
+    begin, end = "<!-- %s:begin -->" % name, "<!-- %s:end -->" % name
+    if begin in text and end in text:
+        head, rest = text.split(begin, 1)
+        open(doc, "w", encoding="utf-8").write(head + begin + "\n" + table + end + rest.split(end, 1)[1])
+        print("wrote the tables into", doc)
+
+
 def silo_rows(a, env):
     rows = ["| law | parameters | W, 2 to 12 s after opening | Beverloo | discharged | dead heap | wall time |",
             "|---|---|---|---|---|---|---|"]
@@ -89,10 +123,7 @@ def silo_rows(a, env):
     for k, (law, text, opts) in enumerate(PELLET_LAWS):
         out = os.path.join(a.work, "silo-%s-%d" % (law, k))
         stdout = run(a.binary, base + ["-output_dir", out, "-silo_particles_interval", "0"] + opts, env)
-        done = [line for line in stdout.splitlines() if line.startswith("done:")][0]
-        wall = float(re.search(r"wall ([0-9.]+) s", done).group(1))
-        summary = run_output.summary(out)
-        w = run_output.discharge_rate(out, 2.0, 12.0)
+        summary, w, wall = silo_figures(out, stdout, 2.0, 12.0)
         rows.append("| `%s` | %s | %.2f t/s | %.2f t/s | %.1f t of %.1f t | %.1f t at %s° | %.0f s |" % (
             law, text, w / 1000, float(summary["beverloo_kg_s"]) / 1000, float(summary["discharged_mass_kg"]) / 1000,
             float(summary["initial_mass_kg"]) / 1000, float(summary["residual_mass_kg"]) / 1000,
@@ -108,11 +139,7 @@ def janssen_rows(a, env, py):
     for k, (law, text, opts) in enumerate(PELLET_LAWS):
         out = os.path.join(a.work, "janssen-%s-%d" % (law, k))
         stdout = run(a.binary, base + ["-output_dir", out, "-time_end", "0.01"] + opts, env)
-        iterations = re.search(r"relaxation converged in (\d+) iterations", stdout).group(1)
-        plot = subprocess.run([py, os.path.join(ROOT, "scripts", "plot_janssen.py"), out, "--diameter", "0.4",
-                               "--fill", "1.2", "--mu", "0.49", "--spacing", "0.02"], capture_output=True, text=True)
-        K = re.search(r"measured K = ([0-9.]+)", plot.stdout).group(1)
-        worst = float(re.search(r"below one diameter of depth: ([0-9.]+)", plot.stdout).group(1))
+        K, worst, iterations = janssen_figures(out, stdout, py)
         rows.append("| `%s` | %s | %s | %.1f%% | %s |" % (law, text, K, 100 * worst, iterations))
         print(rows[-1], flush=True)
     return rows
@@ -127,8 +154,7 @@ def main():
     ap.add_argument("--work", default=os.path.join(ROOT, "out", "compare-laws"))
     ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "validation.md"))
     a = ap.parse_args()
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMPI_MCA_rmaps_base_oversubscribe="1")
+    env = mpi_env()
     lube = 0.2 * (1.0 + 1.2 * 0.5)
     py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
     tables = []
@@ -142,15 +168,8 @@ def main():
     if "janssen" in a.cases:
         tables.append("**Slot at rest** (relaxed with wall slip, dx 2 cm; reference: Janssen's curve with the "
                       "measured K):\n\n" + "\n".join(janssen_rows(a, env, py)) + "\n")
-    table = "\n".join(tables)
-    text = open(a.doc, encoding="utf-8").read()
-    begin, end = "<!-- compare_laws:begin -->", "<!-- compare_laws:end -->"
-    if begin in text and end in text and set(a.cases) == {"column", "silo", "janssen"}:
-        head, rest = text.split(begin, 1)
-        text = head + begin + "\n" + table + end + rest.split(end, 1)[1]
-        open(a.doc, "w", encoding="utf-8").write(text)
-        print("wrote the tables into", a.doc)
-
+    if set(a.cases) == {"column", "silo", "janssen"}:
+        write_tables(a.doc, "compare_laws", "\n".join(tables))
 
 def column_rows(a, env):
     rows = ["| law | parameters | spacing | steps to rest | wall time (2 ranks) | height at the wall | "

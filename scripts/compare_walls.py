@@ -21,8 +21,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-import run_output  # noqa: E402
-from compare_laws import ROOT, run  # noqa: E402
+from compare_laws import ROOT, janssen_figures, mpi_env, run, silo_figures, write_tables  # noqa: E402
 
 BUILDS = [("lattice", ["-silo_build", "lattice"]), ("fitted", ["-silo_build", "fitted"]),
           ("fitted, packed", ["-silo_build", "fitted", "-silo_packing_iterations", "200"])]
@@ -40,11 +39,8 @@ def silo_rows(a, env):
             stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"),
                                     "-output_dir", out, "-silo_particles_interval", "0"] + build_args + extra,
                          env)
-            done = [line for line in stdout.splitlines() if line.startswith("done:")][0]
-            wall = float(re.search(r"wall ([0-9.]+) s", done).group(1))
-            s = run_output.summary(out)
             start, end = WINDOWS[key]
-            w = run_output.discharge_rate(out, start, end)
+            s, w, wall = silo_figures(out, stdout, start, end)
             rows.append("| %s | %s | %.2f t/s (%g–%g s) | %.3f | %.1f t of %.1f t | %.1f t at %s° | %.0f s |" % (
                 name, build, w / 1000, start, end, w / float(s["beverloo_kg_s"]), float(s["discharged_mass_kg"]) / 1000,
                 float(s["initial_mass_kg"]) / 1000, float(s["residual_mass_kg"]) / 1000,
@@ -82,11 +78,7 @@ def janssen_rows(a, env, py):
         out = os.path.join(a.work, "janssen-%d" % k)
         stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "silo-plane-strain-wall-slip.opts"),
                                 "-output_dir", out, "-time_end", "0.01"] + build_args, env)
-        iterations = re.search(r"relaxation converged in (\d+) iterations", stdout).group(1)
-        plot = subprocess.run([py, os.path.join(ROOT, "scripts", "plot_janssen.py"), out, "--diameter", "0.4",
-                               "--fill", "1.2", "--mu", "0.49", "--spacing", "0.02"], capture_output=True, text=True)
-        K = re.search(r"measured K = ([0-9.]+)", plot.stdout).group(1)
-        worst = float(re.search(r"below one diameter of depth: ([0-9.]+)", plot.stdout).group(1))
+        K, worst, iterations = janssen_figures(out, stdout, py)
         rows.append("| %s | %s | %.1f%% | %s |" % (build, K, 100 * worst, iterations))
         print(rows[-1], flush=True)
     return rows
@@ -100,8 +92,7 @@ def main():
     ap.add_argument("--work", default=os.path.join(ROOT, "out", "compare-walls"))
     ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "validation.md"))
     a = ap.parse_args()
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
-               OMPI_MCA_rmaps_base_oversubscribe="1")
+    env = mpi_env()
     py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
     tables = []
     if "silo" in a.cases:
@@ -113,13 +104,8 @@ def main():
     if "janssen" in a.cases:
         tables.append("**Slot at rest** (relaxed with wall slip, dx 2 cm; reference: Janssen's curve with the "
                       "measured K):\n\n" + "\n".join(janssen_rows(a, env, py)) + "\n")
-    table = "\n".join(tables)
-    text = open(a.doc, encoding="utf-8").read()
-    begin, end = "<!-- compare_walls:begin -->", "<!-- compare_walls:end -->"
-    if begin in text and end in text and set(a.cases) == set(cases):
-        head, rest = text.split(begin, 1)
-        open(a.doc, "w", encoding="utf-8").write(head + begin + "\n" + table + end + rest.split(end, 1)[1])
-        print("wrote the tables into", a.doc)
+    if set(a.cases) == set(cases):
+        write_tables(a.doc, "compare_walls", "\n".join(tables))
 
 
 if __name__ == "__main__":
