@@ -171,12 +171,12 @@ def main():
     if set(a.cases) == {"column", "silo", "janssen"}:
         write_tables(a.doc, "compare_laws", "\n".join(tables))
 
-def column_rows(a, env):
+def column_rows(a, env, laws=LAWS):
     rows = ["| law | parameters | spacing | steps to rest | wall time (2 ranks) | height at the wall | "
             "toe (> 2 layers) | (L_toe − L0)/L0 | connected front |",
             "|---|---|---|---|---|---|---|---|---|"]
     for dx in a.spacings:
-        for k, (law, text, opts) in enumerate(LAWS):
+        for k, (law, text, opts) in enumerate(laws):
             out = os.path.join(a.work, "%s-%d-dx%g" % (law, k, dx))
             cmd = ["mpiexec", "-n", "2", a.binary] + COLUMN + ["-particle_spacing", repr(dx), "-output_dir", out] + opts
             log = subprocess.run(cmd, env=env, capture_output=True, text=True)

@@ -6,7 +6,8 @@ against an independent reference or a property that must hold:
            30-degree hopper: W from 2 to 12 s (flat) or 2 to 8 s (hopper) after opening against
            Beverloo;
   rest     the closed thesis silo in 3D (quarter, 30 cm) relaxed, then 2,500 and 10,000 steps
-           undamped at alpha = 0.1: a bed at rest must stay at rest (doc/stability.md case 7);
+           undamped at alpha = 0.1: a bed at rest must stay at rest (doc/stability.md case 7),
+           its kinetic energy must decay and its stresses must not move;
   janssen  the plane-strain slot relaxed to rest (inputs/silo-plane-strain-wall-slip.opts): the
            vertical stress against Janssen's curve (scripts/plot_janssen.py).
 Runs on 2 ranks, prints the table and writes it into doc/validation.md between the markers
@@ -22,6 +23,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
 from compare_laws import ROOT, janssen_figures, mpi_env, run, silo_figures, write_tables  # noqa: E402
+import run_output  # noqa: E402
 
 BUILDS = [("lattice", ["-silo_build", "lattice"]), ("fitted", ["-silo_build", "fitted"]),
           ("fitted, packed", ["-silo_build", "fitted", "-silo_packing_iterations", "200"])]
@@ -30,56 +32,67 @@ HOPPER = ["-silo_bottom", "hopper", "-silo_hopper_half_angle", "30"]
 WINDOWS = {"flat": (2.0, 12.0), "hopper": (2.0, 8.0)}
 
 
-def silo_rows(a, env):
-    rows = ["| silo | walls | W (window after opening) | W / Beverloo | discharged | dead heap | wall time |",
+# The thesis silo's two bottoms: (key, name, extra options, W window after opening in s).
+SILO_SCENES = [("flat", "flat", [], WINDOWS["flat"]), ("hopper", "30° hopper", HOPPER, WINDOWS["hopper"])]
+
+
+def silo_rows(a, env, variants=BUILDS, scenes=SILO_SCENES, label="walls"):
+    """W of the thesis silo (inputs/thesis-silo-3d.opts) for each scene and variant (label,
+    options) against Beverloo."""
+    rows = ["| silo | %s | W (window after opening) | W / Beverloo | discharged | dead heap | wall time |" % label,
             "|---|---|---|---|---|---|---|"]
-    for key, name, extra in [("flat", "flat", []), ("hopper", "30° hopper", HOPPER)]:
-        for k, (build, build_args) in enumerate(BUILDS):
+    for key, name, extra, (start, end) in scenes:
+        for k, (variant, variant_args) in enumerate(variants):
             out = os.path.join(a.work, "silo-%s-%d" % (key, k))
             stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"),
-                                    "-output_dir", out, "-silo_particles_interval", "0"] + build_args + extra,
+                                    "-output_dir", out, "-silo_particles_interval", "0"] + extra + variant_args,
                          env)
-            start, end = WINDOWS[key]
             s, w, wall = silo_figures(out, stdout, start, end)
             rows.append("| %s | %s | %.2f t/s (%g–%g s) | %.3f | %.1f t of %.1f t | %.1f t at %s° | %.0f s |" % (
-                name, build, w / 1000, start, end, w / float(s["beverloo_kg_s"]), float(s["discharged_mass_kg"]) / 1000,
-                float(s["initial_mass_kg"]) / 1000, float(s["residual_mass_kg"]) / 1000,
-                s["residual_heap_angle_deg"], wall))
+                name, variant, w / 1000, start, end, w / float(s["beverloo_kg_s"]),
+                float(s["discharged_mass_kg"]) / 1000, float(s["initial_mass_kg"]) / 1000,
+                float(s["residual_mass_kg"]) / 1000, s["residual_heap_angle_deg"], wall))
             print(rows[-1], flush=True)
     return rows
 
 
-def rest_rows(a, env):
-    rows = ["| walls | KE after relaxation | after 2,500 undamped steps | after 10,000 | largest on the way |",
-            "|---|---|---|---|---|"]
-    for k, (build, build_args) in enumerate(BUILDS):
+def rest_rows(a, env, variants=BUILDS, label="walls"):
+    """The closed thesis silo in 3D (quarter, 30 cm) relaxed, then 10,000 undamped steps: its
+    kinetic energy on the way and how far the stresses moved (run_output.stress_change)."""
+    rows = ["| %s | KE after relaxation | after 2,500 undamped steps | after 10,000 | largest on the way | "
+            "stress change / σ_v: median, 99%%, largest |" % label, "|---|---|---|---|---|---|"]
+    for k, (variant, variant_args) in enumerate(variants):
         out = os.path.join(a.work, "rest-%d" % k)
         log = subprocess.run(["mpiexec", "-n", "2", a.binary, "-options_file",
                               os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"), "-particle_spacing", "0.3",
                               "-model", "quarter", "-silo_open_time", "1000", "-time_damping", "0", "-time_end", "1e9",
                               "-time_max_steps", "10000", "-output_progress_every", "500",
-                              "-silo_particles_interval", "0", "-output_dir", out] + build_args, env=env, capture_output=True,
-                             text=True)
+                              "-silo_particles_interval", "0", "-output_dir", out] + variant_args, env=env,
+                             capture_output=True, text=True)
         # The energy check may end a growing run early; the steps it reached are in the table.
         relaxed = float(re.search(r"relaxation converged .* KE = ([0-9.e+-]+) J", log.stdout).group(1))
         ke = {int(m.group(1)): float(m.group(2))
               for m in re.finditer(r"^step\s+(\d+) .* KE = ([0-9.e+-]+) J", log.stdout, re.M)}
         def at(step):
             return "%.2g J (× %.2g)" % (ke[step], ke[step] / relaxed) if step in ke else "stopped at step %d" % max(ke)
-        rows.append("| %s | %.2g J | %s | %s | %.2g J |" % (build, relaxed, at(2500), at(10000), max(ke.values())))
+        change = run_output.stress_change(out) if 10000 in ke else None
+        moved = "%.2g%%, %.2g%%, %.2g%%" % tuple(100 * c for c in change) if change else "—"
+        rows.append("| %s | %.2g J | %s | %s | %.2g J | %s |" % (variant, relaxed, at(2500), at(10000),
+                                                               max(ke.values()), moved))
         print(rows[-1], flush=True)
     return rows
 
 
-def janssen_rows(a, env, py):
-    rows = ["| walls | measured K | worst \\|σ_v/Janssen − 1\\| below one width | relaxation iterations |",
+def janssen_rows(a, env, py, variants=BUILDS, label="walls"):
+    """The plane-strain slot relaxed to rest against Janssen's curve."""
+    rows = ["| %s | measured K | worst \\|σ_v/Janssen − 1\\| below one width | relaxation iterations |" % label,
             "|---|---|---|---|"]
-    for k, (build, build_args) in enumerate(BUILDS):
+    for k, (variant, variant_args) in enumerate(variants):
         out = os.path.join(a.work, "janssen-%d" % k)
         stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "silo-plane-strain-wall-slip.opts"),
-                                "-output_dir", out, "-time_end", "0.01"] + build_args, env)
+                                "-output_dir", out, "-time_end", "0.01"] + variant_args, env)
         K, worst, iterations = janssen_figures(out, stdout, py)
-        rows.append("| %s | %s | %.1f%% | %s |" % (build, K, 100 * worst, iterations))
+        rows.append("| %s | %s | %.1f%% | %s |" % (variant, K, 100 * worst, iterations))
         print(rows[-1], flush=True)
     return rows
 

@@ -45,6 +45,31 @@ def discharge_rate(run_dir, start, end):
     return (m1 - m0) / (t1 - t0) if t1 > t0 else float("nan")
 
 
+def stress_change(run_dir):
+    """How far the stresses moved from the relaxed state (relaxed_state.csv) to the run's last
+    checkpoint: per material particle the largest change of a stress component over its relaxed
+    vertical stress |s_zz| (s_yy in 2D), as (median, 99th percentile, largest) over the
+    particles whose relaxed vertical stress is at least a tenth of the bed's largest (the top of
+    the bed, where sigma_v tends to 0, left out)."""
+    rows = read_rows(run_dir, "relaxed_state.csv")
+    vertical = "s_zz" if "z" in rows[0] else "s_yy"
+    comps = [c for c in ("s_xx", "s_yy", "s_zz", "s_xy", "s_yz", "s_zx") if c in rows[0]]
+    relaxed = {int(r["gid"]): r for r in rows}
+    last = sorted(glob.glob(os.path.join(run_dir, "checkpoint_*.h5")))[-1]
+    with h5py.File(last, "r") as f:
+        gid = f["gid"][:]
+        now = {c: f[c][:] for c in comps}
+    sv_max = max(abs(float(r[vertical])) for r in rows)
+    ratios = []
+    for q, g in enumerate(gid):
+        r = relaxed.get(int(g))
+        if r is None or abs(float(r[vertical])) < 0.1 * sv_max:
+            continue
+        ratios.append(max(abs(now[c][q] - float(r[c])) for c in comps) / abs(float(r[vertical])))
+    ratios = np.sort(np.array(ratios))
+    return float(np.median(ratios)), float(ratios[int(0.99 * (len(ratios) - 1))]), float(ratios[-1])
+
+
 def final_material(run_dir):
     """Material rows of particles_final.csv and the name of the vertical coordinate column."""
     rows = [r for r in read_rows(run_dir, "particles_final.csv") if r["kind"] == "0"]

@@ -295,7 +295,8 @@ namespace {
 
 /// Kinetic energy of the material of the closed thesis silo (quarter 3D, 30 cm) after `steps`
 /// undamped steps from its relaxed state, over the kinetic energy at the end of relaxation.
-double closed_cylinder_energy_growth(double alpha, long steps, SiloBuild build = SiloBuild::Lattice) {
+double closed_cylinder_energy_growth(double alpha, long steps, SiloBuild build = SiloBuild::Lattice,
+                                     double hourglass = 0.0) {
   Settings s = test::closed_cylinder(3.8, 8.6, 8.2, 0.3);
   s.silo.build = build;
   s.model = Model::Quarter;
@@ -307,6 +308,7 @@ double closed_cylinder_energy_growth(double alpha, long steps, SiloBuild build =
   s.relax.viscosity_alpha = 1.0;
   s.relax.monitor_every = 0;
   s.viscosity_alpha = alpha;
+  s.viscosity_hourglass = hourglass;
   Simulation<ThreeD, WendlandC2<3>> sim(s, build_silo<3>(s, 0), MPI_COMM_SELF);
   auto kinetic = [&] {
     const auto& ps = sim.particles();
@@ -320,8 +322,9 @@ double closed_cylinder_energy_growth(double alpha, long steps, SiloBuild build =
   const double ke0 = kinetic();
   for (long k = 0; k < steps; ++k) sim.step();
   const double growth = kinetic() / ke0;
-  std::printf("closed 3D cylinder (%s), alpha %.1f: kinetic energy x %.3g after %ld undamped steps (%.2f s)\n",
-              build == SiloBuild::Fitted ? "fitted" : "lattice", alpha, growth, steps, sim.time());
+  std::printf("closed 3D cylinder (%s), alpha %.1f, hourglass %.2f: kinetic energy x %.3g after %ld undamped "
+              "steps (%.2f s)\n", build == SiloBuild::Fitted ? "fitted" : "lattice", alpha, hourglass, growth, steps,
+              sim.time());
   return growth;
 }
 
@@ -340,4 +343,12 @@ TEST(CurvedWallMode, FittedWallsSlowTheGrowthButDoNotStopIt) {
   const double lattice = closed_cylinder_energy_growth(0.1, 2500, SiloBuild::Lattice);
   EXPECT_LT(fitted, 0.1 * lattice) << "fitted walls no longer slow the mode";
   EXPECT_GT(fitted, 1.0) << "the closed cylinder on fitted walls now stays at rest: move this out of known-issue";
+}
+
+// Hourglass control (-viscosity_hourglass, doc/stability.md case 7) holds the closed cylinder
+// on fitted walls at rest at the run's alpha = 0.1, on the quarter model, whose mirror planes
+// carry the velocity gradient. Measured: x 5e-7 after 10^4 steps (x 2.4e6 without it).
+TEST(HourglassControl, HoldsTheClosedCylinderOnFittedWallsAtRest) {
+  EXPECT_LT(closed_cylinder_energy_growth(0.1, 10000, SiloBuild::Fitted, 0.2), 1e-2)
+      << "hourglass control no longer holds the closed 3D silo at rest";
 }

@@ -143,6 +143,12 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
          s.ring_split_area);
   r.real("-viscosity_alpha", "Artificial viscosity linear coefficient (-)", s.viscosity_alpha);
   r.real("-viscosity_beta", "Artificial viscosity quadratic coefficient (-)", s.viscosity_beta);
+  r.real("-viscosity_hourglass",
+         "Hourglass control: viscosity on the residual v_ij - (L_i + L_j) x_ij / 2 of material pairs, 0 = off (-)",
+         s.viscosity_hourglass);
+  r.flag("-viscosity_hourglass_elastic",
+         "Hourglass control only between particles whose last stress update stayed elastic (the bed at rest)",
+         s.viscosity_hourglass_elastic);
   r.real("-artificial_stress", "Monaghan artificial stress epsilon, < 0 = 0.5 if the material carries tension, else 0 (-)",
          s.artificial_stress);
   r.integer("-artificial_stress_exponent", "Exponent n of the artificial-stress weight (W(r)/W(dx))^n (-)",
@@ -353,6 +359,8 @@ void validate(const Settings& s) {
     bad("-neighbour_skin", fmt(s.neighbour_skin) + " is outside [0, 1]");
   if (!(s.viscosity_alpha >= 0.0)) bad("-viscosity_alpha", fmt(s.viscosity_alpha) + " must be >= 0");
   if (!(s.viscosity_beta >= 0.0)) bad("-viscosity_beta", fmt(s.viscosity_beta) + " must be >= 0");
+  if (!(s.viscosity_hourglass >= 0.0 && s.viscosity_hourglass <= 10.0))
+    bad("-viscosity_hourglass", fmt(s.viscosity_hourglass) + " is outside [0, 10]");
   if (s.artificial_stress_exponent < 1 || s.artificial_stress_exponent > 8)
     bad("-artificial_stress_exponent", std::to_string(s.artificial_stress_exponent) + " is outside [1, 8]");
   if (s.artificial_stress > 1.0) bad("-artificial_stress", fmt(s.artificial_stress) + " is above 1");

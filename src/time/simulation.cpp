@@ -54,6 +54,11 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   for (auto& c : ps_.s) wall_fields_.push_back(&c), stress_fields_.push_back(&c);
   wall_fields_.push_back(&ps_.rho);
   stress_fields_.push_back(&ps_.rho);
+  if (stress_update_.keeps_strain_rate()) {
+    stress_and_hourglass_fields_ = stress_fields_;
+    for (auto& c : stress_update_.strain_rate()) stress_and_hourglass_fields_.push_back(&c);
+    stress_and_hourglass_fields_.push_back(&stress_update_.hourglass_weight());
+  }
   scene_.lo = scene.lo;
   scene_.hi = scene.hi;
   // A scene is built on rank 0 (a restart's counts come to every rank): all ranks take them.
@@ -106,12 +111,14 @@ void Simulation<Geo, Kernel>::step() {
   }
   {
     LogScope ls(ev.halo);
-    refresh_ghosts(stress_fields_);
+    refresh_stress_ghosts();
   }
   filter_and_measure_stress();
   {
     LogScope ls(ev.forces);
-    pair_forces_.run(ps_, neighbours_, kernel_, geo_, walls_.pair_params());
+    pair_forces_.run(ps_, neighbours_, kernel_, geo_, walls_.pair_params(),
+                     stress_update_.keeps_strain_rate() ? &stress_update_.strain_rate() : nullptr,
+                     stress_update_.hourglass_weight().data());
   }
   {
     LogScope ls(ev.integrate);

@@ -83,6 +83,15 @@ void Simulation<Geo, Kernel>::refresh_ghosts(const std::vector<std::vector<doubl
 }
 
 template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::refresh_stress_ghosts() {
+  if (!stress_update_.keeps_strain_rate()) return refresh_ghosts(stress_fields_);
+  halo_.update_ghosts(ps_, stress_and_hourglass_fields_, decomp_);
+  mirrors_.refresh(ps_, stress_fields_);
+  mirrors_.refresh(ps_, {&stress_update_.hourglass_weight()});
+  mirrors_.refresh_symmetric_tensor(stress_update_.strain_rate());
+}
+
+template <class Geo, class Kernel>
 double Simulation<Geo, Kernel>::mean_neighbours() const {
   const double r2max = Kernel::support * kernel_.h * Kernel::support * kernel_.h;
   double sums[2] = {0.0, 0.0};

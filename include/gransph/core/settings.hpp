@@ -127,6 +127,9 @@ struct Settings {
   MaterialSettings material;
   double viscosity_alpha = 0.1;           // Monaghan artificial viscosity, linear term
   double viscosity_beta = 0.0;            // quadratic term
+  double viscosity_hourglass = 0.0;       // viscosity on the part of a pair's relative velocity
+                                          // the linear field does not explain (0: off)
+  bool viscosity_hourglass_elastic = false;  // only between particles whose last update was elastic
   double artificial_stress = -1.0;        // Monaghan artificial stress epsilon; < 0: auto
                                           // (0.5 where the material carries tension, else 0)
   long artificial_stress_exponent = 4;    // n in f = (W(r)/W(dx))^n

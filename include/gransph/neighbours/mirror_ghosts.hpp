@@ -7,6 +7,7 @@
 // after the MPI ghosts, sorted by cell and (encoded) id like them, and are refreshed from their
 // sources whenever the ghosts are.
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <numeric>
 #include <vector>
@@ -59,6 +60,19 @@ class MirrorGhosts {
         (*f)[first_ + q] = sign * (*f)[source_[q]];
       }
     }
+  }
+
+  /// Recompute a symmetric D x D tensor field of every mirror (the upper triangle a <= b in
+  /// row order): a component changes sign where exactly one of its two axes is reflected.
+  void refresh_symmetric_tensor(std::array<std::vector<double>, D * (D + 1) / 2>& field) const {
+    for (int a = 0, k = 0; a < D; ++a)
+      for (int b = a; b < D; ++b, ++k) {
+        auto& f = field[k];
+        for (std::size_t q = 0; q < source_.size(); ++q) {
+          const bool ra = (mask_[q] >> a) & 1, rb = (mask_[q] >> b) & 1;
+          f[first_ + q] = (ra != rb ? -1.0 : 1.0) * f[source_[q]];
+        }
+      }
   }
 
   /// Reflect an owned particle that crossed a plane back into the half-space.

@@ -1,7 +1,7 @@
 #pragma once
 // Pass 2 over neighbour pairs: acceleration from the divergence of the full stress tensor
 // (thesis eq. 3.2.28, symmetric form) plus Monaghan artificial viscosity and, where enabled,
-// Monaghan artificial stress (physics/artificial_stress.hpp). The part contributed
+// hourglass control and Monaghan artificial stress (physics/artificial_stress.hpp). The part contributed
 // by wall particles is also returned separately: the wall's normal force sets the Coulomb
 // friction limit.
 #include <array>
@@ -17,8 +17,23 @@
 
 namespace gransph {
 
+/// `hourglass` (-viscosity_hourglass): a viscosity of Monaghan's form on the residual
+/// e_ij = v_ij - (L_i + L_j) x_ij / 2 of each material pair, the part of the relative velocity
+/// the particles' linear velocity fields do not explain. It damps the particle-scale (hourglass)
+/// modes that the velocity gradient does not see, and leaves rigid motion and any linear flow
+/// undamped (doc/stability.md case 7). Both signs of e_ij . x_ij, so it also resists opening.
 struct ViscosityParams {
   double alpha, beta, sound_speed;
+  double hourglass = 0.0;
+};
+
+/// What hourglass control reads of every particle (owned and ghosts): its strain rate (x.L.x
+/// needs only the symmetric part of L) and its weight w (a pair's coefficient is
+/// alpha_hg w_i w_j). Null where it is off.
+template <int D>
+struct HourglassFields {
+  const StrainRateField<D>* strain_rate = nullptr;
+  const double* weight = nullptr;
 };
 
 /// With shear_free (-wall_pair_shear_free, opt-in, for free-slip and Coulomb walls) a wall pair
@@ -47,10 +62,10 @@ struct Forces {
 };
 
 // The optional terms are template switches, so the default pair loop carries no test for them.
-template <bool kArtificialStress, bool kShearFreeWalls, class Geo, class Kernel, int D = Geo::dim>
+template <bool kArtificialStress, bool kShearFreeWalls, bool kHourglass, class Geo, class Kernel, int D = Geo::dim>
 void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                          const ViscosityParams& visc, const ArtificialStressParams& art, bool wall_sums,
-                         Forces<D>& out) {
+                         const HourglassFields<D>& hourglass, Forces<D>& out) {
   const std::size_t n = ps.n_owned;
   for (int d = 0; d < D; ++d) {
     out.a[d].assign(n, 0.0);
@@ -89,17 +104,25 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   const Kernel kern = kernel;  // local copies: their constants stay in registers in the lane loop
   const Geo geom = geo;
   // Raw pointers for the lane loop (the compiler cannot vectorise loads through std::vector).
-  const double *X[D], *V[D], *N[D], *S[nc], *R[nc];
+  const double *X[D], *V[D], *N[D], *S[nc], *R[nc], *G[nc];
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data(), N[d] = ps.n[d].data();
+  for (int k = 0; k < nc; ++k) G[k] = kHourglass ? (*hourglass.strain_rate)[k].data() : nullptr;
+  const double* hg_weight = hourglass.weight;
   for (int k = 0; k < nc; ++k) S[k] = out.s_over_rho2[k].data(), R[k] = kArtificialStress ? out.r_art[k].data() : nullptr;
   const double *mass = ps.mass.data(), *rho = ps.rho.data();
   double use_factor[8];
   for (int e = 0; e < 8; ++e) use_factor[e] = e < art.exponent ? 1.0 : 0.0;
   const double alpha_c = visc.alpha * visc.sound_speed, beta = visc.beta, eps_h2 = 0.01 * h * h;
+  const double hourglass_c = visc.hourglass * visc.sound_speed;
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
-    double xi[D], vi[D], si[nc], ri[nc] = {};
+    double xi[D], vi[D], si[nc], ri[nc] = {}, Ei[nc] = {};
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
+    double hg_i = 0.0;
+    if constexpr (kHourglass) {
+      for (int k = 0; k < nc; ++k) Ei[k] = G[k][i];
+      hg_i = hourglass_c * hg_weight[i];
+    }
     for (int k = 0; k < nc; ++k) si[k] = S[k][i];
     if constexpr (kArtificialStress)
       for (int k = 0; k < nc; ++k) ri[k] = R[k][i];
@@ -134,9 +157,24 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
           // masses (rings in axisymmetry: sigma/rho^2 was divided by 2 pi r above), so every pair
           // acts equally and oppositely.
           const double rho_j = rho[j], r_j = X[0][j];  // loaded in every lane: no masked gathers
-          const double pi_ij = vdotx < 0.0 ? (-alpha_c * mu + beta * mu * mu) /
-                                                 (0.5 * (rho_i + rho_j) * geom.pair_ring(r_i, r_j))
-                                           : 0.0;
+          double pi_ij = vdotx < 0.0 ? (-alpha_c * mu + beta * mu * mu) /
+                                           (0.5 * (rho_i + rho_j) * geom.pair_ring(r_i, r_j))
+                                     : 0.0;
+          if constexpr (kHourglass && !wall) {
+            // The residual's component along x_ij: v_ij . x_ij less x_ij . (L_i + L_j) x_ij / 2,
+            // in which only the strain rates E = sym(L) count.
+            // Written out: a triangular loop here keeps the lane loop from vectorising.
+            double E[nc];
+            for (int k = 0; k < nc; ++k) E[k] = Ei[k] + G[k][j];
+            double xLx;
+            if constexpr (D == 3)
+              xLx = xij[0] * (xij[0] * E[0] + 2.0 * (xij[1] * E[1] + xij[2] * E[2])) +
+                    xij[1] * (xij[1] * E[3] + 2.0 * xij[2] * E[4]) + xij[2] * xij[2] * E[5];
+            else
+              xLx = xij[0] * (xij[0] * E[0] + 2.0 * xij[1] * E[1]) + xij[1] * xij[1] * E[2];
+            const double mu_hg = h * (vdotx - 0.5 * xLx) / (r2 + eps_h2);
+            pi_ij -= hg_i * hg_weight[j] * mu_hg / (0.5 * (rho_i + rho_j) * geom.pair_ring(r_i, r_j));
+          }
           const double mF = mass[j] * F;
           // Against a shear-free wall the particle's own stress acts with its shear on the wall
           // plane removed, as the wall's extrapolated stress already is: otherwise the pair would
@@ -191,17 +229,26 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   }
 }
 
+/// `hourglass`: read where visc.hourglass > 0 and both its fields are given.
 template <class Geo, class Kernel, int D = Geo::dim>
 void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                     const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
-                    Forces<D>& out) {
+                    const HourglassFields<D>& hourglass, Forces<D>& out) {
   const bool f = walls.friction;
-  if (art.epsilon > 0.0)
-    walls.shear_free ? compute_forces_with<true, true>(ps, nl, kernel, geo, visc, art, f, out)
-                     : compute_forces_with<true, false>(ps, nl, kernel, geo, visc, art, f, out);
+  auto with = [&](auto art_on, auto shear_free, auto hourglass_on) {
+    compute_forces_with<decltype(art_on)::value, decltype(shear_free)::value, decltype(hourglass_on)::value>(
+        ps, nl, kernel, geo, visc, art, f, hourglass, out);
+  };
+  auto with_walls = [&](auto art_on, auto hourglass_on) {
+    walls.shear_free ? with(art_on, std::true_type{}, hourglass_on) : with(art_on, std::false_type{}, hourglass_on);
+  };
+  auto with_art = [&](auto hourglass_on) {
+    art.epsilon > 0.0 ? with_walls(std::true_type{}, hourglass_on) : with_walls(std::false_type{}, hourglass_on);
+  };
+  if (visc.hourglass > 0.0 && hourglass.strain_rate != nullptr && hourglass.weight != nullptr)
+    with_art(std::true_type{});
   else
-    walls.shear_free ? compute_forces_with<false, true>(ps, nl, kernel, geo, visc, art, f, out)
-                     : compute_forces_with<false, false>(ps, nl, kernel, geo, visc, art, f, out);
+    with_art(std::false_type{});
 }
 
 }  // namespace gransph

@@ -1,7 +1,7 @@
 #pragma once
 // Stage: the accelerations of the material from its neighbours (forces.hpp): the divergence of
-// the stress, artificial viscosity and, where on, artificial stress, with the walls' pair
-// treatment. The run's coefficients are fixed at construction; relaxation may change alpha.
+// the stress, artificial viscosity and, where on, hourglass control and artificial stress, with
+// the walls' pair treatment. The run's coefficients are fixed at construction; relaxation may change alpha.
 #include "gransph/core/settings.hpp"
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
@@ -14,13 +14,17 @@ template <int D>
 class PairForces {
  public:
   explicit PairForces(const Settings& s)
-      : viscosity_{s.viscosity_alpha, s.viscosity_beta, s.material.wave_speed()},
+      : viscosity_{s.viscosity_alpha, s.viscosity_beta, s.material.wave_speed(), s.viscosity_hourglass},
         artificial_stress_{effective_artificial_stress(s), s.artificial_stress_exponent, s.spacing} {}
 
+  /// `strain_rate` and `hourglass_weight`: the strain rate and the weight in hourglass control
+  /// of every particle (owned and ghosts) where it is on, else null.
   template <class Geo, class Kernel>
   void run(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
-           const WallPairParams& walls) {
-    compute_forces(ps, nl, kernel, geo, viscosity_, artificial_stress_, walls, forces_);
+           const WallPairParams& walls, const StrainRateField<D>* strain_rate = nullptr,
+           const double* hourglass_weight = nullptr) {
+    compute_forces(ps, nl, kernel, geo, viscosity_, artificial_stress_, walls, {strain_rate, hourglass_weight},
+                   forces_);
   }
 
   void set_viscosity_alpha(double alpha) { viscosity_.alpha = alpha; }

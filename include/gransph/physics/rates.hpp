@@ -23,6 +23,11 @@ struct ParticleRates {
   double hoop;                       // axisymmetric hoop factor (see Rates::hoop)
 };
 
+/// A strain-rate field (the symmetric part of the velocity gradient), one array per component
+/// of the upper triangle a <= b in row order: xx xy yy in 2D, xx xy xz yy yz zz in 3D.
+template <int D>
+using StrainRateField = std::array<std::vector<double>, D * (D + 1) / 2>;
+
 template <int D>
 struct Rates {
   std::vector<std::array<double, D * D>> grad_v;  // L[a*D+b] = dv_a/dx_b

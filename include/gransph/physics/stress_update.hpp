@@ -21,7 +21,11 @@ class StressUpdate {
   static constexpr int D = Geo::dim;
 
   explicit StressUpdate(const Settings& s)
-      : density_(s), material_(make_material(s.material)), gradient_correction_(s.gradient_correction) {}
+      : density_(s),
+        material_(make_material(s.material)),
+        gradient_correction_(s.gradient_correction),
+        keep_strain_rate_(s.viscosity_hourglass > 0.0),
+        elastic_only_(s.viscosity_hourglass_elastic) {}
 
   /// Advance density and stress of the owned material particles over dt (ghosts current).
   /// Returns the number of particles updated.
@@ -30,12 +34,19 @@ class StressUpdate {
     const bool defer_density = density_.summation() || Geo::axisymmetric;
     if (defer_density) next_rho_.resize(ps.n_owned);
     if constexpr (Geo::axisymmetric) rates_.hoop.resize(ps.n_owned);
+    if (keep_strain_rate_) {
+      for (auto& c : strain_rate_) c.assign(ps.size(), 0.0);  // walls keep 0; ghosts filled by the caller
+      hourglass_weight_.assign(ps.size(), elastic_only_ ? 0.0 : 1.0);
+    }
     std::size_t visited = 0;
     const Material& law = *material_;
     visit_rates(ps, nl, kernel, geo, gradient_correction_, density_.summation(), density_.normalised(),
                 rates_.weight, [&](std::size_t i, const ParticleRates<D>& r) {
       ++visited;
       const auto& g = r.grad_v;
+      if (keep_strain_rate_)
+        for (int a = 0, k = 0; a < D; ++a)
+          for (int b = a; b < D; ++b, ++k) strain_rate_[k][i] = 0.5 * (g[a * D + b] + g[b * D + a]);
       double L[3][3] = {};
       double div = 0.0;
       for (int a = 0; a < D; ++a) {
@@ -55,7 +66,9 @@ class StressUpdate {
       }
       double s[6];
       for (int c = 0; c < 6; ++c) s[c] = ps.s[c][i];
-      ps.plastic_strain[i] += law.update(s, L, dt);
+      const double plastic = law.update(s, L, dt);
+      ps.plastic_strain[i] += plastic;
+      if (keep_strain_rate_ && elastic_only_) hourglass_weight_[i] = plastic > 0.0 ? 0.0 : 1.0;
       for (int c = 0; c < 6; ++c) ps.s[c][i] = s[c];
     });
     if (defer_density)
@@ -66,6 +79,18 @@ class StressUpdate {
 
   const Material& material() const { return *material_; }
 
+  /// With hourglass control on: the in-plane strain rate (symmetric part of the velocity
+  /// gradient, all the control reads of it) of the last run, sized for owned particles and ghosts
+  /// (the caller refreshes the ghosts' part, with the mirror planes' sign rules for a tensor).
+  /// Empty otherwise.
+  StrainRateField<D>& strain_rate() { return strain_rate_; }
+  const StrainRateField<D>& strain_rate() const { return strain_rate_; }
+  bool keeps_strain_rate() const { return keep_strain_rate_; }
+  /// With hourglass control on: each particle's weight in it (1, or with
+  /// -viscosity_hourglass_elastic 0 where the last update was plastic or the material loose).
+  std::vector<double>& hourglass_weight() { return hourglass_weight_; }
+  const std::vector<double>& hourglass_weight() const { return hourglass_weight_; }
+
   /// Axisymmetric: the discrete hoop factor of each owned particle from the last run (see
   /// Rates::hoop); the momentum equation's hoop force uses it.
   const std::vector<double>& hoop() const { return rates_.hoop; }
@@ -73,13 +98,20 @@ class StressUpdate {
   /// Bytes of the per-particle scratch arrays.
   double bytes() const {
     auto b = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
-    return b(rates_.grad_v) + b(rates_.rho_sum) + b(rates_.hoop) + b(rates_.weight) + b(next_rho_);
+    double g = 0.0;
+    for (const auto& c : strain_rate_) g += b(c);
+    return b(rates_.grad_v) + b(rates_.rho_sum) + b(rates_.hoop) + b(rates_.weight) + b(next_rho_) + g +
+           b(hourglass_weight_);
   }
 
  private:
   DensityModel density_;
   std::unique_ptr<Material> material_;
   bool gradient_correction_;
+  bool keep_strain_rate_;         // hourglass control reads every particle's in the force pass
+  bool elastic_only_;             // -viscosity_hourglass_elastic
+  StrainRateField<D> strain_rate_;
+  std::vector<double> hourglass_weight_;
   Rates<D> rates_;                // scratch of the rates pass (the hoop factor kept for the forces)
   std::vector<double> next_rho_;  // densities of this step, where the pass still reads the old ones
 };

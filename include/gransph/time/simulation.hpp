@@ -230,6 +230,9 @@ class Simulation {
   void update_neighbours();
   /// Refresh ghost fields from their owners (MPI) and mirror images from their sources.
   void refresh_ghosts(const std::vector<std::vector<double>*>& fields);
+  /// After the stress update: stress and density, and the strain rate and weight where hourglass
+  /// control wants them, in one exchange.
+  void refresh_stress_ghosts();
   /// Stage: stress filter and pressure-noise measurement, after the stress update (ghosts current).
   void filter_and_measure_stress();
   /// Stage: the largest acceleration over all ranks, after the integrator.
@@ -248,6 +251,7 @@ class Simulation {
   // Ghost refreshes: positions and velocities between rebuilds; wall state after the walls'
   // extrapolation; stress and density after the stress update.
   std::vector<std::vector<double>*> moving_fields_, wall_fields_, stress_fields_;
+  std::vector<std::vector<double>*> stress_and_hourglass_fields_;  // hourglass control on
   bool lists_valid_ = false, keep_reference_ = false;
   long rebuilds_ = 0;
   double outflow_level_ = -1e300;

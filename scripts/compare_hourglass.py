@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""Hourglass control (-viscosity_hourglass) off and on, each case against an independent
+reference or a property that must hold:
+  rest     the closed thesis silo in 3D (quarter, 30 cm), lattice and fitted walls, relaxed and
+           then 10,000 steps undamped at alpha = 0.1: its kinetic energy must decay and its
+           stresses must not move (doc/stability.md case 7);
+  silo     the thesis silo (inputs/thesis-silo-3d.opts), axisymmetric at 7.5 cm (flat
+           and a 30-degree hopper) and the flat silo in 3D (quarter, 15 cm, fitted walls), W over
+           the steady discharge, 2 to 8 s after opening, against Beverloo: what the control
+           costs the flow;
+  column   the Bui et al. (2008) column collapse (plane strain, 5 mm): the deposit against
+           Lube et al.'s (2005) run-out scaling;
+  janssen  the plane-strain slot relaxed to rest: the vertical stress against Janssen's curve.
+Runs on 2 ranks, prints the tables and writes them into doc/validation.md between the markers
+<!-- compare_hourglass:begin --> and <!-- compare_hourglass:end --> (all cases only).
+
+  python3 scripts/compare_hourglass.py [--cases rest silo column janssen]
+"""
+import argparse
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(__file__))
+import compare_laws  # noqa: E402
+import compare_walls  # noqa: E402
+from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
+
+
+def hourglass(alpha, build=None, elastic=False):
+    """(label, options) of a variant: walls, and the control's coefficient and zone."""
+    label = ("%s, " % build if build else "") + ("off" if alpha == 0 else "α_hg = %g" % alpha)
+    args = (["-silo_build", build] if build else []) + ["-viscosity_hourglass", repr(alpha)]
+    if elastic:
+        label, args = label + ", elastic only", args + ["-viscosity_hourglass_elastic"]
+    return label, args
+
+
+REST = [hourglass(0, "lattice"), hourglass(0.5, "lattice", True), hourglass(0, "fitted"), hourglass(0.1, "fitted"),
+        hourglass(0.2, "fitted"), hourglass(0.2, "fitted", True)]
+# The flat silo's W moves by several per cent with any small change (its flow pulses): two runs
+# with alpha 0.1 +- 0.1% show how much, next to the variants.
+NOISE = [("off, α = %s" % alpha, ["-viscosity_alpha", alpha]) for alpha in ("0.0999", "0.1001")]
+SILO_AXI = [hourglass(0), hourglass(0.2), hourglass(0.2, elastic=True), hourglass(0.5, elastic=True)] + NOISE
+QUARTER = ["-model", "quarter", "-particle_spacing", "0.15", "-silo_build", "fitted", "-time_end", "10"]
+SILO_3D_VARIANTS = [hourglass(0), hourglass(0.2), hourglass(0.2, elastic=True)]
+COLUMN_AND_SLOT = [hourglass(0), hourglass(0.2), hourglass(0.2, elastic=True)]
+# The steady part of the discharge alone: a damped flow empties later, and a window into the
+# emptying (compare_walls.py's 2 to 12 s for the flat silo) would average that back in.
+SILO_SCENES = [("flat", "flat", [], (2.0, 8.0)), ("hopper", "30° hopper", compare_walls.HOPPER, (2.0, 8.0))]
+SILO_3D = [("flat-3d", "flat, quarter 3D, 15 cm, fitted", QUARTER, (2.0, 8.0))]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    cases = ["rest", "silo", "column", "janssen"]
+    ap.add_argument("--cases", nargs="+", default=cases, choices=cases)
+    ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
+    ap.add_argument("--work", default=os.path.join(ROOT, "out", "compare-hourglass"))
+    ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "validation.md"))
+    a = ap.parse_args()
+    env = mpi_env()
+    py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    label = "hourglass control"
+    tables = []
+    if "rest" in a.cases:
+        tables.append("**Closed 3D silo at rest** (quarter, 30 cm, α = 0.1 undamped after relaxation; it must "
+                      "stay at rest):\n\n" + "\n".join(compare_walls.rest_rows(a, env, REST, "walls, " + label)) +
+                      "\n")
+    if "silo" in a.cases:
+        rows = compare_walls.silo_rows(a, env, SILO_AXI, SILO_SCENES, label)
+        rows += compare_walls.silo_rows(a, env, SILO_3D_VARIANTS, SILO_3D, label)[2:]
+        tables.append("**Thesis silo** (axisymmetric at 7.5 cm, and a quarter in 3D at 15 cm; reference: "
+                      "Beverloo et al. 1961):\n\n" + "\n".join(rows) + "\n")
+    if "column" in a.cases:
+        a2 = argparse.Namespace(**vars(a))
+        a2.spacings = [0.005]
+        law = compare_laws.LAWS[0]
+        rows = compare_laws.column_rows(a2, env, [(law[0], "%s, %s" % (law[1], v), law[2] + o)
+                                                  for v, o in COLUMN_AND_SLOT])
+        tables.append("**Bui column** (plane strain, 5 mm; reference: Lube et al. 2005, (L − L0)/L0 = 1.2 a "
+                      "for a = 0.5 in plane strain, i.e. 0.6):\n\n" + "\n".join(rows) + "\n")
+    if "janssen" in a.cases:
+        tables.append("**Slot at rest** (relaxed with wall slip, dx 2 cm; reference: Janssen's curve with the "
+                      "measured K):\n\n" + "\n".join(compare_walls.janssen_rows(a, env, py, COLUMN_AND_SLOT, label)) +
+                      "\n")
+    if set(a.cases) == set(cases):
+        write_tables(a.doc, "compare_hourglass", "\n".join(tables))
+
+
+if __name__ == "__main__":
+    main()
