@@ -75,11 +75,21 @@ def options_without_law(path):
     return words
 
 
-def run(binary, args, env):
+class RunFailed(Exception):
+    """A run that exited non-zero; the message is gransph's own line on why."""
+
+
+def run(binary, args, env, allow_failure=False):
+    """stdout of a 2-rank run. A failed run ends the script, or with allow_failure raises
+    RunFailed for the caller to report."""
     log = subprocess.run(["mpiexec", "-n", "2", binary] + args, env=env, capture_output=True, text=True)
     if log.returncode != 0:
+        if allow_failure:
+            lines = [line for line in log.stderr.splitlines() if line.startswith("gransph:")]
+            raise RunFailed(lines[0] if lines else "exit code %d" % log.returncode)
         sys.exit("run failed: %s\n%s" % (" ".join(args), log.stderr))
     return log.stdout
+
 
 
 def mpi_env():

@@ -22,7 +22,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, janssen_figures, mpi_env, run, silo_figures, write_tables  # noqa: E402
+from compare_laws import ROOT, RunFailed, janssen_figures, mpi_env, run, silo_figures, write_tables  # noqa: E402
 import run_output  # noqa: E402
 
 BUILDS = [("lattice", ["-silo_build", "lattice"]), ("fitted", ["-silo_build", "fitted"]),
@@ -44,9 +44,15 @@ def silo_rows(a, env, variants=BUILDS, scenes=SILO_SCENES, label="walls"):
     for key, name, extra, (start, end) in scenes:
         for k, (variant, variant_args) in enumerate(variants):
             out = os.path.join(a.work, "silo-%s-%d" % (key, k))
-            stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"),
-                                    "-output_dir", out, "-silo_particles_interval", "0"] + extra + variant_args,
-                         env)
+            try:
+                stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"),
+                                        "-output_dir", out, "-silo_particles_interval", "0"] + extra + variant_args,
+                             env, allow_failure=True)
+            except RunFailed as failed:  # a run that fails is a result too: the table says where and why
+                reason = re.search(r"step \d+ \(t = [0-9.]+ s\): [^;]*", str(failed))
+                rows.append("| %s | %s | failed: %s | | | | |" % (name, variant, reason.group(0) if reason else failed))
+                print(rows[-1], flush=True)
+                continue
             s, w, wall = silo_figures(out, stdout, start, end)
             rows.append("| %s | %s | %.2f t/s (%g–%g s) | %.3f | %.1f t of %.1f t | %.1f t at %s° | %.0f s |" % (
                 name, variant, w / 1000, start, end, w / float(s["beverloo_kg_s"]),

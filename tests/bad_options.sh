@@ -31,6 +31,8 @@ check -relax_fill_layers -relax -relax_fill_layers 0
 # A law's own option given for another law (the input sets the Drucker-Prager friction angle).
 check "belongs to -material_model drucker_prager, not elastic" -material_model elastic
 check -relax_wall_slip -relax -relax_wall_slip 3
+check -viscosity_hourglass -viscosity_hourglass -0.1
+check -viscosity_hourglass_elastic -viscosity_hourglass_elastic
 check -relax_wall_slip -relax -relax_wall_slip 0.25 -wall_condition free_slip
 # An options file naming another that cannot be read: one line naming both, not PETSc's trace.
 printf -- "-options_file %s/missing_nested.opts\n" "$work" > "$work/outer.opts"

@@ -3,6 +3,7 @@
 // is the confined elastic state, as in the plane-strain and 3D column tests.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -11,6 +12,7 @@
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/kernels.hpp"
+#include "gransph/core/error.hpp"
 #include "gransph/scene/model.hpp"
 #include "gransph/scene/silo.hpp"
 #include "gransph/scene/silo_control.hpp"
@@ -257,4 +259,43 @@ TEST(Axisymmetric, RingOnTheAxisStaysBounded) {
   EXPECT_GE(regularised, 0.0) << "the run blew up";
   EXPECT_LT(regularised, 0.5);
   EXPECT_TRUE(unregularised < 0.0 || unregularised > 10.0 * regularised) << "the failure the regularisation removes";
+}
+
+namespace {
+
+/// The removed mass after a grain is put beyond the hopper's wall, just above the outlet level,
+/// flying out of the box; with `outside` as the run sets it (run.cpp) or without.
+double grain_flung_under_the_hopper(bool outside, double& grain_mass) {
+  Settings s = test::closed_cylinder(1.0, 1.2, 0.6, 0.05);
+  s.model = Model::Axisymmetric;
+  s.silo.bottom = SiloBottom::Hopper;
+  s.silo.outlet_width = 0.3;
+  Scene<2> scene = build_silo<2>(s, 0);
+  grain_mass = s.material.density * s.spacing * s.spacing;
+  // Under the hopper, outside the cone and above z = 0, where only an outflowing grain gets.
+  scene.particles.push_back(scene.particles.size(), Kind::Material, {scene.hi[0] - 0.02, 0.05}, grain_mass,
+                            s.material.density, 0.05);
+  scene.particles.v[0].back() = 20.0;
+  ++scene.n_material;
+  Simulation<Axisymmetric, WendlandC2<2>> sim(s, std::move(scene), MPI_COMM_SELF);
+  sim.set_outlet_level(0.0);
+  if (outside) {
+    SiloGeometry<2> geo(s.silo, s.spacing, s.effective_wall_layers() * s.spacing, true);
+    sim.set_outside_container([geo, depth = s.effective_wall_layers() * s.spacing](const std::array<double, 2>& p) {
+      return geo.distance(p) > depth;
+    });
+  }
+  while (sim.time() < 0.02) sim.step();  // 0.4 m at 20 m/s: out of the box and its last cell
+  return sim.clock().removed_mass;
+}
+
+}  // namespace
+
+// A grain flung out of the falling stream can rise past the outlet level under a hopper's
+// sloping underside, outside the container. Leaving the box there it is outflow: before, the
+// run stopped with "left the domain" (the 30-degree hopper of scripts/compare_hourglass.py).
+TEST(Outflow, GrainLeavingTheBoxBeyondTheWallsIsOutflow) {
+  double m = 0.0;
+  EXPECT_THROW(grain_flung_under_the_hopper(false, m), RunError) << "the grain should end a run without the rule";
+  EXPECT_DOUBLE_EQ(grain_flung_under_the_hopper(true, m), m) << "the grain is not tallied as outflow";
 }

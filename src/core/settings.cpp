@@ -361,6 +361,8 @@ void validate(const Settings& s) {
   if (!(s.viscosity_beta >= 0.0)) bad("-viscosity_beta", fmt(s.viscosity_beta) + " must be >= 0");
   if (!(s.viscosity_hourglass >= 0.0 && s.viscosity_hourglass <= 10.0))
     bad("-viscosity_hourglass", fmt(s.viscosity_hourglass) + " is outside [0, 10]");
+  if (s.viscosity_hourglass_elastic && s.viscosity_hourglass == 0.0)
+    bad("-viscosity_hourglass_elastic", "needs -viscosity_hourglass > 0 (hourglass control is off)");
   if (s.artificial_stress_exponent < 1 || s.artificial_stress_exponent > 8)
     bad("-artificial_stress_exponent", std::to_string(s.artificial_stress_exponent) + " is outside [1, 8]");
   if (s.artificial_stress > 1.0) bad("-artificial_stress", fmt(s.artificial_stress) + " is above 1");

@@ -26,22 +26,20 @@ void Simulation<Geo, Kernel>::remove_outflow() {
 template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::remove_escaped_outflow() {
   if (outlet_level_ <= -1e299) return;
-  bool any = false;
-  for (std::size_t i = 0; i < ps_.n_owned && !any; ++i) {
-    if (!departed(i)) continue;
+  // Material out of the box, below the outlet or beyond the container's walls.
+  auto escaped = [&](const ParticleSet<D>& ps, std::size_t i) {
+    if (ps.kind[i] != Kind::Material) return false;
     std::array<double, D> p;
-    for (int d = 0; d < D; ++d) p[d] = ps_.x[d][i];
-    any = !grid_.contains(p);
-  }
+    for (int d = 0; d < D; ++d) p[d] = ps.x[d][i];
+    if (grid_.contains(p)) return false;
+    return departed(i) || (outside_container_ && outside_container_(p));
+  };
+  bool any = false;
+  for (std::size_t i = 0; i < ps_.n_owned && !any; ++i) any = escaped(ps_, i);
   int flag = any;
   MPI_Allreduce(MPI_IN_PLACE, &flag, 1, MPI_INT, MPI_MAX, comm_);
   if (!flag) return;
-  remove_particles([&](const ParticleSet<D>& ps, std::size_t i) {
-    if (!departed(i)) return false;
-    std::array<double, D> p;
-    for (int d = 0; d < D; ++d) p[d] = ps.x[d][i];
-    return !grid_.contains(p);
-  });
+  remove_particles(escaped);
 }
 
 template <class Geo, class Kernel>

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 
 #include "gransph/core/settings.hpp"
 #include "gransph/neighbours/cell_grid.hpp"
@@ -86,6 +87,13 @@ class Simulation {
   /// its way down (a grain thrown sideways from the falling stream) it is removed as outflow at
   /// once instead of ending the run.
   void set_outlet_level(double level) { outlet_level_ = level; }
+  /// Where `outside(p)` holds, p lies beyond the container's walls, where material can only
+  /// have come through the outlet: a grain flung out of the falling stream and up past the
+  /// outlet level under a hopper's sloping underside. One that leaves the domain box there is
+  /// removed as outflow too, like one below the outlet.
+  void set_outside_container(std::function<bool(const std::array<double, D>&)> outside) {
+    outside_container_ = std::move(outside);
+  }
   /// Owned particle i is material below the outlet: it has left the silo (never true before
   /// set_outlet_level).
   bool departed(std::size_t i) const { return ps_.kind[i] == Kind::Material && ps_.x[D - 1][i] < outlet_level_; }
@@ -256,6 +264,7 @@ class Simulation {
   long rebuilds_ = 0;
   double outflow_level_ = -1e300;
   double outlet_level_ = -1e300;
+  std::function<bool(const std::array<double, D>&)> outside_container_;
   Kernel kernel_;
   Geo geo_;
   // The stages of a step.
