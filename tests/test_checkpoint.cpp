@@ -154,6 +154,23 @@ TEST(Checkpoint, RestartContinuesBitIdentically3D) {
   }
 }
 
+// Hourglass control keeps no state between steps (the strain rates and weights are recomputed
+// before the forces), so a restart and another rank count leave the run bit-identical too.
+TEST(Checkpoint, RestartWithHourglassControlMatchesOneRankRun) {
+  TempDir dir;
+  Settings s = test::small_column(3);
+  s.viscosity_hourglass = 0.5;
+  s.viscosity_hourglass_elastic = true;
+  const int n = 15;
+  std::vector<double> reference;
+  if (rank_of(MPI_COMM_WORLD) == 0) reference = straight_run<Sim3>(s, MPI_COMM_SELF, 2 * n);
+  const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
+  const auto state = restart_and_run<Sim3>(s, MPI_COMM_WORLD, path, n);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    EXPECT_TRUE(test::bitwise_equal(state, reference)) << "on " << size_of(MPI_COMM_WORLD) << " rank(s)";
+  }
+}
+
 TEST(Checkpoint, WrittenOnTwoRanksRestartsOnOtherRankCounts) {
   if (size_of(MPI_COMM_WORLD) < 2) GTEST_SKIP() << "needs 2 or more ranks";
   TempDir dir;
