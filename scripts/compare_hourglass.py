@@ -23,7 +23,7 @@ import sys
 sys.path.insert(0, os.path.dirname(__file__))
 import compare_laws  # noqa: E402
 import compare_walls  # noqa: E402
-from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
+from compare_laws import compare_arguments, write_tables  # noqa: E402
 
 
 def hourglass(alpha, build=None, elastic=False):
@@ -51,15 +51,8 @@ SILO_3D = [("flat-3d", "flat, quarter 3D, 15 cm, fitted", QUARTER, (2.0, 8.0))]
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     cases = ["rest", "silo", "column", "janssen"]
-    ap.add_argument("--cases", nargs="+", default=cases, choices=cases)
-    ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
-    ap.add_argument("--work", default=os.path.join(ROOT, "out", "compare-hourglass"))
-    ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "validation.md"))
-    a = ap.parse_args()
-    env = mpi_env()
-    py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    a, env, py = compare_arguments(__doc__, cases, "compare-hourglass")
     label = "hourglass control"
     tables = []
     if "rest" in a.cases:

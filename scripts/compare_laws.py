@@ -92,6 +92,21 @@ def run(binary, args, env, allow_failure=False):
 
 
 
+def compare_arguments(doc, cases, work, extra=None):
+    """The command line every comparison script shares (--cases, --binary, --work, --doc; `extra`
+    adds its own to the parser), parsed, with the MPI environment and the Python for the plot
+    scripts: (args, env, py)."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--cases", nargs="+", default=cases, choices=cases)
+    if extra:
+        extra(ap)
+    ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
+    ap.add_argument("--work", default=os.path.join(ROOT, "out", work))
+    ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "validation.md"))
+    py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    return ap.parse_args(), mpi_env(), py
+
+
 def mpi_env():
     """The environment for mpiexec as root and oversubscribed."""
     return dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
@@ -156,17 +171,10 @@ def janssen_rows(a, env, py):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--cases", nargs="+", default=["column", "silo", "janssen"],
-                    choices=["column", "silo", "janssen"])
-    ap.add_argument("--spacings", type=float, nargs="+", default=[0.005, 0.002])
-    ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
-    ap.add_argument("--work", default=os.path.join(ROOT, "out", "compare-laws"))
-    ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "validation.md"))
-    a = ap.parse_args()
-    env = mpi_env()
+    a, env, py = compare_arguments(__doc__, ["column", "silo", "janssen"], "compare-laws",
+                                   lambda ap: ap.add_argument("--spacings", type=float, nargs="+",
+                                                              default=[0.005, 0.002]))
     lube = 0.2 * (1.0 + 1.2 * 0.5)
-    py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
     tables = []
     if "column" in a.cases:
         tables.append("**Column collapse** (Bui et al. 2008 geometry; reference: Lube et al. 2005):\n\n" +

@@ -15,14 +15,14 @@ Runs on 2 ranks, prints the table and writes it into doc/validation.md between t
 
   python3 scripts/compare_walls.py [--cases silo rest janssen]
 """
-import argparse
 import os
 import re
 import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, RunFailed, janssen_figures, mpi_env, run, silo_figures, write_tables  # noqa: E402
+from compare_laws import (ROOT, RunFailed, compare_arguments, janssen_figures, run, silo_figures,  # noqa: E402
+                          write_tables)
 import run_output  # noqa: E402
 
 BUILDS = [("lattice", ["-silo_build", "lattice"]), ("fitted", ["-silo_build", "fitted"]),
@@ -104,15 +104,8 @@ def janssen_rows(a, env, py, variants=BUILDS, label="walls"):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     cases = ["silo", "rest", "janssen"]
-    ap.add_argument("--cases", nargs="+", default=cases, choices=cases)
-    ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
-    ap.add_argument("--work", default=os.path.join(ROOT, "out", "compare-walls"))
-    ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "validation.md"))
-    a = ap.parse_args()
-    env = mpi_env()
-    py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    a, env, py = compare_arguments(__doc__, cases, "compare-walls")
     tables = []
     if "silo" in a.cases:
         tables.append("**Thesis silo** (axisymmetric, 7.5 cm; reference: Beverloo et al. 1961):\n\n" +

@@ -280,10 +280,8 @@ double grain_flung_under_the_hopper(bool outside, double& grain_mass) {
   Simulation<Axisymmetric, WendlandC2<2>> sim(s, std::move(scene), MPI_COMM_SELF);
   sim.set_outlet_level(0.0);
   if (outside) {
-    SiloGeometry<2> geo(s.silo, s.spacing, s.effective_wall_layers() * s.spacing, true);
-    sim.set_outside_container([geo, depth = s.effective_wall_layers() * s.spacing](const std::array<double, 2>& p) {
-      return geo.distance(p) > depth;
-    });
+    const SiloGeometry<2> geo(s.silo, s.spacing, s.effective_wall_layers() * s.spacing, true);
+    sim.set_outside_container([geo](const std::array<double, 2>& p) { return geo.beyond_walls(p); });
   }
   while (sim.time() < 0.02) sim.step();  // 0.4 m at 20 m/s: out of the box and its last cell
   return sim.clock().removed_mass;

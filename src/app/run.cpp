@@ -211,9 +211,7 @@ class RunDriver {
       if (restarting_) silo_->restore(resumed_.extras.scene_state);
       sim_.set_outflow_level(silo_->geometry().removal_level());
       sim_.set_outlet_level(0.0);
-      sim_.set_outside_container([&geo = silo_->geometry(), depth = s.effective_wall_layers() * s.spacing](const auto& p) {
-        return geo.distance(p) > depth;
-      });
+      sim_.set_outside_container([&geo = silo_->geometry()](const auto& p) { return geo.beyond_walls(p); });
       PetscPrintf(comm_, "  silo: outlet opens at t = %g s; open area %g m^%d; Beverloo W = %g kg/s%s\n",
                   s.silo.open_time, silo_->geometry().open_area(), s.dim - 1,
                   silo_->geometry().beverloo(s.material.density, s.gravity), s.dim == 2 ? " per m" : "");

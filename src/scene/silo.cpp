@@ -14,7 +14,8 @@ SiloGeometry<D>::SiloGeometry(const SiloSettings& s, double spacing, double wall
       axisymmetric_(axisymmetric),
       half_width_(0.5 * s.diameter),
       half_depth_(0.5 * s.depth),
-      outlet_half_(0.5 * s.outlet_width) {
+      outlet_half_(0.5 * s.outlet_width),
+      wall_depth_(wall_depth) {
   if (s.bottom == SiloBottom::Hopper) {
     const double a = s.hopper_half_angle * std::numbers::pi / 180.0;
     tan_angle_ = std::tan(a);

@@ -58,6 +58,8 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
     stress_and_hourglass_fields_ = stress_fields_;
     for (auto& c : stress_update_.strain_rate()) stress_and_hourglass_fields_.push_back(&c);
     stress_and_hourglass_fields_.push_back(&stress_update_.hourglass_weight());
+    stress_and_weight_fields_ = stress_fields_;
+    stress_and_weight_fields_.push_back(&stress_update_.hourglass_weight());
   }
   scene_.lo = scene.lo;
   scene_.hi = scene.hi;

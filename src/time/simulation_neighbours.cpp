@@ -86,8 +86,7 @@ template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::refresh_stress_ghosts() {
   if (!stress_update_.keeps_strain_rate()) return refresh_ghosts(stress_fields_);
   halo_.update_ghosts(ps_, stress_and_hourglass_fields_, decomp_);
-  mirrors_.refresh(ps_, stress_fields_);
-  mirrors_.refresh(ps_, {&stress_update_.hourglass_weight()});
+  mirrors_.refresh(ps_, stress_and_weight_fields_);
   mirrors_.refresh_symmetric_tensor(stress_update_.strain_rate());
 }
 

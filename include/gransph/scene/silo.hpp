@@ -22,6 +22,9 @@ class SiloGeometry {
   /// Approximate signed distance to the container surface: < 0 inside, > 0 outside. The
   /// outlet is not a hole here (see in_outlet).
   double distance(const std::array<double, D>& p) const;
+  /// Farther outside the container than its wall shell is thick: where material can only
+  /// have come through the outlet.
+  bool beyond_walls(const std::array<double, D>& p) const { return distance(p) > wall_depth_; }
   /// Below the outlet level and over the outlet footprint.
   bool in_outlet(const std::array<double, D>& p) const;
   /// Over the part of the outlet the slide valve leaves open.
@@ -47,6 +50,7 @@ class SiloGeometry {
   bool axisymmetric_ = false;
   double half_width_, half_depth_, outlet_half_, tan_angle_ = 0.0, cos_angle_ = 1.0, hopper_height_ = 0.0;
   double removal_depth_;
+  double wall_depth_;
 };
 
 /// Build the filled silo on rank 0 (other ranks get an empty set and the same box), laid as

@@ -259,7 +259,9 @@ class Simulation {
   // Ghost refreshes: positions and velocities between rebuilds; wall state after the walls'
   // extrapolation; stress and density after the stress update.
   std::vector<std::vector<double>*> moving_fields_, wall_fields_, stress_fields_;
-  std::vector<std::vector<double>*> stress_and_hourglass_fields_;  // hourglass control on
+  // Hourglass control on: what the halo carries after the stress update, and the scalar part
+  // of it the mirrors refresh (the strain rate is a tensor, MirrorGhosts::refresh_symmetric_tensor).
+  std::vector<std::vector<double>*> stress_and_hourglass_fields_, stress_and_weight_fields_;
   bool lists_valid_ = false, keep_reference_ = false;
   long rebuilds_ = 0;
   double outflow_level_ = -1e300;
