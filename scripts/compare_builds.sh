@@ -74,10 +74,16 @@ fa, fb = last(a), last(b)
 if os.path.basename(fa) != os.path.basename(fb):
     sys.exit(f"different final steps: {os.path.basename(fa)} vs {os.path.basename(fb)}")
 with h5py.File(fa, "r") as ha, h5py.File(fb, "r") as hb:
-    if sorted(ha.keys()) != sorted(hb.keys()):
-        sys.exit(f"datasets differ: {sorted(ha.keys())} vs {sorted(hb.keys())}")
+    # A dataset only one build writes (a particle array added since) must hold one value
+    # throughout: the default it takes in every run that does not use it.
+    for h, other in ((ha, hb), (hb, ha)):
+        for k in sorted(set(h.keys()) - set(other.keys())):
+            x = np.asarray(h[k])
+            if x.size and np.any(x != x.flat[0]):
+                sys.exit(f"dataset {k} is written by one build only and is not constant")
+            print(f"  (dataset {k} written by one build only, constant {x.flat[0] if x.size else '-'})")
     worst, where = 0.0, ""
-    for k in ha.keys():
+    for k in sorted(set(ha.keys()) & set(hb.keys())):
         x, y = np.asarray(ha[k]), np.asarray(hb[k])
         if x.shape != y.shape:
             sys.exit(f"dataset {k} differs in shape")
@@ -89,7 +95,8 @@ with h5py.File(fa, "r") as ha, h5py.File(fb, "r") as hb:
                 worst, where = rel, k
     if where:
         sys.exit(f"datasets differ: largest relative difference {worst:.2e} (in {where})")
-    skip = {"version", "git", "options", "written_unix_time", "code_git", "code_version"}
+    # particle_layout names the arrays: the datasets were compared one by one above.
+    skip = {"version", "git", "options", "written_unix_time", "code_git", "code_version", "particle_layout"}
     for k in ha.attrs:
         if k in skip or k not in hb.attrs:
             continue

@@ -12,7 +12,7 @@ function(gransph_test name)
 endfunction()
 
 foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric
-        test_scenes test_stability)
+        test_scenes test_stability test_refinement)
   gransph_test(${t})
 endforeach()
 foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric
@@ -20,6 +20,10 @@ foreach(t test_kernels test_neighbours test_constitutive test_momentum test_colu
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 endforeach()
+# Refinement by zones, less the case that pins a known defect (label known-issue).
+add_test(NAME test_refinement COMMAND test_refinement --gtest_filter=-RefinementKnownIssue.*)
+add_test(NAME test_refinement_known_interface_stress COMMAND test_refinement --gtest_filter=RefinementKnownIssue.*)
+set_tests_properties(test_refinement test_refinement_known_interface_stress PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 # The stability suite, less the case that pins a known defect (below, label known-issue).
 add_test(NAME test_stability COMMAND test_stability --gtest_filter=-CurvedWallMode.*)
 add_test(NAME test_stability_known_curved_wall_mode COMMAND test_stability --gtest_filter=CurvedWallMode.*)
@@ -114,14 +118,15 @@ endif()
 # defect (doc/stability.md case 7, the jam at 3 particles across an outlet).
 set_tests_properties(test_kernels test_neighbours test_constitutive test_momentum test_bad_options test_layering
                      test_checkpoint test_scenes test_plot_scripts_name_missing_packages PROPERTIES LABELS unit)
-set_tests_properties(test_column_rest test_axisymmetric test_stability test_relaxation test_pressure_noise
+set_tests_properties(test_column_rest test_axisymmetric test_stability test_relaxation test_pressure_noise test_refinement
                      test_blowup_detected PROPERTIES LABELS validation)
 set_tests_properties(test_relaxation_parallel_2ranks test_relaxation_parallel_3ranks_oversubscribed
                      test_parallel_2ranks test_parallel_4ranks_oversubscribed test_checkpoint_2ranks
                      test_checkpoint_3ranks_oversubscribed PROPERTIES LABELS mpi)
 set_tests_properties(test_relaxation_cli test_inputs_run test_silo_restart test_checkpoint_cli test_checkpoint_xdmf
                      test_disk_full test_output_lock PROPERTIES LABELS "integration;mpi")
-set_tests_properties(test_stability_known_curved_wall_mode test_silo_stop PROPERTIES LABELS known-issue)
+set_tests_properties(test_stability_known_curved_wall_mode test_silo_stop test_refinement_known_interface_stress
+                     PROPERTIES LABELS known-issue)
 if(GRANSPH_PVPYTHON)
   set_tests_properties(test_snapshot_paraview PROPERTIES LABELS integration)
 endif()

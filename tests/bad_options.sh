@@ -33,6 +33,14 @@ check "belongs to -material_model drucker_prager, not elastic" -material_model e
 check -relax_wall_slip -relax -relax_wall_slip 3
 check -viscosity_hourglass -viscosity_hourglass -0.1
 check -viscosity_hourglass_elastic -viscosity_hourglass_elastic
+# Refinement zones: radii that do not nest, malformed lists, a centre where none is known.
+check -refine_radii -refine_radii 0.05,0.1 -refine_centre 0.1,0.05
+check -refine_radii -refine_radii 0.1,abc -refine_centre 0.1,0.05
+check -refine_centre -refine_radii 0.05
+check -refine_centre -refine_radii 0.05 -refine_centre 0.1,0.05,0.2
+check -refine_radii_outlet -refine_radii_outlet 1
+check -refine_band -refine_radii 0.05 -refine_centre 0.1,0.05 -refine_band -1
+check -refine_radii -refine_radii 0.05,0.04,0.03,0.02,0.01 -refine_centre 0.1,0.05
 check -relax_wall_slip -relax -relax_wall_slip 0.25 -wall_condition free_slip
 # An options file naming another that cannot be read: one line naming both, not PETSc's trace.
 printf -- "-options_file %s/missing_nested.opts\n" "$work" > "$work/outer.opts"

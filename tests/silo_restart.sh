@@ -2,7 +2,8 @@
 # A silo discharge interrupted by a checkpoint and restarted (on another rank count) ends in the
 # same state as the uninterrupted run: particles, discharged mass and the flow diagnostics.
 # Two cases: the plane-strain slot, and a small axisymmetric silo whose rings split as they
-# converge on the axis (new particles, new ids: they too must not depend on ranks or restarts).
+# converge on the axis and split again as they enter a refined zone around the outlet (new
+# particles, new ids: they too must not depend on ranks or restarts).
 set -u
 exe=$1
 src=$2
@@ -23,7 +24,7 @@ check_case() {
     echo "FAIL ($name): final particles differ after restart"; fail=1
   fi
   local f a b
-  for f in discharged_mass_kg residual_mass_kg rings_split; do
+  for f in discharged_mass_kg residual_mass_kg particles_split; do
     a=$(grep "^$f:" "$d/straight/summary.txt"); b=$(grep "^$f:" "$d/split/summary.txt")
     [ "$a" = "$b" ] || { echo "FAIL ($name): $a vs $b"; fail=1; }
   done
@@ -34,15 +35,15 @@ check_case() {
   awk -F, 'NR == 2 { m0 = $2 + $4 } NR > 1 { e = ($2 + $4 - m0) / m0; if (e < 0) e = -e; if (e > 1e-12) bad = 1 }
            END { exit bad }' "$d/straight/silo.csv" || { echo "FAIL ($name): mass balance broken in silo.csv"; fail=1; }
   grep -q "^discharged_mass_kg: [1-9]" "$d/straight/summary.txt" || { echo "FAIL ($name): nothing was discharged"; fail=1; }
-  echo "$name: $(grep discharged_mass_kg "$d/straight/summary.txt"), $(grep rings_split "$d/straight/summary.txt")"
+  echo "$name: $(grep discharged_mass_kg "$d/straight/summary.txt"), $(grep particles_split "$d/straight/summary.txt")"
 }
 
 check_case slot 2400 -options_file "$src/inputs/silo-plane-strain.opts" -particle_spacing 0.04 -silo_open_time 0.05 \
   -silo_particles_interval 0 -output_progress_every 100000
 check_case axisymmetric 2400 -options_file "$src/inputs/edinburgh-axi.opts" -silo_diameter 1.0 -silo_height 1.0 \
-  -silo_fill_height 0.8 -silo_outlet_width 0.3 -particle_spacing 0.025 -silo_open_time 0.02 \
+  -silo_fill_height 0.8 -silo_outlet_width 0.3 -particle_spacing 0.05 -refine_radii_outlet 1 -silo_open_time 0.02 \
   -silo_particles_interval 0 -checkpoint_every_wall_minutes 0 -output_progress_every 100000
-grep -q "^rings_split: [1-9]" "$work/axisymmetric/straight/summary.txt" || { echo "FAIL: no ring split in the axisymmetric case"; fail=1; }
+grep -q "^particles_split: [1-9]" "$work/axisymmetric/straight/summary.txt" || { echo "FAIL: no ring split in the axisymmetric case"; fail=1; }
 # A restart must keep every option that shaped the scene: a changed geometry is refused by name
 # (it used to run, reporting diagnostics of the new geometry on the old walls).
 slot_opts=(-options_file "$src/inputs/silo-plane-strain.opts" -particle_spacing 0.04 -silo_open_time 0.05

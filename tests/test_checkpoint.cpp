@@ -171,6 +171,27 @@ TEST(Checkpoint, RestartWithHourglassControlMatchesOneRankRun) {
   }
 }
 
+// Refinement: particles keep splitting as the collapsing column's toe runs into the zones, before
+// and after the checkpoint; a restart must split the same particles at the same steps with the
+// same new ids (the checkpoint carries each particle's level and the count of splits so far).
+TEST(Checkpoint, RestartWithRefinementMatchesOneRankRun) {
+  TempDir dir;
+  Settings s = test::small_column(2);
+  s.refine.radii = {0.06, 0.03};
+  s.refine.centre = {0.12, 0.0};
+  const int n = 100;
+  std::vector<double> reference;
+  if (rank_of(MPI_COMM_WORLD) == 0) reference = straight_run<Sim2>(s, MPI_COMM_SELF, 2 * n);
+  Clock clock;
+  const std::string path = run_and_checkpoint<Sim2>(s, MPI_COMM_WORLD, n, dir.path(), &clock);
+  EXPECT_GT(clock.split_count, 0) << "particles split before the checkpoint";
+  const auto state = restart_and_run<Sim2>(s, MPI_COMM_WORLD, path, n);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    EXPECT_GT(reference.size(), 0u);
+    EXPECT_TRUE(test::bitwise_equal(state, reference)) << "on " << size_of(MPI_COMM_WORLD) << " rank(s)";
+  }
+}
+
 TEST(Checkpoint, WrittenOnTwoRanksRestartsOnOtherRankCounts) {
   if (size_of(MPI_COMM_WORLD) < 2) GTEST_SKIP() << "needs 2 or more ranks";
   TempDir dir;

@@ -73,6 +73,15 @@ TEST(Parallel, ColumnCollapseBitIdenticalAcrossRankCounts3D) {
   check_rank_invariance<ThreeD, WendlandC2<3>>(s, 60);
 }
 
+// Refinement: the collapsing column's toe runs into a refined zone, so particles split while
+// they flow (the split's new ids and the per-pair smoothing lengths, on any number of ranks).
+TEST(Parallel, RefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
+  Settings s = test::small_column(2);
+  s.refine.radii = {0.06, 0.03};
+  s.refine.centre = {0.12, 0.0};
+  check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 200);
+}
+
 TEST(Parallel, HaloHoldsEveryParticleNearABoundaryExactlyOnce) {
   const Settings s = test::small_column(2);
   Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, world_rank()), MPI_COMM_WORLD);

@@ -88,7 +88,7 @@ inline Settings small_column(int dim = 2) {
 /// order, gathered on rank 0 (empty elsewhere).
 template <int D>
 std::vector<double> gathered_state(const ParticleSet<D>& ps, MPI_Comm comm) {
-  constexpr int cols = 1 + 2 * D + 1 + 6 + 1;
+  constexpr int cols = 1 + 2 * D + 1 + 6 + 1 + 2;
   std::vector<double> mine;
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     mine.push_back(static_cast<double>(ps.gid[i]));
@@ -97,6 +97,8 @@ std::vector<double> gathered_state(const ParticleSet<D>& ps, MPI_Comm comm) {
     mine.push_back(ps.rho[i]);
     for (int c = 0; c < 6; ++c) mine.push_back(ps.s[c][i]);
     mine.push_back(ps.plastic_strain[i]);
+    mine.push_back(ps.mass[i]);
+    mine.push_back(static_cast<double>(ps.level[i]));
   }
   std::vector<double> flat;
   for (const auto& r : gather_rows(mine, cols, comm)) flat.insert(flat.end(), r.begin(), r.end());

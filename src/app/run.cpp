@@ -158,6 +158,24 @@ class RunDriver {
     if (effective_artificial_stress(s) > 0.0)
       PetscPrintf(comm_, "  artificial stress: epsilon = %g, n = %ld\n", effective_artificial_stress(s),
                   s.artificial_stress_exponent);
+    if (sim_.refinement().active()) print_refinement();
+  }
+
+  /// The particles of each refinement level (the scene was refined as it was built).
+  void print_refinement() {
+    const int levels = sim_.refinement().levels();
+    std::vector<long long> counts(2 * (levels + 1), 0);  // material, then walls, per level
+    const auto& ps = sim_.particles();
+    for (std::size_t i = 0; i < ps.n_owned; ++i)
+      ++counts[(ps.kind[i] == Kind::Material ? 0 : levels + 1) + std::min<int>(ps.level[i], levels)];
+    MPI_Allreduce(MPI_IN_PLACE, counts.data(), static_cast<int>(counts.size()), MPI_LONG_LONG, MPI_SUM, comm_);
+    std::string material, walls;
+    for (int l = 0; l <= levels; ++l) {
+      material += (l ? " / " : "") + std::to_string(counts[l]);
+      walls += (l ? " / " : "") + std::to_string(counts[levels + 1 + l]);
+    }
+    PetscPrintf(comm_, "  refinement: %d level(s), dx = %g m down to %g m; material particles per level %s, walls %s\n",
+                levels, s_.spacing, std::ldexp(s_.spacing, -levels), material.c_str(), walls.c_str());
   }
 
   /// Dynamic relaxation to the state at rest (outlet closed) replaces the damped settling; the
@@ -404,7 +422,7 @@ class RunDriver {
                    "mean_neighbours: %.4g\npeak_memory_bytes_per_particle: %.4g\n"
                    "marginal_memory_bytes_per_particle: %.4g\nmemory_bytes_per_particle_state: %.4g\n"
                    "memory_bytes_per_particle_neighbour_lists: %.4g\nmemory_bytes_per_particle_cells: %.4g\n"
-                   "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\nrings_split: %lld\n",
+                   "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\nparticles_split: %lld\n",
                    Geo::name, s_.scene.c_str(), size_, sim_.step_count(), sim_.time(), out.stop_reason.c_str(),
                    out.wall_seconds, out.particle_steps_per_core_second,
                    static_cast<long long>(out.final_state.n_material), out.final_state.kinetic_energy,

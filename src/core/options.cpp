@@ -81,6 +81,33 @@ bool OptionReader::text(const char* name, const char* help, std::string& value) 
   return set;
 }
 
+bool OptionReader::reals(const char* name, const char* help, std::vector<double>& value, std::size_t max_count) {
+  std::string shown;
+  for (double v : value) {
+    if (!shown.empty()) shown += ',';
+    shown += format_number(v);
+  }
+  std::string text_value = shown;
+  if (!text(name, help, text_value)) return false;
+  std::vector<double> parsed;
+  const char* p = text_value.c_str();
+  while (true) {
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    if (end == p || !std::isfinite(v))
+      option_error(name, "expects numbers separated by commas (got '" + text_value + "')");
+    parsed.push_back(v);
+    p = end;
+    if (*p == '\0') break;
+    if (*p != ',') option_error(name, "expects numbers separated by commas (got '" + text_value + "')");
+    ++p;
+  }
+  if (parsed.size() > max_count)
+    option_error(name, std::to_string(parsed.size()) + " values given, at most " + std::to_string(max_count));
+  value = parsed;
+  return true;
+}
+
 bool OptionReader::choice_index(const char* name, const char* help, const std::vector<const char*>& names,
                                 int& index) {
   known_->push_back(name + 1);

@@ -39,6 +39,19 @@ std::vector<std::pair<std::string, std::string>> scene_shaping_options(const Set
       {"-wall_layers", std::to_string(s.wall_layers)},
       {"-material_density", num(s.material.density)},
   };
+  auto list = [&](const std::vector<double>& v) {
+    std::string out;
+    for (double x : v) {
+      if (!out.empty()) out += ',';
+      out += num(x);
+    }
+    return out;
+  };
+  if (s.refine.levels() > 0)
+    o.insert(o.end(), {{"-refine_radii", list(s.refine.radii)},
+                       {"-refine_radii_outlet", list(s.refine.radii_outlet)},
+                       {"-refine_centre", list(s.refine.centre)},
+                       {"-refine_band", num(s.refine.band)}});
   if (s.scene == "column") {
     o.insert(o.end(), {{"-column_length", num(s.column.length)},
                        {"-column_height", num(s.column.height)},
@@ -225,6 +238,19 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   r.real("-silo_monitor_interval", "Silo diagnostics interval and flow-rate window (s)", o.monitor_interval);
   r.real("-silo_particles_interval", "Interval of particle files for cross-sections, 0 = none (s)",
          o.particles_interval);
+  auto& z = s.refine;
+  r.reals("-refine_radii",
+          "Refinement zones: radius of each level's ball (disc in 2D) about -refine_centre, outermost first; "
+          "inside the k-th the spacing is dx/2^k (m)",
+          z.radii, 4);
+  r.reals("-refine_radii_outlet", "Silo: the refinement zones' radii in outlet widths, instead of -refine_radii (-)",
+          z.radii_outlet, 4);
+  r.reals("-refine_centre", "Centre of the refinement zones, one coordinate per axis; a silo's default: the "
+          "outlet's centre (m)", z.centre, 3);
+  r.real("-refine_band",
+         "Refinement: the smoothing length eases from one level's to the next over this many kernel supports of "
+         "the coarser level inside each zone's edge, 0 = a step (-)",
+         z.band);
   r.text("-restart", "Continue from a checkpoint file, or 'latest' in -output_dir", s.restart);
   r.integer("-checkpoint_every_steps", "Steps between checkpoints, 0 = off", s.checkpoint_every_steps);
   r.real("-checkpoint_every_time", "Simulated time between checkpoints, 0 = off (s)", s.checkpoint_every_time);
@@ -347,6 +373,39 @@ void validate_silo(const Settings& s) {
   if (o.diameter < 4.0 * dx) bad("-particle_spacing", fmt(dx) + " leaves fewer than four particles across the silo");
 }
 
+void validate_refinement(const Settings& s) {
+  const auto& z = s.refine;
+  if (!z.radii.empty() && !z.radii_outlet.empty())
+    bad("-refine_radii_outlet", "give the zones' radii once: -refine_radii (m) or -refine_radii_outlet (outlet widths)");
+  if (!z.radii_outlet.empty() && s.scene != "silo")
+    bad("-refine_radii_outlet", "measures the zones in outlet widths: a silo scene only (use -refine_radii)");
+  const bool by_outlet = !z.radii_outlet.empty();
+  const auto& radii = by_outlet ? z.radii_outlet : z.radii;
+  const char* name = by_outlet ? "-refine_radii_outlet" : "-refine_radii";
+  for (std::size_t k = 0; k < radii.size(); ++k) {
+    if (!(radii[k] > 0.0)) bad(name, fmt(radii[k]) + " must be > 0");
+    if (k > 0 && !(radii[k] < radii[k - 1]))
+      bad(name, "the zones nest: each radius must be smaller than the one before (" + fmt(radii[k]) + " after " +
+                    fmt(radii[k - 1]) + ")");
+  }
+  if (!(z.band >= 0.0 && z.band <= 10.0)) bad("-refine_band", fmt(z.band) + " is outside [0, 10]");
+  if (z.levels() == 0) {
+    if (!z.centre.empty()) bad("-refine_centre", "needs the zones' radii (-refine_radii)");
+    return;
+  }
+  if (!z.centre.empty() && static_cast<int>(z.centre.size()) != s.dim)
+    bad("-refine_centre", std::to_string(z.centre.size()) + " coordinates given for a " + std::to_string(s.dim) +
+                              "D scene");
+  if (z.centre.empty() && s.scene != "silo")
+    bad("-refine_centre", "is needed: only a silo has a default centre (its outlet)");
+  // The finest zone should hold a few of its own particles across.
+  const double finest = by_outlet ? radii.back() * s.silo.outlet_width : radii.back();
+  const double fine_dx = std::ldexp(s.spacing, -z.levels());
+  if (finest < 2.0 * fine_dx)
+    bad(name, "the finest zone (radius " + fmt(finest) + " m) is under two of its spacings (" + fmt(fine_dx) +
+                  " m) across");
+}
+
 }  // namespace
 
 void validate(const Settings& s) {
@@ -404,6 +463,7 @@ void validate(const Settings& s) {
   if (s.relax.wall_slip > 0.0 && s.wall != WallCondition::Coulomb)
     bad("-relax_wall_slip", "slides Coulomb walls only (-wall_condition coulomb)");
   if (s.scene == "silo") validate_silo(s);
+  validate_refinement(s);
   if (s.scene == "rings") {
     const auto& g = s.rings;
     if (s.dim != 2) bad("-scene_dim", "the rings scene is plane strain (-scene_dim 2)");

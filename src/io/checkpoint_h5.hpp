@@ -128,7 +128,8 @@ std::vector<std::string> field_names() {
   std::vector<std::pair<const void*, std::string>> known{{&ps.gid, "gid"},   {&ps.kind, "kind"},
                                                          {&ps.mass, "mass"}, {&ps.rho, "rho"},
                                                          {&ps.plastic_strain, "plastic_strain"},
-                                                         {&ps.marker, "marker"}};
+                                                         {&ps.marker, "marker"},
+                                                         {&ps.level, "level"}};
   for (int d = 0; d < D; ++d) {
     known.emplace_back(&ps.x[d], std::string("x_") + axes[d]);
     known.emplace_back(&ps.x_ref[d], std::string("xref_") + axes[d]);

@@ -37,7 +37,7 @@ const Field kFields[] = {
     {"velocity", "Float", 8, 3},     {"pressure", "Float", 8, 1},       {"von_mises", "Float", 8, 1},
     {"density", "Float", 8, 1},      {"plastic_strain", "Float", 8, 1}, {"marker", "Float", 8, 1},
     {"kind", "UChar", 1, 1},         {"rank", "Int", 4, 1},             {"gid", "Int", 8, 1},
-    {"stress", "Float", 8, 6},
+    {"stress", "Float", 8, 6},       {"level", "UChar", 1, 1},
 };
 
 void write_text_atomically(const std::string& path, const std::string& text) {
@@ -114,8 +114,8 @@ std::string write_snapshot(const std::string& dir, const ParticleSet<D>& ps, dou
     for (int c = 0; c < 6; ++c) stress[6 * i + c] = t[c];
   }
   // position, velocity (3 each), stress (6), pressure, von Mises, density, plastic strain, marker
-  // (8 bytes each), kind (1), rank (4), gid and connectivity (8 each)
-  h5::require_space(tmp, static_cast<double>(total) * (17 * 8 + 1 + 4 + 8 + 8), comm);
+  // (8 bytes each), kind and refinement level (1 each), rank (4), gid and connectivity (8 each)
+  h5::require_space(tmp, static_cast<double>(total) * (17 * 8 + 2 + 4 + 8 + 8), comm);
   int ok = 1;
   {
     h5::Id file = h5::create_parallel(tmp, comm);
@@ -138,6 +138,7 @@ std::string write_snapshot(const std::string& dir, const ParticleSet<D>& ps, dou
     ok &= h5::write_block(f, "gid", H5T_NATIVE_INT64, ps.gid.data(), n, offset, total);
     ok &= h5::write_block(f, "connectivity", H5T_NATIVE_INT64, connectivity.data(), n, offset, total);
     ok &= h5::write_block(f, "stress", H5T_NATIVE_DOUBLE, stress.data(), n, offset, total, 6);
+    ok &= h5::write_block(f, "level", H5T_NATIVE_UINT8, ps.level.data(), n, offset, total);
   }
   MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, comm);
   char err[512] = "";

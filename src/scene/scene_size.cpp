@@ -53,9 +53,9 @@ SceneSize estimate_scene_size(const Settings& s) {
 }
 
 double build_bytes_per_particle(int dim) {
-  // gid, kind, x, x_ref, v, n, mass, rho, six stresses, plastic strain, marker; doubled for the
-  // arrays' growth while the builder appends.
-  return 2.0 * (8 + 1 + 4 * dim * 8 + 2 * 8 + 6 * 8 + 2 * 8);
+  // gid, kind, x, x_ref, v, n, mass, rho, six stresses, plastic strain, marker, level; doubled
+  // for the arrays' growth while the builder appends.
+  return 2.0 * (8 + 1 + 4 * dim * 8 + 2 * 8 + 6 * 8 + 2 * 8 + 1);
 }
 
 double run_bytes_per_particle(int dim) { return dim == 3 ? 600.0 : 400.0; }

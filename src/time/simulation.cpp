@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "gransph/core/error.hpp"
 #include "gransph/core/log_events.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/scene/model.hpp"
@@ -42,12 +43,18 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
       decomp_(comm),
       ps_(std::move(scene.particles)),
       kernel_(settings.smoothing_length()),
-      geo_(Geo::for_smoothing_length(settings.smoothing_length())),
+      // The axis regularisation follows the finest smoothing length (the outlet's zone reaches the axis).
+      geo_(Geo::for_smoothing_length(std::ldexp(settings.smoothing_length(), -settings.refine.levels()))),
+      zones_(settings),
       walls_(settings),
       stress_update_(settings),
       pair_forces_(settings),
       integrator_(settings.gravity) {
   mirrors_ = MirrorGhosts<D>(mirror_axes(settings));
+  for (int a : mirrors_.axes())
+    if (!zones_.symmetric_about(a))
+      throw InputError("option -refine_centre: the model's mirror plane " + std::string(1, "xyz"[a]) +
+                       " = 0 must pass through the zones' centre (or use -model 3d)");
   // The fields each ghost refresh carries (the arrays are members of ps_: their addresses hold).
   for (auto& c : ps_.x) moving_fields_.push_back(&c);
   for (auto& c : ps_.v) moving_fields_.push_back(&c), wall_fields_.push_back(&c);
@@ -70,6 +77,9 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   scene_.n_wall = counts[1];
   scene_.fill_height = scene.fill_height;
   ps_.n_owned = ps_.size();
+  // The scene's walls and material inside the refinement zones split here, before the
+  // partition, so the ranks share the refined particles.
+  refine_particles();
   ps_.shrink_to_fit();
   check_state();
   LogScope ls(log_events().rebalance);
@@ -86,7 +96,7 @@ double Simulation<Geo, Kernel>::stable_dt() const {
     for (int d = 0; d < D; ++d) v2 += ps_.v[d][i] * ps_.v[d][i];
     vmax2 = std::max(vmax2, v2);
   }
-  const double h = kernel_.h;
+  const double h = zones_.active() ? kernel_.h * min_scale_ : kernel_.h;  // single rate: the finest h
   double dt = settings_.cfl * h / (settings_.material.wave_speed() + std::sqrt(vmax2));
   if (max_accel_ > 0.0) dt = std::min(dt, 0.25 * std::sqrt(h / max_accel_));
   // Exact minimum over ranks: every rank takes the same step.
@@ -100,7 +110,7 @@ void Simulation<Geo, Kernel>::step() {
   update_neighbours();
   {
     LogScope ls(ev.walls);
-    walls_.extrapolate(ps_, neighbours_, kernel_);
+    walls_.extrapolate(ps_, neighbours_, kernel_, scales());
   }
   {
     LogScope ls(ev.halo);
@@ -109,7 +119,7 @@ void Simulation<Geo, Kernel>::step() {
   dt_ = stable_dt();
   {
     LogScope ls(ev.rates);
-    material_steps_ += static_cast<double>(stress_update_.run(ps_, neighbours_, kernel_, geo_, dt_));
+    material_steps_ += static_cast<double>(stress_update_.run(ps_, neighbours_, kernel_, geo_, dt_, scales()));
   }
   {
     LogScope ls(ev.halo);
@@ -120,7 +130,7 @@ void Simulation<Geo, Kernel>::step() {
     LogScope ls(ev.forces);
     pair_forces_.run(ps_, neighbours_, kernel_, geo_, walls_.pair_params(),
                      stress_update_.keeps_strain_rate() ? &stress_update_.strain_rate() : nullptr,
-                     stress_update_.hourglass_weight().data());
+                     stress_update_.hourglass_weight().data(), scales());
   }
   {
     LogScope ls(ev.integrate);

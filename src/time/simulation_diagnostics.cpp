@@ -21,7 +21,7 @@ void Simulation<Geo, Kernel>::filter_and_measure_stress() {
   const bool measure = settings_.pressure_noise && (step_ + 1) % settings_.series_every == 0;
   if (!filter && !measure) return;
   LogScope ls(log_events().stress);
-  shepard_average_stress(ps_, neighbours_, kernel_, geo_, shepard_);
+  shepard_average_stress(ps_, neighbours_, kernel_, geo_, shepard_, scales());
   if (measure) {
     // Interior particles only (a full material neighbourhood): near a free surface or a wall the
     // one-sided average differs from a smooth linear field too, and that is not noise.

@@ -1,5 +1,7 @@
 #include "gransph/time/simulation.hpp"
 
+#include <algorithm>
+
 #include "gransph/core/log_events.hpp"
 #include "gransph/physics/kernels.hpp"
 
@@ -35,7 +37,10 @@ bool Simulation<Geo, Kernel>::moved_beyond_skin() const {
       const double dx = ps_.x[d][i] - ps_.x_ref[d][i];
       r2 += dx * dx;
     }
-    moved = r2 > half_skin * half_skin;
+    // Refined: each particle's own half skin, so a pair's two together stay within the skin
+    // of its list radius (scaled by the mean of the two scales).
+    const double limit = zones_.active() ? half_skin * list_scale(i) : half_skin;
+    moved = r2 > limit * limit;
   }
   MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_INT, MPI_MAX, comm_);
   return moved != 0;
@@ -51,6 +56,7 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
     for (int d = 0; d < D; ++d) ps_.x_ref[d] = ps_.x[d];
     remove_outflow();
     split_rings();
+    refine_particles();
   }
   {
     LogScope ls(ev.migrate);
@@ -68,8 +74,17 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
     LogScope ls(ev.neighbours);
     mirrors_.build(ps_, grid_, Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin));
     cells_.build(grid_, ps_);
+    if (zones_.active()) {
+      h_scale_.resize(ps_.size());
+      min_scale_ = 1.0;
+      for (std::size_t j = 0; j < ps_.size(); ++j) {
+        h_scale_[j] = list_scale(j);
+        if (j < ps_.n_owned) min_scale_ = std::min(min_scale_, h_scale_[j]);
+      }
+      MPI_Allreduce(MPI_IN_PLACE, &min_scale_, 1, MPI_DOUBLE, MPI_MIN, comm_);
+    }
     build_neighbour_list(ps_, cells_, Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin),
-                         neighbours_);
+                         neighbours_, scales());
   }
   lists_valid_ = true;
   keep_reference_ = false;
@@ -102,7 +117,8 @@ double Simulation<Geo, Kernel>::mean_neighbours() const {
         const std::size_t j = neighbours_.index[q];
         double r2 = 0.0;
         for (int d = 0; d < D; ++d) r2 += (ps_.x[d][i] - ps_.x[d][j]) * (ps_.x[d][i] - ps_.x[d][j]);
-        sums[0] += r2 < r2max;
+        const double s = zones_.active() ? 0.5 * (h_scale_[i] + h_scale_[j]) : 1.0;
+        sums[0] += r2 < r2max * s * s;
       }
     }
   MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);

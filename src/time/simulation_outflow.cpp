@@ -8,7 +8,8 @@
 
 #include "simulation_instances.hpp"
 
-// Particles that leave or split: outflow below the outlet, and axisymmetric ring splitting.
+// Particles that leave or split: outflow below the outlet, axisymmetric ring splitting, and
+// refinement's splitting into daughters (particles/refinement.hpp).
 
 namespace gransph {
 
@@ -45,39 +46,31 @@ void Simulation<Geo, Kernel>::remove_escaped_outflow() {
 template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::split_rings() {
   if constexpr (Geo::axisymmetric) {
-    const double dx = settings_.spacing, limit = settings_.ring_split_area * dx * dx;
-    if (limit <= 0.0) return;
+    if (settings_.ring_split_area <= 0.0) return;
+    // A ring's spacing is that of its refinement level (dx without refinement).
+    auto spacing = [&](std::size_t i) { return settings_.spacing * level_scale(ps_.level[i]); };
+    auto limit = [&](std::size_t i) { return settings_.ring_split_area * spacing(i) * spacing(i); };
     // The cross-section is the ring's planar mass over its density. Within half a spacing of
     // the axis a ring's section spans the axis and m / r no longer measures it.
     auto section = [&](std::size_t i) {
-      return ps_.mass[i] / (2.0 * std::numbers::pi * std::max(std::abs(ps_.x[0][i]), 0.5 * dx) * ps_.rho[i]);
+      return ps_.mass[i] / (2.0 * std::numbers::pi * std::max(std::abs(ps_.x[0][i]), 0.5 * spacing(i)) * ps_.rho[i]);
     };
     std::vector<std::size_t> parents;
     std::vector<std::int64_t> parent_ids;
     for (std::size_t i = 0; i < ps_.n_owned; ++i) {
       if (ps_.kind[i] != Kind::Material) continue;
-      if (section(i) > limit) {
+      if (section(i) > limit(i)) {
         parents.push_back(i);
         parent_ids.push_back(ps_.gid[i]);
       }
     }
-    // New ids follow the global order of the parents' ids: the same on any number of ranks.
-    int ranks = 1;
-    MPI_Comm_size(comm_, &ranks);
-    std::vector<int> counts(ranks), offsets(ranks, 0);
-    int mine = static_cast<int>(parents.size());
-    MPI_Allgather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
-    for (int k = 1; k < ranks; ++k) offsets[k] = offsets[k - 1] + counts[k - 1];
-    const int total = offsets[ranks - 1] + counts[ranks - 1];
+    const std::vector<std::int64_t> all = all_parent_ids(parent_ids);
+    const auto total = static_cast<std::int64_t>(all.size());
     if (total == 0) return;
-    std::vector<std::int64_t> all(total);
-    MPI_Allgatherv(parent_ids.data(), mine, MPI_INT64_T, all.data(), counts.data(), offsets.data(), MPI_INT64_T,
-                   comm_);
-    std::sort(all.begin(), all.end());
     // The scene's ids are 0 .. n_material + n_wall - 1; new ones follow, one per split so far.
     const std::int64_t first_id = scene_.n_material + scene_.n_wall + split_count_;
     for (std::size_t i : parents) {
-      const double r = ps_.x[0][i], area = section(i);
+      const double dx = spacing(i), r = ps_.x[0][i], area = section(i);
       // Halves side by side along the motion (converging flow stretches a ring along its path),
       // vertically when at rest or when a half would cross the axis.
       double e[2] = {0.0, 1.0};
@@ -102,6 +95,55 @@ void Simulation<Geo, Kernel>::split_rings() {
     }
     ps_.n_owned = ps_.size();
     split_count_ += total;
+  }
+}
+
+template <class Geo, class Kernel>
+std::vector<std::int64_t> Simulation<Geo, Kernel>::all_parent_ids(const std::vector<std::int64_t>& mine) const {
+  int ranks = 1;
+  MPI_Comm_size(comm_, &ranks);
+  std::vector<int> counts(ranks), offsets(ranks, 0);
+  int n = static_cast<int>(mine.size());
+  MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, comm_);
+  for (int k = 1; k < ranks; ++k) offsets[k] = offsets[k - 1] + counts[k - 1];
+  std::vector<std::int64_t> all(offsets[ranks - 1] + counts[ranks - 1]);
+  MPI_Allgatherv(mine.data(), n, MPI_INT64_T, all.data(), counts.data(), offsets.data(), MPI_INT64_T, comm_);
+  std::sort(all.begin(), all.end());
+  return all;
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::refine_particles() {
+  if (!zones_.active() || refinement_frozen_) return;
+  constexpr int kids = 1 << D;
+  // A particle may enter more than one zone between rebuilds (and the scene's walls and material
+  // start inside all of theirs): split level by level until every particle has its zone's.
+  for (int pass = 0; pass < zones_.levels(); ++pass) {
+    std::vector<std::size_t> parents;
+    std::vector<std::int64_t> parent_ids;
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      // By reference position: at a rebuild it is the position; at construction from a
+      // checkpoint it is where the particle was last refined, so nothing splits early.
+      std::array<double, D> p;
+      for (int d = 0; d < D; ++d) p[d] = ps_.x_ref[d][i];
+      if (ps_.level[i] < zones_.target_level(p)) {
+        parents.push_back(i);
+        parent_ids.push_back(ps_.gid[i]);
+      }
+    }
+    const std::vector<std::int64_t> all = all_parent_ids(parent_ids);
+    if (all.empty()) return;
+    // Daughter 0 keeps its parent's id; the others take new ones after every id so far, in the
+    // global order of their parents.
+    const std::int64_t first_id = scene_.n_material + scene_.n_wall + split_count_;
+    std::array<std::int64_t, kids - 1> ids;
+    for (std::size_t i : parents) {
+      const std::int64_t rank_of_parent = std::lower_bound(all.begin(), all.end(), ps_.gid[i]) - all.begin();
+      for (int k = 0; k < kids - 1; ++k) ids[k] = first_id + rank_of_parent * (kids - 1) + k;
+      split_particle<D, Geo::axisymmetric>(ps_, i, settings_.spacing, mirrors_.axes(), ids);
+    }
+    ps_.n_owned = ps_.size();
+    split_count_ += static_cast<std::int64_t>(all.size()) * (kids - 1);
   }
 }
 

@@ -32,6 +32,8 @@ class OptionReader {
   bool integer(const char* name, const char* text, long& value);
   bool flag(const char* name, const char* text, bool& value);
   bool text(const char* name, const char* help, std::string& value);
+  /// Comma-separated finite numbers, at most max_count of them ("0.5,0.25").
+  bool reals(const char* name, const char* help, std::vector<double>& value, std::size_t max_count);
   /// One of `names`; value is its index (an enum whose values follow the list).
   template <class E>
   bool choice(const char* name, const char* help, const std::vector<const char*>& names, E& value) {

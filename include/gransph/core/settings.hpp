@@ -4,6 +4,7 @@
 // them as an OptionSection. Everything else takes a Settings. Units are SI unless a name says
 // otherwise.
 #include <map>
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -110,6 +111,17 @@ struct RelaxSettings {
                                           // elastic settlement g H^2 / (2 c^2) (0: they stay)
 };
 
+/// Refinement by zones (doc/adaptive.md): nested balls (discs in 2D, rings' sections in the
+/// axisymmetric model) about a centre, outermost first; inside the k-th (k = 1, 2, ...) the
+/// spacing is dx 2^-k and the smoothing length h 2^-k. Off when no radii are given.
+struct RefinementSettings {
+  std::vector<double> radii;         // m, one per level, decreasing (-refine_radii)
+  std::vector<double> radii_outlet;  // silo: the same in outlet widths (-refine_radii_outlet)
+  std::vector<double> centre;        // m; empty: a silo's outlet centre (x offset, on the outlet plane)
+  double band = 2.0;                 // h eases to a zone's over this many supports of the coarser level
+  int levels() const { return static_cast<int>(std::max(radii.size(), radii_outlet.size())); }
+};
+
 struct Settings {
   int dim = 2;                            // 2: plane strain, 3: three-dimensional
   std::string scene = "column";          // column | silo | rings
@@ -166,6 +178,7 @@ struct Settings {
   SiloSettings silo;
   RelaxSettings relax;
   RingsSettings rings;
+  RefinementSettings refine;
 
   double smoothing_length() const { return h_ratio * spacing; }
   int effective_wall_layers() const;

@@ -28,9 +28,10 @@ struct NeighbourList {
 };
 
 namespace detail {
+// With `scale` (refined runs) the range of a pair is the radius times (s_i + s_j) / 2.
 template <int D, class F>
 void for_each_neighbour_in_range(const ParticleSet<D>& ps, const CellList<D>& cells, double r2max, std::size_t i,
-                                 F&& f) {
+                                 const double* scale, F&& f) {
   const bool wall = ps.kind[i] != Kind::Material;
   std::array<double, D> xi;
   for (int d = 0; d < D; ++d) xi[d] = ps.x_ref[d][i];
@@ -41,14 +42,21 @@ void for_each_neighbour_in_range(const ParticleSet<D>& ps, const CellList<D>& ce
       const double dx = xi[d] - ps.x_ref[d][j];
       r2 += dx * dx;
     }
-    if (r2 < r2max) f(j);
+    if (scale) {
+      const double s = 0.5 * (scale[i] + scale[j]);
+      if (r2 < r2max * s * s) f(j);
+    } else if (r2 < r2max) {
+      f(j);
+    }
   });
 }
 }  // namespace detail
 
+/// `scale` (refined runs, else null): each particle's smoothing-length scale; `radius` is then
+/// that of scale 1 and a pair's the radius times the mean of its scales.
 template <int D>
 void build_neighbour_list(const ParticleSet<D>& ps, const CellList<D>& cells, double radius,
-                          NeighbourList& nl) {
+                          NeighbourList& nl, const double* scale = nullptr) {
   const std::size_t n = ps.n_owned;
   const double r2max = radius * radius;
   // The lists are the largest structure of a run: size them to fit rather than let them grow
@@ -60,7 +68,7 @@ void build_neighbour_list(const ParticleSet<D>& ps, const CellList<D>& cells, do
     constexpr std::size_t stride = 16;
     std::size_t sampled = 0, found = 0;
     for (std::size_t i = 0; i < n; i += stride, ++sampled)
-      detail::for_each_neighbour_in_range(ps, cells, r2max, i, [&](std::size_t) { ++found; });
+      detail::for_each_neighbour_in_range(ps, cells, r2max, i, scale, [&](std::size_t) { ++found; });
     expect = sampled ? static_cast<std::size_t>(1.06 * static_cast<double>(found) * n / sampled) : 0;
   } else {
     expect = nl.index.size() + nl.index.size() / 32;
@@ -77,7 +85,7 @@ void build_neighbour_list(const ParticleSet<D>& ps, const CellList<D>& cells, do
   for (std::size_t i = 0; i < n; ++i) {
     nl.start[i] = static_cast<std::uint32_t>(nl.index.size());
     walls.clear();
-    detail::for_each_neighbour_in_range(ps, cells, r2max, i, [&](std::size_t j) {
+    detail::for_each_neighbour_in_range(ps, cells, r2max, i, scale, [&](std::size_t j) {
       (ps.kind[j] == Kind::Material ? nl.index : walls).push_back(static_cast<std::uint32_t>(j));
     });
     nl.first_wall[i] = static_cast<std::uint32_t>(nl.index.size());

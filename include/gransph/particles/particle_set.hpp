@@ -29,6 +29,7 @@ struct ParticleSet {
   std::array<std::vector<double>, 6> s;  // Cauchy stress [xx yy zz xy yz zx], tension positive (Pa)
   std::vector<double> plastic_strain;    // accumulated equivalent plastic shear strain (-)
   std::vector<double> marker;            // initial height, for level-marker colouring (m)
+  std::vector<std::uint8_t> level;       // refinement level: spacing dx 2^-level, smoothing length h 2^-level
 
   std::size_t size() const { return gid.size(); }
   std::size_t n_ghost() const { return size() - n_owned; }
@@ -81,6 +82,7 @@ struct ParticleSet {
     f(&ParticleSet::s);
     f(&ParticleSet::plastic_strain);
     f(&ParticleSet::marker);
+    f(&ParticleSet::level);
   }
 
  public:

@@ -11,6 +11,7 @@
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/artificial_stress.hpp"
+#include "gransph/physics/kernels.hpp"
 #include "gransph/core/lanes.hpp"
 #include "gransph/particles/particle_set.hpp"
 #include "gransph/physics/rates.hpp"
@@ -62,10 +63,12 @@ struct Forces {
 };
 
 // The optional terms are template switches, so the default pair loop carries no test for them.
-template <bool kArtificialStress, bool kShearFreeWalls, bool kHourglass, class Geo, class Kernel, int D = Geo::dim>
+// kRefined: per-particle smoothing lengths h s_j (`scale`, owned and ghosts), a pair's h the mean.
+template <bool kArtificialStress, bool kShearFreeWalls, bool kHourglass, bool kRefined, class Geo, class Kernel,
+          int D = Geo::dim>
 void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                          const ViscosityParams& visc, const ArtificialStressParams& art, bool wall_sums,
-                         const HourglassFields<D>& hourglass, Forces<D>& out) {
+                         const HourglassFields<D>& hourglass, const double* scale, Forces<D>& out) {
   const std::size_t n = ps.n_owned;
   for (int d = 0; d < D; ++d) {
     out.a[d].assign(n, 0.0);
@@ -127,6 +130,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     if constexpr (kArtificialStress)
       for (int k = 0; k < nc; ++k) ri[k] = R[k][i];
     const double rho_i = ps.rho[i], r_i = ps.x[0][i];
+    const double s_i = kRefined ? scale[i] : 1.0;
     // One partial sum per lane (core/lanes.hpp); lanes past the list's end contribute nothing.
     // Material neighbours, then wall neighbours: the wall-only sums (a_wall, n_wall) stay out
     // of the long first part.
@@ -149,10 +153,16 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
             r2 += xij[d] * xij[d];
             vdotx += (vi[d] - V[d][j]) * xij[d];
           }
-          const bool in = live && r2 < r2max;
           const double r = std::sqrt(r2);
-          const double F = in ? kern.F_inside(r) : 0.0;
-          const double mu = h * vdotx / (r2 + eps_h2);
+          // The pair's smoothing length h_ij = h s_ij (kernels.hpp); h itself unrefined.
+          const double s_ij = kRefined ? 0.5 * (s_i + scale[j]) : 1.0;
+          const double inv_s = kRefined ? 1.0 / s_ij : 1.0;  // = pair_inv_scale(s_i, s_j) exactly
+          const bool in = live && (kRefined ? r2 * inv_s * inv_s : r2) < r2max;
+          const double rs = kRefined ? r * inv_s : r;
+          const double F = !in ? 0.0 : kRefined ? kern.F_inside(rs) * gradient_scale_factor<D>(inv_s) : kern.F_inside(r);
+          const double h_ij = kRefined ? h * s_ij : h;
+          const double eps_ij = kRefined ? eps_h2 * s_ij * s_ij : eps_h2;
+          const double mu = h_ij * vdotx / (r2 + eps_ij);
           // Viscous term with the pair's mean ring; the stress term with the particles' own
           // masses (rings in axisymmetry: sigma/rho^2 was divided by 2 pi r above), so every pair
           // acts equally and oppositely.
@@ -172,7 +182,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
                     xij[1] * (xij[1] * E[3] + 2.0 * xij[2] * E[4]) + xij[2] * xij[2] * E[5];
             else
               xLx = xij[0] * (xij[0] * E[0] + 2.0 * xij[1] * E[1]) + xij[1] * xij[1] * E[2];
-            const double mu_hg = h * (vdotx - 0.5 * xLx) / (r2 + eps_h2);
+            const double mu_hg = h_ij * (vdotx - 0.5 * xLx) / (r2 + eps_ij);
             pi_ij -= hg_i * hg_weight[j] * mu_hg / (0.5 * (rho_i + rho_j) * geom.pair_ring(r_i, r_j));
           }
           const double mF = mass[j] * F;
@@ -195,7 +205,8 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
           }
           double fn = 0.0;
           if constexpr (kArtificialStress) {
-            const double f = (in ? kern.W_inside(r) : 0.0) * inv_w_dx;
+            // W(r; h_ij) / W(dx_ij; h_ij) = W(r / s; h) / W(dx; h): no scale factor.
+            const double f = (in ? kern.W_inside(rs) : 0.0) * inv_w_dx;
             // f^n as a product of 8 factors, each f or 1 by an exact 0/1 weight (n <= 8, settings):
             // arithmetic the lanes can share, with no test inside the lane loop.
             fn = 1.0;
@@ -212,7 +223,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
             if constexpr (wall) accw[a][l] += mF * t;
           }
           if constexpr (wall) {
-            const double w = in ? kern.W_inside(r) : 0.0;
+            const double w = !in ? 0.0 : kRefined ? kern.W_inside(rs) * kernel_scale_factor<D>(inv_s) : kern.W_inside(r);
             for (int d = 0; d < D; ++d) nw[d][l] += N[d][j] * w;
           }
         }
@@ -229,15 +240,20 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   }
 }
 
-/// `hourglass`: read where visc.hourglass > 0 and both its fields are given.
+/// `hourglass`: read where visc.hourglass > 0 and both its fields are given. `scale`: each
+/// particle's smoothing-length scale in a refined run, else null.
 template <class Geo, class Kernel, int D = Geo::dim>
 void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                     const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
-                    const HourglassFields<D>& hourglass, Forces<D>& out) {
+                    const HourglassFields<D>& hourglass, Forces<D>& out, const double* scale = nullptr) {
   const bool f = walls.friction;
+  auto with_scale = [&](auto art_on, auto shear_free, auto hourglass_on, auto refined) {
+    compute_forces_with<decltype(art_on)::value, decltype(shear_free)::value, decltype(hourglass_on)::value,
+                        decltype(refined)::value>(ps, nl, kernel, geo, visc, art, f, hourglass, scale, out);
+  };
   auto with = [&](auto art_on, auto shear_free, auto hourglass_on) {
-    compute_forces_with<decltype(art_on)::value, decltype(shear_free)::value, decltype(hourglass_on)::value>(
-        ps, nl, kernel, geo, visc, art, f, hourglass, out);
+    scale ? with_scale(art_on, shear_free, hourglass_on, std::true_type{})
+          : with_scale(art_on, shear_free, hourglass_on, std::false_type{});
   };
   auto with_walls = [&](auto art_on, auto hourglass_on) {
     walls.shear_free ? with(art_on, std::true_type{}, hourglass_on) : with(art_on, std::false_type{}, hourglass_on);

@@ -95,4 +95,20 @@ struct QuinticSpline {
   double F_inside(double r) const { return F(r); }
 };
 
+/// Per-particle smoothing lengths (refinement, doc/adaptive.md): particle i has h_i = h s_i and
+/// a pair the mean h_ij = h (s_i + s_j) / 2, so W_ij = W_ji and the pair forces stay equal and
+/// opposite. With s = h_ij / h and inv_s = 1 / s the kernel of a pair is the reference kernel at
+/// r / s: W(r; h s) = s^-D W(r / s; h) and F(r; h s) = s^-(D+2) F(r / s; h).
+template <int D>
+inline double kernel_scale_factor(double inv_s) {
+  return D == 2 ? inv_s * inv_s : inv_s * inv_s * inv_s;
+}
+template <int D>
+inline double gradient_scale_factor(double inv_s) {
+  const double i2 = inv_s * inv_s;
+  return D == 2 ? i2 * i2 : i2 * i2 * inv_s;
+}
+/// 1 / s_ij for scales s_i, s_j (the pair's h is their mean).
+inline double pair_inv_scale(double s_i, double s_j) { return 2.0 / (s_i + s_j); }
+
 }  // namespace gransph

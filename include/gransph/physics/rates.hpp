@@ -7,10 +7,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <type_traits>
 #include <vector>
 
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
+#include "gransph/physics/kernels.hpp"
 #include "gransph/core/lanes.hpp"
 
 namespace gransph {
@@ -68,9 +70,13 @@ bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, 
 /// can update the particle's stress in the same pass instead of storing the rates of all
 /// particles. It may write particle i's stress; particle i's density only if neither summation
 /// density nor the axisymmetric hoop factor is on (those read the neighbours' densities).
-template <bool summation, class Geo, class Kernel, class Visit, int D = Geo::dim>
+///
+/// `scale` (refined runs, else null): each particle's smoothing-length scale s_j (owned and
+/// ghosts); a pair's kernel is then the one at h (s_i + s_j) / 2 (kernels.hpp).
+template <bool summation, bool refined, class Geo, class Kernel, class Visit, int D = Geo::dim>
 void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
-                             bool correct, bool normalise, std::vector<double>& weights, Visit&& visit) {
+                             bool correct, bool normalise, const double* scale, std::vector<double>& weights,
+                             Visit&& visit) {
   const std::size_t n = ps.n_owned;
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   // The neighbours' volumes once per particle (owned and ghosts): no division in the pair loop.
@@ -85,6 +91,7 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
   const double *mass = ps.mass.data(), *rho = ps.rho.data(), *weight = weights.data();
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
+    const double s_i = refined ? scale[i] : 1.0;
     const double scale_i = geom.gradient_scale(ps.rho[i], ps.x[0][i]);
     const double hoop_i = 1.0 / (geom.ring(ps.x[0][i]) * ps.rho[i] * ps.rho[i]);
     std::array<double, D> xi, vi;
@@ -107,11 +114,15 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
           xij[d] = xi[d] - X[d][j];
           r2 += xij[d] * xij[d];
         }
-        const bool in = live && r2 < r2max;
         const double r = std::sqrt(r2);
-        const double F = in ? kern.F_inside(r) : 0.0;
+        double inv_s = 1.0;
+        if constexpr (refined) inv_s = pair_inv_scale(s_i, scale[j]);
+        const bool in = live && (refined ? r2 * inv_s * inv_s : r2) < r2max;
+        const double rs = refined ? r * inv_s : r;
+        const double F = !in ? 0.0 : refined ? kern.F_inside(rs) * gradient_scale_factor<D>(inv_s) : kern.F_inside(r);
         if constexpr (summation || Geo::axisymmetric) {
-          const double mw = in ? geom.pair_mass(mass[j], X[0][j]) * kern.W_inside(r) : 0.0;
+          const double w = refined ? kern.W_inside(rs) * kernel_scale_factor<D>(inv_s) : kern.W_inside(r);
+          const double mw = in ? geom.pair_mass(mass[j], X[0][j]) * w : 0.0;
           rho_l[l] += mw;
           unity_l[l] += mw / rho[j];
         }
@@ -131,7 +142,8 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
     for (int c = 0; c < D * D; ++c) g[c] = sum_lanes(gl[c]);
     for (int a = 0; a < D; ++a)
       for (int b = 0; b < D; ++b) m[a * D + b] = b >= a ? sum_lanes(ml[a * D + b]) : sum_lanes(ml[b * D + a]);
-    const double rho_self = summation || Geo::axisymmetric ? geom.pair_mass(ps.mass[i], ps.x[0][i]) * self_w : 0.0;
+    const double w_self = refined ? self_w * kernel_scale_factor<D>(1.0 / s_i) : self_w;
+    const double rho_self = summation || Geo::axisymmetric ? geom.pair_mass(ps.mass[i], ps.x[0][i]) * w_self : 0.0;
     const double rho_sum = rho_self + sum_lanes(rho_l);
     const double unity = rho_self / ps.rho[i] + sum_lanes(unity_l);
     const double hoop = sum_lanes(hoop_l);
@@ -147,7 +159,7 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
     if constexpr (Geo::axisymmetric) {
       // A particle with an incomplete neighbourhood (free surface, a falling stream) gets a
       // poor discrete factor; keep it within a band around 1/(rho r).
-      const double analytic = 1.0 / (ps.rho[i] * std::max(std::abs(ps.x[0][i]), 0.1 * kernel.h));
+      const double analytic = 1.0 / (ps.rho[i] * std::max(std::abs(ps.x[0][i]), 0.1 * kernel.h * s_i));
       // At a free surface (kernel sum below 0.9; 0.5-0.6 on a flat one) the hoop terms fade
       // out. There the pair sum is one-sided and pushes a compressed ring off the surface, and a
       // full hoop force would balance it: a ring on the inner face of a flow channel then
@@ -162,15 +174,20 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
 // The summation density is a template switch, so the continuity default carries no test for it.
 template <class Geo, class Kernel, class Visit, int D = Geo::dim>
 void visit_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo, bool correct,
-                 bool summation, bool normalise, std::vector<double>& weights, Visit&& visit) {
-  summation ? for_each_particle_rates<true>(ps, nl, kernel, geo, correct, normalise, weights, visit)
-            : for_each_particle_rates<false>(ps, nl, kernel, geo, correct, normalise, weights, visit);
+                 bool summation, bool normalise, std::vector<double>& weights, Visit&& visit,
+                 const double* scale = nullptr) {
+  auto with = [&](auto sum, auto refined) {
+    for_each_particle_rates<decltype(sum)::value, decltype(refined)::value>(ps, nl, kernel, geo, correct, normalise,
+                                                                            scale, weights, visit);
+  };
+  auto with_scale = [&](auto sum) { scale ? with(sum, std::true_type{}) : with(sum, std::false_type{}); };
+  summation ? with_scale(std::true_type{}) : with_scale(std::false_type{});
 }
 
 /// The rates of every owned material particle, stored.
 template <class Geo, class Kernel, int D = Geo::dim>
 void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
-                   bool correct, bool summation, Rates<D>& out, bool normalise = false) {
+                   bool correct, bool summation, Rates<D>& out, bool normalise = false, const double* scale = nullptr) {
   const std::size_t n = ps.n_owned;
   out.grad_v.resize(n);
   if (summation) out.rho_sum.resize(n);
@@ -180,7 +197,7 @@ void compute_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kern
                      out.grad_v[i] = r.grad_v;
                      if (summation) out.rho_sum[i] = r.rho_sum;
                      if constexpr (Geo::axisymmetric) out.hoop[i] = r.hoop;
-                   });
+                   }, scale);
 }
 
 }  // namespace gransph

@@ -11,6 +11,7 @@
 
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
+#include "gransph/physics/kernels.hpp"
 
 namespace gransph {
 
@@ -20,9 +21,10 @@ struct ShepardAverage {
   std::vector<double> completeness;      // sum_j V_j W_ij: 1 with a full material neighbourhood
 };
 
+/// `scale`: each particle's smoothing-length scale in a refined run (kernels.hpp), else null.
 template <class Geo, class Kernel, int D = Geo::dim>
 void shepard_average_stress(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
-                            ShepardAverage<D>& out) {
+                            ShepardAverage<D>& out, const double* scale = nullptr) {
   const std::size_t n = ps.n_owned;
   for (auto& c : out.s) c.assign(n, 0.0);
   out.completeness.assign(n, 0.0);
@@ -30,7 +32,7 @@ void shepard_average_stress(const ParticleSet<D>& ps, const NeighbourList& nl, c
   const double w0 = kernel.W(0.0);
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
-    double vi = geo.pair_mass(ps.mass[i], ps.x[0][i]) / ps.rho[i] * w0;
+    double vi = geo.pair_mass(ps.mass[i], ps.x[0][i]) / ps.rho[i] * (scale ? w0 * kernel_scale_factor<D>(1.0 / scale[i]) : w0);
     double sum[6], weight = vi;
     for (int c = 0; c < 6; ++c) sum[c] = vi * ps.s[c][i];
     for (std::uint32_t q = nl.start[i]; q < nl.start[i + 1]; ++q) {
@@ -38,8 +40,10 @@ void shepard_average_stress(const ParticleSet<D>& ps, const NeighbourList& nl, c
       if (ps.kind[j] != Kind::Material) continue;
       double r2 = 0.0;
       for (int d = 0; d < D; ++d) r2 += (ps.x[d][i] - ps.x[d][j]) * (ps.x[d][i] - ps.x[d][j]);
-      if (r2 >= r2max) continue;
-      const double w = geo.pair_mass(ps.mass[j], ps.x[0][j]) / ps.rho[j] * kernel.W(std::sqrt(r2));
+      const double inv_s = scale ? pair_inv_scale(scale[i], scale[j]) : 1.0;
+      if (r2 * inv_s * inv_s >= r2max) continue;
+      const double kw = scale ? kernel.W(std::sqrt(r2) * inv_s) * kernel_scale_factor<D>(inv_s) : kernel.W(std::sqrt(r2));
+      const double w = geo.pair_mass(ps.mass[j], ps.x[0][j]) / ps.rho[j] * kw;
       weight += w;
       for (int c = 0; c < 6; ++c) sum[c] += w * ps.s[c][j];
     }

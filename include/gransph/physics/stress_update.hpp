@@ -28,8 +28,10 @@ class StressUpdate {
         elastic_only_(s.viscosity_hourglass_elastic) {}
 
   /// Advance density and stress of the owned material particles over dt (ghosts current).
-  /// Returns the number of particles updated.
-  std::size_t run(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo, double dt) {
+  /// Returns the number of particles updated. `scale`: the particles' smoothing-length scales
+  /// in a refined run, else null.
+  std::size_t run(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo, double dt,
+                  const double* scale = nullptr) {
     // Summation density and the hoop factor read the neighbours' densities: the new ones wait.
     const bool defer_density = density_.summation() || Geo::axisymmetric;
     if (defer_density) next_rho_.resize(ps.n_owned);
@@ -70,7 +72,7 @@ class StressUpdate {
       ps.plastic_strain[i] += plastic;
       if (keep_strain_rate_ && elastic_only_) hourglass_weight_[i] = plastic > 0.0 ? 0.0 : 1.0;
       for (int c = 0; c < 6; ++c) ps.s[c][i] = s[c];
-    });
+    }, scale);
     if (defer_density)
       for (std::size_t i = 0; i < ps.n_owned; ++i)
         if (ps.kind[i] == Kind::Material) ps.rho[i] = next_rho_[i];

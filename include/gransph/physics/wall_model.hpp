@@ -18,9 +18,11 @@ class WallModel {
         pairs_{s.wall_pair_shear_free && s.wall != WallCondition::NoSlip, s.wall == WallCondition::Coulomb} {}
 
   /// Wall particles take the kernel-weighted stress and velocity of the material around them.
+  /// `scale`: the particles' smoothing-length scales in a refined run, else null.
   template <int D, class Kernel>
-  void extrapolate(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel) const {
-    extrapolate_to_walls(ps, nl, kernel, condition_, gravity_, rho0_, bulk_modulus_);
+  void extrapolate(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
+                   const double* scale = nullptr) const {
+    extrapolate_to_walls(ps, nl, kernel, condition_, gravity_, rho0_, bulk_modulus_, scale);
   }
 
   /// How the force pass treats wall pairs.

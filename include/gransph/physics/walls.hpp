@@ -15,12 +15,15 @@
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
 #include "gransph/physics/forces.hpp"
+#include "gransph/physics/kernels.hpp"
 
 namespace gransph {
 
+/// `scale`: each particle's smoothing-length scale in a refined run (kernels.hpp), else null.
 template <int D, class Kernel>
 void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
-                          WallCondition condition, double gravity, double rho0, double bulk_modulus) {
+                          WallCondition condition, double gravity, double rho0, double bulk_modulus,
+                          const double* scale = nullptr) {
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   for (std::size_t w = 0; w < ps.n_owned; ++w) {
     if (ps.kind[w] != Kind::Wall) continue;
@@ -34,8 +37,9 @@ void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Ker
         const double dx = ps.x[d][w] - ps.x[d][f];
         r2 += dx * dx;
       }
-      if (r2 >= r2max) continue;
-      const double W = kernel.W(std::sqrt(r2));
+      const double inv_s = scale ? pair_inv_scale(scale[w], scale[f]) : 1.0;
+      if (r2 * inv_s * inv_s >= r2max) continue;
+      const double W = scale ? kernel.W(std::sqrt(r2) * inv_s) * kernel_scale_factor<D>(inv_s) : kernel.W(std::sqrt(r2));
       sum_w += W;
       for (int c = 0; c < 6; ++c) sig[c] += ps.s[c][f] * W;
       for (int d = 0; d < D; ++d) vel[d] += ps.v[d][f] * W;

@@ -23,6 +23,13 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm, const Relaxat
   const auto t0 = std::chrono::steady_clock::now();
   const char* sph = relax_detail::sph_ts_type();
   using relax_detail::ok;
+  // The unknowns below are keyed by the ids that exist now: no refinement splits (the scene was
+  // refined when it was built) until the bed is relaxed.
+  struct Unfreeze {
+    Sim& sim;
+    ~Unfreeze() { sim.freeze_refinement(false); }
+  } unfreeze{sim};
+  sim.freeze_refinement(true);
 
   // Scales: |m g| over the material, and M g H for the kinetic energy.
   const auto& ps0 = sim.particles();

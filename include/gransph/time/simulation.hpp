@@ -21,6 +21,7 @@
 #include "gransph/physics/stress_filter.hpp"
 #include "gransph/physics/stress_update.hpp"
 #include "gransph/physics/wall_model.hpp"
+#include "gransph/particles/refinement.hpp"
 #include "gransph/particles/run_state.hpp"
 #include "gransph/scene/run_view.hpp"
 #include "gransph/scene/scene.hpp"
@@ -172,8 +173,13 @@ class Simulation {
   /// Repartition if the imbalance exceeds the threshold; returns particles moved (0: none).
   std::int64_t rebalance_if_needed();
   std::int64_t rebalance_count() const { return rebalances_; }
-  /// Rings split so far (axisymmetric; all ranks).
+  /// Particles created by splits so far (rings split in two, refinement's daughters; all ranks).
   std::int64_t split_count() const { return split_count_; }
+  /// The refinement zones (inactive in a uniform run).
+  const RefinementZones<D>& refinement() const { return zones_; }
+  /// Hold the particle count fixed (no refinement splits) while frozen: dynamic relaxation keys
+  /// its unknowns by the ids that exist when it starts. The scene is refined at construction.
+  void freeze_refinement(bool frozen) { refinement_frozen_ = frozen; }
   const Scene<D>& scene_info() const { return scene_; }
   /// Material particle-steps done by all ranks since construction (collective): the work
   /// measure of throughput figures.
@@ -234,6 +240,21 @@ class Simulation {
   /// Axisymmetric: split each ring whose cross-section has grown beyond -ring_split_area dx^2
   /// (a ring moving towards the axis keeps its mass while its circumference shrinks) in two.
   void split_rings();
+  /// Refinement: split every owned particle coarser than its zone asks into 2^D daughters
+  /// (particles/refinement.hpp), until none is. Mass and momentum are kept exactly.
+  void refine_particles();
+  /// The global order of the split parents' ids: new ids follow it, on any number of ranks.
+  std::vector<std::int64_t> all_parent_ids(const std::vector<std::int64_t>& mine) const;
+  public:
+  /// Refined runs: particle j's smoothing-length scale, from its reference position as every list
+  /// is built (the same on any rank), and never below its own level's (it splits only at rebuilds).
+  double list_scale(std::size_t j) const {
+    std::array<double, D> p;
+    for (int d = 0; d < D; ++d) p[d] = ps_.x_ref[d][j];
+    return std::max(zones_.scale_at(p), level_scale(ps_.level[j]));
+  }
+  /// Per-particle smoothing-length scales for the pair passes: null in a uniform run.
+  const double* scales() const { return zones_.active() ? h_scale_.data() : nullptr; }
   /// Stage: neighbour lists rebuilt if stale, else ghosts moved with their owners.
   void update_neighbours();
   /// Refresh ghost fields from their owners (MPI) and mirror images from their sources.
@@ -269,6 +290,10 @@ class Simulation {
   std::function<bool(const std::array<double, D>&)> outside_container_;
   Kernel kernel_;
   Geo geo_;
+  RefinementZones<D> zones_;
+  std::vector<double> h_scale_;  // refined runs: 2^-level of every particle (owned, ghosts, mirrors)
+  double min_scale_ = 1.0;       // refined runs: the finest scale of any particle (all ranks)
+  bool refinement_frozen_ = false;
   // The stages of a step.
   WallModel walls_;
   StressUpdate<Geo, Kernel> stress_update_;

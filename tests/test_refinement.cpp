@@ -1,0 +1,278 @@
+// Refinement by zones (doc/adaptive.md): the split of one particle keeps mass and momentum
+// exactly and lays its daughters on the lattice of half its spacing; pair forces between
+// particles of different smoothing lengths stay equal and opposite; a column at rest with a
+// refined zone in its middle keeps sigma_v = rho0 g (H - z) across the zones' interfaces.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <map>
+#include <set>
+
+#include "gransph/geometry/dimension.hpp"
+#include "gransph/particles/refinement.hpp"
+#include "gransph/physics/kernels.hpp"
+#include "gransph/scene/column.hpp"
+#include "gransph/time/simulation.hpp"
+#include "test_support.hpp"
+
+using namespace gransph;
+
+namespace {
+
+template <int D>
+ParticleSet<D> one_particle(Kind kind, const std::array<double, D>& x, double mass, double rho) {
+  ParticleSet<D> ps;
+  ps.push_back(7, kind, x, mass, rho, x[D - 1]);
+  for (int d = 0; d < D; ++d) ps.v[d][0] = 0.3 + 0.1 * d;
+  for (int c = 0; c < 6; ++c) ps.s[c][0] = -1000.0 * (c + 1);
+  ps.plastic_strain[0] = 0.01;
+  ps.n_owned = 1;
+  return ps;
+}
+
+template <int D>
+std::array<std::int64_t, (1 << D) - 1> new_ids() {
+  std::array<std::int64_t, (1 << D) - 1> ids;
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = 100 + static_cast<std::int64_t>(k);
+  return ids;
+}
+
+template <int D>
+void check_cartesian_split() {
+  const double dx = 0.02, rho = 2000.0, m = rho * std::pow(dx, D);
+  std::array<double, D> x{};
+  for (int d = 0; d < D; ++d) x[d] = 0.31 + 0.07 * d;
+  auto ps = one_particle<D>(Kind::Material, x, m, rho);
+  split_particle<D, false>(ps, 0, dx, {}, new_ids<D>());
+  ASSERT_EQ(ps.size(), std::size_t{1} << D);
+  double mass = 0.0;
+  std::array<double, D> momentum{}, centre{};
+  std::set<std::int64_t> ids;
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    mass += ps.mass[k];
+    for (int d = 0; d < D; ++d) momentum[d] += ps.mass[k] * ps.v[d][k], centre[d] += ps.mass[k] * ps.x[d][k];
+    ids.insert(ps.gid[k]);
+    EXPECT_EQ(ps.level[k], 1);
+    EXPECT_EQ(ps.rho[k], rho);
+    EXPECT_EQ(ps.s[2][k], -3000.0);
+    EXPECT_EQ(ps.plastic_strain[k], 0.01);
+    // On the lattice of half the spacing: a quarter spacing from the centre along every axis.
+    for (int d = 0; d < D; ++d) EXPECT_NEAR(std::abs(ps.x[d][k] - x[d]), 0.25 * dx, 1e-15);
+    EXPECT_NEAR(ps.marker[k], ps.x[D - 1][k], 1e-15) << "marker: the daughter's initial height";
+  }
+  EXPECT_EQ(ids.size(), ps.size());
+  EXPECT_EQ(mass, m) << "mass kept to the last bit";
+  for (int d = 0; d < D; ++d) {
+    EXPECT_EQ(momentum[d], m * (0.3 + 0.1 * d)) << "momentum kept to the last bit, axis " << d;
+    EXPECT_NEAR(centre[d] / mass, x[d], 1e-15) << "centre of mass";
+  }
+}
+
+}  // namespace
+
+TEST(Refinement, SplitKeepsMassMomentumAndCentrePlaneStrain) { check_cartesian_split<2>(); }
+TEST(Refinement, SplitKeepsMassMomentumAndCentre3D) { check_cartesian_split<3>(); }
+
+TEST(Refinement, RingSplitKeepsMassAndEachDaughtersSection) {
+  const double dx = 0.02, rho = 2000.0, r = 0.05;
+  const double m = rho * dx * dx * 2.0 * std::numbers::pi * r;
+  auto ps = one_particle<2>(Kind::Material, {r, 0.4}, m, rho);
+  split_particle<2, true>(ps, 0, dx, {0}, new_ids<2>());
+  ASSERT_EQ(ps.size(), 4u);
+  double mass = 0.0, momentum = 0.0;
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    mass += ps.mass[k];
+    momentum += ps.mass[k] * ps.v[1][k];
+    const double section = ps.mass[k] / (2.0 * std::numbers::pi * ps.x[0][k] * ps.rho[k]);
+    EXPECT_NEAR(section, 0.25 * dx * dx, 1e-12 * dx * dx) << "each ring a quarter of the section";
+  }
+  EXPECT_NEAR(mass, m, 1e-15 * m);
+  EXPECT_NEAR(momentum, m * ps.v[1][0], 1e-15 * m);
+}
+
+TEST(Refinement, WallDaughtersStayOnTheLayersParallelToTheirWall) {
+  // A wall particle of an inclined wall (normal at 30 degrees from vertical): its daughters lie at
+  // a quarter spacing on either side of its layer, along the normal, wherever the normal points.
+  const double dx = 0.02, a = 30.0 * std::numbers::pi / 180.0;
+  const std::array<double, 3> n{std::sin(a) * std::cos(0.4), std::sin(a) * std::sin(0.4), std::cos(a)};
+  auto ps = one_particle<3>(Kind::Wall, {0.1, 0.2, 0.3}, 1.0, 2000.0);
+  for (int d = 0; d < 3; ++d) ps.n[d][0] = n[d];
+  split_particle<3, false>(ps, 0, dx, {}, new_ids<3>());
+  int above = 0;
+  for (std::size_t k = 0; k < ps.size(); ++k) {
+    double depth = 0.0, off2 = 0.0;
+    const double x0[3] = {0.1, 0.2, 0.3};
+    for (int d = 0; d < 3; ++d) depth += (ps.x[d][k] - x0[d]) * n[d], off2 += std::pow(ps.x[d][k] - x0[d], 2);
+    EXPECT_NEAR(std::abs(depth), 0.25 * dx, 1e-15);
+    EXPECT_NEAR(std::sqrt(off2), 0.25 * dx * std::sqrt(3.0), 1e-15);
+    above += depth > 0.0;
+    EXPECT_EQ(ps.n[2][k], n[2]);
+  }
+  EXPECT_EQ(above, 4);
+}
+
+TEST(Refinement, ZonesNestAndASlotIsRefinedAlongItsLength) {
+  Settings s;
+  s.dim = 3;
+  s.scene = "silo";
+  s.silo.shape = SiloShape::Box;
+  s.silo.outlet = OutletShape::Slot;
+  s.silo.outlet_width = 0.2;
+  s.refine.radii_outlet = {2.0, 1.0};
+  RefinementZones<3> z(s);
+  ASSERT_EQ(z.levels(), 2);
+  EXPECT_EQ(z.target_level({0.1, 5.0, 0.1}), 2);  // along the slot, y is not measured
+  EXPECT_EQ(z.target_level({0.3, 0.0, 0.0}), 1);
+  EXPECT_EQ(z.target_level({0.0, 0.0, 0.41}), 0);
+}
+
+namespace {
+
+/// A free plane-strain block at rest, no gravity, walls far away, with a refined zone in its
+/// middle and a random velocity field: the pair forces are then the only forces.
+template <class Geo, class Kernel>
+void check_momentum_with_refinement(double hourglass) {
+  constexpr int D = Geo::dim;
+  Settings s = test::confined_column(D, D == 2 ? 0.01 : 0.02);
+  s.column.domain_length = 1.0;
+  s.column.height = D == 2 ? 0.3 : 0.2;
+  s.gravity = 0.0;
+  s.viscosity_hourglass = hourglass;
+  s.refine.radii = {0.07};
+  s.refine.centre = D == 2 ? std::vector<double>{0.1, 0.15} : std::vector<double>{0.1, 0.1, 0.1};
+  Scene<D> scene = build_column<D>(s, 0);
+  // Remove the walls so nothing external acts; keep the material.
+  ParticleSet<D> only;
+  for (std::size_t i = 0; i < scene.particles.size(); ++i)
+    if (scene.particles.kind[i] == Kind::Material) only.push_back_from(scene.particles, i);
+  only.n_owned = only.size();
+  for (std::size_t i = 0; i < only.size(); ++i)
+    for (int d = 0; d < D; ++d) only.v[d][i] = 0.05 * std::sin(37.0 * i + 11.0 * d);
+  scene.particles = std::move(only);
+  scene.n_wall = 0;
+  Simulation<Geo, Kernel> sim(s, std::move(scene), MPI_COMM_SELF);
+  for (int k = 0; k < 20; ++k) sim.step();
+  const auto& ps = sim.particles();
+  int fine = 0;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) fine += ps.level[i] == 1;
+  ASSERT_GT(fine, 10) << "the zone holds refined particles";
+  std::array<double, D> f{}, scale{};
+  const auto& a = sim.last_acceleration();
+  for (std::size_t i = 0; i < ps.n_owned; ++i)
+    for (int d = 0; d < D; ++d) {
+      f[d] += ps.mass[i] * a[d][i];
+      scale[d] += std::abs(ps.mass[i] * a[d][i]);
+    }
+  for (int d = 0; d < D; ++d) {
+    std::printf("refined block: axis %d, |sum m a| / sum |m a| = %.3g\n", d, std::abs(f[d]) / scale[d]);
+    EXPECT_LT(std::abs(f[d]), 1e-12 * scale[d]) << "pair forces equal and opposite, axis " << d;
+  }
+}
+
+}  // namespace
+
+TEST(Refinement, PairForcesStayEqualAndOppositePlaneStrain) {
+  check_momentum_with_refinement<PlaneStrain, WendlandC2<2>>(0.0);
+}
+TEST(Refinement, PairForcesStayEqualAndOppositeWithHourglassControl3D) {
+  check_momentum_with_refinement<ThreeD, WendlandC2<3>>(0.5);
+}
+
+namespace {
+
+struct RestStats {
+  int coarse = 0, fine = 0;
+  double median = 0.0, p90 = 0.0, worst = 0.0;  // |sigma_v / (rho0 g depth) - 1| over interior particles
+  double worst_layer = 0.0;                      // the same of each horizontal layer's mean
+  double max_speed = 0.0, limit_speed = 0.0, mass = 0.0, bed = 0.0;
+};
+
+/// The frictionless column at rest of test_column_rest.cpp with a refined zone (half the
+/// spacing) in its middle, damped to equilibrium.
+template <class Geo, class Kernel>
+RestStats refined_column_at_rest(double spacing, double t_end, double zone_radius) {
+  constexpr int D = Geo::dim;
+  Settings s = test::confined_column(D, spacing);
+  s.damping = 250.0;
+  s.refine.radii = {zone_radius};
+  s.refine.centre = D == 2 ? std::vector<double>{0.1, 0.25} : std::vector<double>{0.1, 0.1, 0.25};
+  Simulation<Geo, Kernel> sim(s, build_column<D>(s, 0), MPI_COMM_SELF);
+  while (sim.time() < t_end) sim.step();
+  const auto& ps = sim.particles();
+  const double g = s.gravity, rho0 = s.material.density, H = s.column.height;
+  const double support = Kernel::support * s.smoothing_length();
+  const double margin = 2.0 * support;
+  RestStats out;
+  std::vector<double> errors;
+  std::map<long, std::pair<double, int>> layers;  // by height in fine spacings: (sum of ratios, count)
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    out.mass += ps.mass[i];
+    const double z0 = ps.marker[i];
+    bool interior = z0 > margin && z0 < H - margin;
+    for (int d = 0; d < D - 1; ++d)
+      interior = interior && ps.x[d][i] > support && ps.x[d][i] < s.column.length - support;
+    if (!interior) continue;
+    const double ratio = -ps.s[D - 1][i] / (rho0 * g * (H - z0));
+    errors.push_back(std::abs(ratio - 1.0));
+    auto& layer = layers[std::lround(ps.x[D - 1][i] / (0.5 * spacing))];
+    layer.first += ratio;
+    ++layer.second;
+    ++(ps.level[i] == 0 ? out.coarse : out.fine);
+  }
+  std::sort(errors.begin(), errors.end());
+  if (!errors.empty()) {
+    out.median = errors[errors.size() / 2];
+    out.p90 = errors[errors.size() * 9 / 10];
+    out.worst = errors.back();
+  }
+  for (const auto& [k, l] : layers) out.worst_layer = std::max(out.worst_layer, std::abs(l.first / l.second - 1.0));
+  out.max_speed = sim.diagnostics().max_speed;
+  out.limit_speed = 1e-3 * std::sqrt(g * H);
+  out.bed = rho0 * s.column.length * H * (D == 3 ? s.column.width : 1.0);
+  std::printf("refined column at rest (%s): %d coarse and %d fine interior particles; |sigma_v/(rho g depth) - 1|: "
+              "median %.4f, 90%% %.4f, worst %.4f, worst layer mean %.4f; max speed %.3g m/s (limit %.3g)\n",
+              Geo::name, out.coarse, out.fine, out.median, out.p90, out.worst, out.worst_layer, out.max_speed,
+              out.limit_speed);
+  return out;
+}
+
+void check_no_flow_and_mass(const RestStats& r) {
+  EXPECT_GT(r.coarse, 10);
+  EXPECT_GT(r.fine, 10);
+  EXPECT_LT(r.max_speed, r.limit_speed) << "spurious flow";
+  EXPECT_NEAR(r.mass, r.bed, 1e-9 * r.bed) << "mass balance";
+}
+
+}  // namespace
+
+TEST(Refinement, ColumnAtRestAcrossZoneInterfacesPlaneStrain) {
+  const RestStats r = refined_column_at_rest<PlaneStrain, WendlandC2<2>>(0.01, 0.3, 0.07);
+  check_no_flow_and_mass(r);
+  EXPECT_LT(r.median, 0.05) << "the bulk of the column carries its weight";
+}
+
+// Known issue (doc/adaptive.md): next to a zone's edge, where the spacing halves, the stress of a
+// bed at rest departs from rho0 g (H - z) by far more than the 5% the uniform column meets: the
+// coarse lattice, seen from the fine particles between its sites, does not sum to zero. This
+// pins the size of the error so that a change for better or worse shows.
+TEST(RefinementKnownIssue, StressAtRestDepartsFromTheWeightNextToAZoneEdge) {
+  const RestStats r = refined_column_at_rest<PlaneStrain, WendlandC2<2>>(0.01, 0.3, 0.07);
+  EXPECT_GT(r.worst, 0.05) << "the defect is gone: make the 5% bound the test's";
+  EXPECT_LT(r.worst, 0.35);
+  EXPECT_LT(r.p90, 0.15);
+  EXPECT_LT(r.worst_layer, 0.3);
+}
+
+// The same defect in 3D, where the small column (2.5 cm, a zone of 8 cm radius) is nearly all
+// interface: even the median particle is off by more than 5%. No spurious flow all the same.
+TEST(RefinementKnownIssue, StressAtRestDepartsFromTheWeightNextToAZoneEdge3D) {
+  const RestStats r = refined_column_at_rest<ThreeD, WendlandC2<3>>(0.025, 0.25, 0.08);
+  check_no_flow_and_mass(r);
+  EXPECT_GT(r.median, 0.05) << "the defect is gone: make the 5% bound the test's";
+  EXPECT_LT(r.median, 0.15);
+  EXPECT_LT(r.worst, 0.4);
+}
