@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """How much the discharge depends on the shear modulus: the thesis silo (inputs/thesis-silo-3d.opts,
-axisymmetric, 7.5 cm, relaxed, discharged until the flow stops) at the pellets' G = 2 MPa and at
+axisymmetric, 7.5 cm, relaxed, discharged to 12.5 s after opening) at the pellets' G = 2 MPa and at
 G/4 and G/16 (Poisson's ratio kept, so K scales with G and the wave speed with sqrt(G)). The
 explicit step is the CFL step of the wave speed, so a softer bed takes 2x and 4x longer steps;
 doc/adaptive.md asks whether W and the wall stress allow that. Reported: W from 2 to 12 s after
@@ -55,7 +55,8 @@ def main():
         try:
             stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"),
                                     "-output_dir", out, "-silo_particles_interval", "0",
-                                    "-material_shear_modulus", repr(g)], env, allow_failure=True)
+                                    "-time_end", "13", "-material_shear_modulus", repr(g)], env,
+                                   allow_failure=True)
         except RunFailed as failed:
             rows.append("| %s | %.3f | failed: %s | | | | | |" % (label, settlement, failed))
             print(rows[-1], flush=True)

@@ -1,16 +1,21 @@
 #!/usr/bin/env python3
-"""Refinement by zones (doc/adaptive.md) against uniform spacing, on the thesis silo
-(inputs/thesis-silo-3d.opts, axisymmetric, relaxed, discharged until the flow stops): W from
-2 to 12 s after opening at uniform 10, 5 and 2.5 cm, and at 10 cm in the bulk with zones about
-the outlet refined to 5 cm and 2.5 cm. The reference is the uniform 2.5 cm run (the spacing
-study of doc/silo.md converges towards it) and Beverloo's W (d = 12 mm); the wall time says what
-the zones save. Runs on 2 ranks, prints the table and writes it into doc/adaptive.md between the
-markers <!-- compare_refinement:begin --> and <!-- compare_refinement:end -->.
+"""Refinement by zones (doc/adaptive.md) against uniform spacing, on two silos:
 
-  python3 scripts/compare_refinement.py [--variants uniform-10 ... refined-10-2.5] [--time-end 30]
+- thesis: the thesis silo (inputs/thesis-silo-3d.opts, axisymmetric, relaxed), W from 2 to 12 s
+  after opening at uniform 10, 5 and 2.5 cm, and at 10 cm in the bulk with zones about the
+  outlet refined to 5 cm and to 2.5 cm; the reference is the uniform 2.5 cm run;
+- slot: the plane-strain silo (inputs/silo-plane-strain.opts, 0.2 m slot), W from 1 to 3 s
+  after opening at uniform 2 and 1 cm, and at 2 cm (and 4 cm) in the bulk with zones refined to
+  1 cm; the reference is the uniform 1 cm run (20 across the slot).
 
-Run it on an otherwise idle machine (the wall times are part of the result). The uniform 2.5 cm
-run takes about 20 minutes on 2 cores, the whole table about 40.
+Beverloo's W is in each table too; the wall time says what the zones save. Runs on 2 ranks,
+prints the tables and writes them into doc/adaptive.md between the markers
+<!-- compare_refinement_<case>:begin --> and <!-- compare_refinement_<case>:end -->.
+
+  python3 scripts/compare_refinement.py [--cases thesis slot] [--variants KEY ...]
+
+Run it on an otherwise idle machine (the wall times are part of the result). The thesis case
+takes about 30 minutes on 2 cores (most of it the uniform 2.5 cm run), the slot about 5.
 """
 import os
 import re
@@ -19,18 +24,31 @@ import sys
 sys.path.insert(0, os.path.dirname(__file__))
 from compare_laws import ROOT, RunFailed, compare_arguments, run, silo_figures, write_tables  # noqa: E402
 
-# (key, label, options); the outlet is 1.8 m wide.
-VARIANTS = [
-    ("uniform-10", "uniform 10 cm", ["-particle_spacing", "0.1"]),
-    ("uniform-5", "uniform 5 cm", ["-particle_spacing", "0.05"]),
-    ("refined-10-5", "10 cm, 5 cm within 1.5 outlet widths",
-     ["-particle_spacing", "0.1", "-refine_radii_outlet", "1.5"]),
-    ("refined-10-2.5", "10 cm, 5 cm within 1.5 and 2.5 cm within 0.75 outlet widths",
-     ["-particle_spacing", "0.1", "-refine_radii_outlet", "1.5,0.75"]),
-    ("uniform-2.5", "uniform 2.5 cm", ["-particle_spacing", "0.025"]),
-]
-WINDOW = (2.0, 12.0)
-REFERENCE = "uniform-2.5"
+# Per case: input, W window (s after opening), simulated time, reference variant and the
+# variants (key, label, options).
+CASES = {
+    "thesis": dict(
+        input="thesis-silo-3d.opts", window=(2.0, 12.0), time_end=13.0, reference="uniform-2.5",
+        variants=[  # the outlet is 1.8 m wide
+            ("uniform-10", "uniform 10 cm", ["-particle_spacing", "0.1"]),
+            ("uniform-5", "uniform 5 cm", ["-particle_spacing", "0.05"]),
+            ("refined-10-5", "10 cm, 5 cm within 1.5 outlet widths",
+             ["-particle_spacing", "0.1", "-refine_radii_outlet", "1.5"]),
+            ("refined-10-2.5", "10 cm, 5 cm within 1.5 and 2.5 cm within 0.75 outlet widths",
+             ["-particle_spacing", "0.1", "-refine_radii_outlet", "1.5,0.75"]),
+            ("uniform-2.5", "uniform 2.5 cm", ["-particle_spacing", "0.025"]),
+        ]),
+    "slot": dict(
+        input="silo-plane-strain.opts", window=(1.0, 3.0), time_end=3.3, reference="uniform-1",
+        variants=[  # the slot is 0.2 m wide
+            ("uniform-2", "uniform 2 cm", ["-particle_spacing", "0.02"]),
+            ("refined-2-1", "2 cm, 1 cm within 1.5 outlet widths",
+             ["-particle_spacing", "0.02", "-refine_radii_outlet", "1.5"]),
+            ("refined-4-1", "4 cm, 2 cm within 3 and 1 cm within 1.5 outlet widths",
+             ["-particle_spacing", "0.04", "-refine_radii_outlet", "3,1.5"]),
+            ("uniform-1", "uniform 1 cm", ["-particle_spacing", "0.01"]),
+        ]),
+}
 
 
 def particles(stdout):
@@ -42,52 +60,59 @@ def particles(stdout):
     return re.search(r"(\d+) material \+", stdout).group(1)
 
 
-def main():
-    keys = [k for k, _, _ in VARIANTS]
-
-    def extra(ap):
-        ap.add_argument("--variants", nargs="+", default=keys, choices=keys)
-        ap.add_argument("--time-end", type=float, default=30.0)
-
-    a, env, _ = compare_arguments(__doc__, ["silo"], "compare-refinement", extra)
-    if a.doc.endswith("validation.md"):
-        a.doc = os.path.join(ROOT, "doc", "adaptive.md")
+def run_case(name, case, a, env):
+    window = case["window"]
     results = {}
-    for key, label, opts in VARIANTS:
-        if key not in a.variants:
+    for key, label, opts in case["variants"]:
+        if a.variants and key not in a.variants:
             continue
-        out = os.path.join(a.work, key)
+        out = os.path.join(a.work, name, key)
         try:
-            stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"),
+            stdout = run(a.binary, ["-options_file", os.path.join(ROOT, "inputs", case["input"]),
                                     "-output_dir", out, "-silo_particles_interval", "0", "-time_end",
-                                    repr(a.time_end)] + opts, env, allow_failure=True)
+                                    repr(case["time_end"])] + opts, env, allow_failure=True)
         except RunFailed as failed:
             results[key] = (label, None, str(failed))
             print("%s: failed: %s" % (label, failed), flush=True)
             continue
-        s, w, wall = silo_figures(out, stdout, *WINDOW)
+        s, w, wall = silo_figures(out, stdout, *window)
         results[key] = (label, (s, w, wall, particles(stdout)), None)
-        print("%s: W = %.2f t/s, wall %.0f s" % (label, w / 1000, wall), flush=True)
-    ref = results.get(REFERENCE)
+        print("%s: W = %.4g kg/s, wall %.0f s" % (label, w, wall), flush=True)
+    ref = results.get(case["reference"])
     w_ref = ref[1][1] if ref and ref[1] else None
-    rows = ["| spacing | material particles | W, %g to %g s after opening | W / W(uniform 2.5 cm) | W / Beverloo | "
-            "discharged | stop | wall time |" % WINDOW, "|---|---|---|---|---|---|---|---|"]
-    for key, _, _ in VARIANTS:
+    wall_ref = ref[1][2] if ref and ref[1] else None
+    unit = "kg/s" if name == "thesis" else "kg/s per m"
+    ref_label = dict((k, l) for k, l, _ in case["variants"])[case["reference"]]
+    rows = ["| spacing | material particles | W, %g to %g s after opening (%s) | W / W(%s) | W / Beverloo | "
+            "wall time (%g s simulated) | wall / wall(%s) |" % (window + (unit, ref_label, case["time_end"], ref_label)),
+            "|---|---|---|---|---|---|---|"]
+    for key, _, _ in case["variants"]:
         if key not in results:
             continue
         label, figures, failure = results[key]
         if failure:
-            rows.append("| %s | | failed: %s | | | | | |" % (label, failure))
+            rows.append("| %s | | failed: %s | | | | |" % (label, failure))
             continue
         s, w, wall, count = figures
-        rows.append("| %s | %s | %.2f t/s | %s | %.3f | %.1f t of %.1f t | %s | %.0f s |" % (
-            label, count, w / 1000, "%.3f" % (w / w_ref) if w_ref else "", w / float(s["beverloo_kg_s"]),
-            float(s["discharged_mass_kg"]) / 1000, float(s["initial_mass_kg"]) / 1000,
-            s.get("stop_reason", "").replace("|", "/"), wall))
+        rows.append("| %s | %s | %.4g | %s | %.3f | %.0f s | %s |" % (
+            label, count, w, "%.3f" % (w / w_ref) if w_ref else "", w / float(s["beverloo_kg_s"]), wall,
+            "%.2f" % (wall / wall_ref) if wall_ref else ""))
     table = "\n".join(rows) + "\n"
-    print(table)
-    if set(a.variants) == set(keys):
-        write_tables(a.doc, "compare_refinement", table)
+    print(table, flush=True)
+    if len(results) == len(case["variants"]):
+        write_tables(a.doc, "compare_refinement_" + name, table)
+
+
+def main():
+    def extra(ap):
+        ap.add_argument("--variants", nargs="+", default=None,
+                        help="run only these variants (the table is then printed, not written)")
+
+    a, env, _ = compare_arguments(__doc__, list(CASES), "compare-refinement", extra)
+    if a.doc.endswith("validation.md"):
+        a.doc = os.path.join(ROOT, "doc", "adaptive.md")
+    for name in a.cases:
+        run_case(name, CASES[name], a, env)
 
 
 if __name__ == "__main__":

@@ -24,7 +24,7 @@ check_case() {
     echo "FAIL ($name): final particles differ after restart"; fail=1
   fi
   local f a b
-  for f in discharged_mass_kg residual_mass_kg particles_split; do
+  for f in discharged_mass_kg residual_mass_kg particles_split refined_material_outside_zones; do
     a=$(grep "^$f:" "$d/straight/summary.txt"); b=$(grep "^$f:" "$d/split/summary.txt")
     [ "$a" = "$b" ] || { echo "FAIL ($name): $a vs $b"; fail=1; }
   done

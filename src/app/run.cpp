@@ -371,6 +371,7 @@ class RunDriver {
     const double work = sim_.material_particle_steps();
     out.particle_steps_per_core_second = out.wall_seconds > 0.0 ? work / (out.wall_seconds * size_) : 0.0;
     out.mean_neighbours = sim_.mean_neighbours();
+    out.finer_than_zone = sim_.material_finer_than_zone();
     measure_memory(out);
     if (silo_) out.silo = silo_->report(sim_);
     const auto rows = gather_particles(sim_.particles(), comm_);
@@ -431,6 +432,8 @@ class RunDriver {
                    out.memory_per_particle.neighbour_lists, out.memory_per_particle.cells,
                    out.memory_per_particle.pair_passes, sim_.rebuild_count(),
                    static_cast<long long>(sim_.split_count()));
+      if (sim_.refinement().active())
+        std::fprintf(f, "refined_material_outside_zones: %lld\n", static_cast<long long>(out.finer_than_zone));
       // Only the figures that belong to the scene: the column's deposit, or the silo's discharge.
       if (s_.scene == "column")
         std::fprintf(f, "runout_m: %.5g\nfinal_height_m: %.5g\ninitial_length_m: %.5g\ninitial_height_m: %.5g\n",

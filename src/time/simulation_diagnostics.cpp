@@ -108,6 +108,20 @@ MemoryUse Simulation<Geo, Kernel>::memory_use() const {
 }
 
 template <class Geo, class Kernel>
+std::int64_t Simulation<Geo, Kernel>::material_finer_than_zone() const {
+  std::int64_t n = 0;
+  if (zones_.active())
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+      if (ps_.kind[i] != Kind::Material) continue;
+      std::array<double, D> p;
+      for (int d = 0; d < D; ++d) p[d] = ps_.x[d][i];
+      n += ps_.level[i] > zones_.target_level(p);
+    }
+  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT64_T, MPI_SUM, comm_);
+  return n;
+}
+
+template <class Geo, class Kernel>
 double Simulation<Geo, Kernel>::imbalance() const {
   double work = 0.0;
   for (std::size_t i = 0; i < ps_.n_owned; ++i) work += particle_work(ps_.kind[i]);

@@ -21,6 +21,7 @@ struct RunSummary {
   double final_height = 0.0;  // column: highest material (m)
   std::int64_t rebalances = 0;
   double mean_neighbours = 0.0;        // material particles within the kernel support
+  std::int64_t finer_than_zone = 0;    // refined material that has left its zone (stays fine)
   double peak_memory_per_particle = 0.0;  // bytes: max over ranks of peak RSS / particles held
   double marginal_memory_per_particle = 0.0;  // the same less the process's size before the scene
   MemoryUse memory_per_particle;              // main structures / particles held, all ranks

@@ -123,6 +123,9 @@ class Simulation {
   long rebuild_count() const { return rebuilds_; }
   /// Mean number of particles within the kernel support of a material particle (collective).
   double mean_neighbours() const;
+  /// Material particles finer than the zone they are in now: refined particles that have left
+  /// their zone stay fine (no merging); this counts them (collective; 0 in a uniform run).
+  std::int64_t material_finer_than_zone() const;
 
   /// Remove the owned particles for which pred(particles, i) is true (e.g. material that has
   /// left through an outlet, or the gate wall of an outlet being opened). Material removed is
