@@ -248,7 +248,6 @@ class Simulation {
   void refine_particles();
   /// The global order of the split parents' ids: new ids follow it, on any number of ranks.
   std::vector<std::int64_t> all_parent_ids(const std::vector<std::int64_t>& mine) const;
-  public:
   /// Refined runs: particle j's smoothing-length scale, from its reference position as every list
   /// is built (the same on any rank), and never below its own level's (it splits only at rebuilds).
   double list_scale(std::size_t j) const {
