@@ -4,7 +4,7 @@
 # kernels, continuity and summation density, the elastic and Drucker-Prager laws, artificial
 # stress, the stress filter, the pressure-noise pass, no-slip, free-slip and Coulomb walls with
 # shear-free wall pairs, dynamic relaxation (with fill lifts and wall slip), silo outflow, ring
-# splitting and rebalancing on 2 ranks.
+# splitting, refinement zones (one rate) and rebalancing on 2 ranks.
 #
 #   bash scripts/compare_builds.sh OLD_BINARY NEW_BINARY [WORK_DIR]
 #
@@ -41,6 +41,7 @@ cases=(
   "silo2d-flow|-options_file inputs/silo-plane-strain.opts -particle_spacing 0.04 -time_end 0.8 -silo_particles_interval 0"
   "thesis-axi|-options_file inputs/thesis-silo-3d.opts -particle_spacing 0.15 -time_end 2.5 -silo_particles_interval 0"
   "edinburgh-quarter|-options_file inputs/edinburgh-3d-coarse.opts -particle_spacing 0.16 -time_end 0.6 -silo_particles_interval 0"
+  "thesis-axi-zones|-options_file inputs/thesis-silo-3d.opts -particle_spacing 0.15 -refine_radii_outlet 1.5,0.75 -time_end 2.2 -silo_particles_interval 0"
 )
 
 status=0

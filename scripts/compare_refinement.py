@@ -6,13 +6,16 @@
   outlet refined to 5 cm and to 2.5 cm; the reference is the uniform 2.5 cm run;
 - slot: the plane-strain silo (inputs/silo-plane-strain.opts, 0.2 m slot), W from 1 to 3 s
   after opening at uniform 2 and 1 cm, and at 2 cm (and 4 cm) in the bulk with zones refined to
-  1 cm; the reference is the uniform 1 cm run (20 across the slot).
+  1 cm; the reference is the uniform 1 cm run (20 across the slot);
+- thesis-multirate, slot-multirate: the finest refined input of each, with multi-rate steps
+  (-time_multirate) against one rate for all (the reference).
 
 Beverloo's W is in each table too; the wall time says what the zones save. Runs on 2 ranks,
 prints the tables and writes them into doc/adaptive.md between the markers
 <!-- compare_refinement_<case>:begin --> and <!-- compare_refinement_<case>:end -->.
 
-  python3 scripts/compare_refinement.py [--cases thesis slot] [--variants KEY ...]
+  python3 scripts/compare_refinement.py [--cases thesis slot thesis-multirate slot-multirate]
+      [--variants KEY ...]
 
 Run it on an otherwise idle machine (the wall times are part of the result). The thesis case
 takes about 30 minutes on 2 cores (most of it the uniform 2.5 cm run), the slot about 5.
@@ -47,6 +50,23 @@ CASES = {
             ("refined-4-1", "4 cm, 2 cm within 3 and 1 cm within 1.5 outlet widths",
              ["-particle_spacing", "0.04", "-refine_radii_outlet", "3,1.5"]),
             ("uniform-1", "uniform 1 cm", ["-particle_spacing", "0.01"]),
+        ]),
+    # Multi-rate steps (-time_multirate) against one rate for all, on the two refined inputs above.
+    "thesis-multirate": dict(
+        input="thesis-silo-3d.opts", window=(2.0, 12.0), time_end=13.0, reference="single-10-2.5",
+        variants=[
+            ("single-10-2.5", "10 cm, 5 cm within 1.5 and 2.5 cm within 0.75 outlet widths, one rate",
+             ["-particle_spacing", "0.1", "-refine_radii_outlet", "1.5,0.75"]),
+            ("multi-10-2.5", "the same, multi-rate",
+             ["-particle_spacing", "0.1", "-refine_radii_outlet", "1.5,0.75", "-time_multirate"]),
+        ]),
+    "slot-multirate": dict(
+        input="silo-plane-strain.opts", window=(1.0, 3.0), time_end=3.3, reference="single-4-1",
+        variants=[
+            ("single-4-1", "4 cm, 2 cm within 3 and 1 cm within 1.5 outlet widths, one rate",
+             ["-particle_spacing", "0.04", "-refine_radii_outlet", "3,1.5"]),
+            ("multi-4-1", "the same, multi-rate",
+             ["-particle_spacing", "0.04", "-refine_radii_outlet", "3,1.5", "-time_multirate"]),
         ]),
 }
 

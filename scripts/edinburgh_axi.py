@@ -113,6 +113,14 @@ def main():
     ] + ["| W, %g to %g s after opening | %.0f kg/s (%.3f × Beverloo) |" % (
         h + (run_output.discharge_rate(run, *h), run_output.discharge_rate(run, *h) / bev)) for h in HALVES] + [
         "| mean W over the whole discharge | %.0f kg/s |" % float(s["mean_flow_rate_kg_s"]),
+    ]
+    if "steady_flow_rate_kg_s" in s:  # summaries of builds since the steady W (doc/silo.md)
+        rows.append("| steady W of summary.txt (10%% to 50%% of the bed out) | %.0f kg/s (%.3f × Beverloo) |" % (
+            float(s["steady_flow_rate_kg_s"]), float(s["steady_flow_rate_kg_s"]) / bev))
+        rows.append("| 10/50/90/95%% of the bed out, s after opening | %s |" % " / ".join(
+            "%.0f" % float(s["time_%d_percent_out_s" % p]) if s["time_%d_percent_out_s" % p] != "nan" else "never"
+            for p in (10, 50, 90, 95)))
+    rows += [
         "| discharged | %.1f t of %.1f t (%.1f%%); %.1f t left in the silo |" % (
             out / 1000, m0 / 1000, 100 * out / m0, left / 1000),
         "| mass balance, worst of silo.csv's rows: abs(initial − out − left) / initial | %.1e |" % mass_balance(run),

@@ -40,6 +40,7 @@ check -refine_centre -refine_radii 0.05
 check -refine_centre -refine_radii 0.05 -refine_centre 0.1,0.05,0.2
 check -refine_radii_outlet -refine_radii_outlet 1
 check -refine_band -refine_radii 0.05 -refine_centre 0.1,0.05 -refine_band -1
+check -time_multirate -refine_radii 0.05 -refine_centre 0.1,0.05 -time_multirate -viscosity_hourglass 0.2
 check -refine_radii -refine_radii 0.05,0.04,0.03,0.02,0.01 -refine_centre 0.1,0.05
 check -relax_wall_slip -relax -relax_wall_slip 0.25 -wall_condition free_slip
 # An options file naming another that cannot be read: one line naming both, not PETSc's trace.
@@ -103,5 +104,6 @@ silo -silo_packing_iterations -silo_build fitted -silo_packing_iterations -3
 check -material_dp_fit -material_friction_angle 30 -material_dp_fit extension
 silo -silo_fill_height -silo_fill_height 7.5
 silo -silo_outlet_offset -silo_bottom hopper -silo_outlet_offset 0.5
+silo -silo_stop_trickle_fraction -silo_stop_trickle_fraction 1.5
 silo -silo_outlet_shape -silo_outlet_shape slot
 exit $fail

@@ -192,6 +192,27 @@ TEST(Checkpoint, RestartWithRefinementMatchesOneRankRun) {
   }
 }
 
+// Multi-rate steps: a checkpoint falls between cycles; the restart recomputes the time bins and
+// the splits due at the next cycle's start as the uninterrupted run does.
+TEST(Checkpoint, RestartWithMultirateMatchesOneRankRun) {
+  TempDir dir;
+  Settings s = test::small_column(2);
+  s.refine.radii = {0.06, 0.03};
+  s.refine.centre = {0.12, 0.0};
+  s.time_multirate = true;
+  const int n = 25;
+  std::vector<double> reference;
+  if (rank_of(MPI_COMM_WORLD) == 0) reference = straight_run<Sim2>(s, MPI_COMM_SELF, 2 * n);
+  Clock clock;
+  const std::string path = run_and_checkpoint<Sim2>(s, MPI_COMM_WORLD, n, dir.path(), &clock);
+  EXPECT_GT(clock.split_count, 0) << "particles split before the checkpoint";
+  const auto state = restart_and_run<Sim2>(s, MPI_COMM_WORLD, path, n);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    EXPECT_GT(reference.size(), 0u);
+    EXPECT_TRUE(test::bitwise_equal(state, reference)) << "on " << size_of(MPI_COMM_WORLD) << " rank(s)";
+  }
+}
+
 TEST(Checkpoint, WrittenOnTwoRanksRestartsOnOtherRankCounts) {
   if (size_of(MPI_COMM_WORLD) < 2) GTEST_SKIP() << "needs 2 or more ranks";
   TempDir dir;

@@ -82,6 +82,16 @@ TEST(Parallel, RefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
   check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 200);
 }
 
+// Multi-rate steps: the same collapse with each level at its own step (time bins from the
+// lists, splits at the cycles' starts, rebuilds within cycles).
+TEST(Parallel, MultirateRefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
+  Settings s = test::small_column(2);
+  s.refine.radii = {0.06, 0.03};
+  s.refine.centre = {0.12, 0.0};
+  s.time_multirate = true;
+  check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 50);
+}
+
 TEST(Parallel, HaloHoldsEveryParticleNearABoundaryExactlyOnce) {
   const Settings s = test::small_column(2);
   Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, world_rank()), MPI_COMM_WORLD);

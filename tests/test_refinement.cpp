@@ -13,6 +13,7 @@
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/particles/refinement.hpp"
+#include "gransph/particles/time_bins.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/scene/column.hpp"
 #include "gransph/time/simulation.hpp"
@@ -193,9 +194,10 @@ struct RestStats {
 /// The frictionless column at rest of test_column_rest.cpp with a refined zone (half the
 /// spacing) in its middle, damped to equilibrium.
 template <class Geo, class Kernel>
-RestStats refined_column_at_rest(double spacing, double t_end, double zone_radius) {
+RestStats refined_column_at_rest(double spacing, double t_end, double zone_radius, bool multirate = false) {
   constexpr int D = Geo::dim;
   Settings s = test::confined_column(D, spacing);
+  s.time_multirate = multirate;
   s.damping = 250.0;
   s.refine.radii = {zone_radius};
   s.refine.centre = D == 2 ? std::vector<double>{0.1, 0.25} : std::vector<double>{0.1, 0.1, 0.25};
@@ -233,9 +235,9 @@ RestStats refined_column_at_rest(double spacing, double t_end, double zone_radiu
   out.max_speed = sim.diagnostics().max_speed;
   out.limit_speed = 1e-3 * std::sqrt(g * H);
   out.bed = rho0 * s.column.length * H * (D == 3 ? s.column.width : 1.0);
-  std::printf("refined column at rest (%s): %d coarse and %d fine interior particles; |sigma_v/(rho g depth) - 1|: "
+  std::printf("refined column at rest (%s%s): %d coarse and %d fine interior particles; |sigma_v/(rho g depth) - 1|: "
               "median %.4f, 90%% %.4f, worst %.4f, worst layer mean %.4f; max speed %.3g m/s (limit %.3g)\n",
-              Geo::name, out.coarse, out.fine, out.median, out.p90, out.worst, out.worst_layer, out.max_speed,
+              Geo::name, multirate ? ", multi-rate" : "", out.coarse, out.fine, out.median, out.p90, out.worst, out.worst_layer, out.max_speed,
               out.limit_speed);
   return out;
 }
@@ -275,4 +277,85 @@ TEST(RefinementKnownIssue, StressAtRestDepartsFromTheWeightNextToAZoneEdge3D) {
   EXPECT_GT(r.median, 0.05) << "the defect is gone: make the 5% bound the test's";
   EXPECT_LT(r.median, 0.15);
   EXPECT_LT(r.worst, 0.4);
+}
+
+// Multi-rate steps (-time_multirate): the power-of-two hierarchy of time bins.
+TEST(Multirate, SubStepsActivateThePowerOfTwoHierarchy) {
+  // L = 2: all bins at sub-step 0, then bin 2 alone, bins 1 and 2, bin 2 alone.
+  EXPECT_EQ(lowest_active_bin(0, 2), 0);
+  EXPECT_EQ(lowest_active_bin(1, 2), 2);
+  EXPECT_EQ(lowest_active_bin(2, 2), 1);
+  EXPECT_EQ(lowest_active_bin(3, 2), 2);
+  // Over a cycle a particle of bin b is active 2^b times, and its steps add up to the cycle.
+  for (int L = 0; L <= 4; ++L)
+    for (int b = 0; b <= L; ++b) {
+      const std::uint8_t bin = static_cast<std::uint8_t>(b);
+      const ActiveSet first{&bin, 0, L, 1.0};
+      double covered = 0.0;
+      int active = 0;
+      for (long k = 0; k < (1L << L); ++k) {
+        const ActiveSet at{&bin, lowest_active_bin(k, L), L, 1.0};
+        if (at.active(0)) ++active, covered += at.step(0);
+      }
+      EXPECT_EQ(active, 1 << b) << "L " << L << " bin " << b;
+      EXPECT_EQ(covered, std::ldexp(1.0, L)) << "L " << L << " bin " << b;
+      EXPECT_EQ(first.step(0), std::ldexp(1.0, L - b));
+    }
+  // A particle whose finest pair has 3 times the finest smoothing length steps at twice the
+  // finest step (the largest power of two not above 3), one with 4 at four times, never beyond L.
+  EXPECT_EQ(time_bin_for_ratio(1.0, 2), 2);
+  EXPECT_EQ(time_bin_for_ratio(1.99, 2), 2);
+  EXPECT_EQ(time_bin_for_ratio(3.0, 2), 1);
+  EXPECT_EQ(time_bin_for_ratio(4.0, 2), 0);
+  EXPECT_EQ(time_bin_for_ratio(100.0, 2), 0);
+}
+
+// In a column at rest with a refined zone in its middle, the coarse particles away from the zone
+// step 2^L times less often than the finest, the particles next to the zone's edge at the finer
+// rate, and the bed still carries its weight with no spurious flow.
+TEST(Multirate, ColumnAtRestAcrossZoneInterfacesPlaneStrain) {
+  const RestStats single = refined_column_at_rest<PlaneStrain, WendlandC2<2>>(0.01, 0.3, 0.07);
+  const RestStats multi = refined_column_at_rest<PlaneStrain, WendlandC2<2>>(0.01, 0.3, 0.07, true);
+  check_no_flow_and_mass(multi);
+  EXPECT_LT(multi.median, 0.05) << "the bulk of the column carries its weight";
+  // The interface's error is the refinement's (known issue above), not made worse by the rates.
+  EXPECT_LT(multi.p90, single.p90 + 0.02);
+  EXPECT_LT(multi.worst, single.worst + 0.05);
+}
+
+TEST(Multirate, CoarseParticlesStepLessOftenThanTheFine) {
+  Settings s = test::confined_column(2, 0.01);
+  s.refine.radii = {0.12, 0.06};
+  s.refine.centre = {0.1, 0.25};
+  s.time_multirate = true;
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, 0), MPI_COMM_SELF);
+  sim.step();  // one cycle: 4 sub-steps
+  const auto& ps = sim.particles();
+  const double steps = sim.material_particle_steps();
+  double expected = 0.0;
+  int material = 0, by_bin[3] = {0, 0, 0};
+  const double support = WendlandC2<2>::support * s.smoothing_length() * (1.0 + s.neighbour_skin);
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    ++material;
+    ASSERT_LE(ps.time_bin[i], 2);
+    ++by_bin[ps.time_bin[i]];
+    expected += std::ldexp(1.0, ps.time_bin[i]);
+    // The finest particles (inside the finest zone's easing band, -refine_band 2 supports) step
+    // at the finest rate; a coarse one farther than a support from any zone at the coarsest.
+    const double r = std::hypot(ps.x[0][i] - 0.1, ps.x[1][i] - 0.25);
+    if (r < 0.06 - 1.5 * support) {
+      EXPECT_EQ(ps.time_bin[i], 2) << "fine particle " << ps.gid[i];
+    }
+    if (r > 0.12 + support) {
+      EXPECT_EQ(ps.time_bin[i], 0) << "coarse particle " << ps.gid[i];
+    }
+  }
+  std::printf("multi-rate bins 0/1/2: %d/%d/%d of %d material particles; %.0f particle-steps in a cycle against "
+              "%d at one rate\n", by_bin[0], by_bin[1], by_bin[2], material, steps, 4 * material);
+  EXPECT_EQ(steps, expected) << "each particle updated 2^bin times in the cycle";
+  EXPECT_GT(by_bin[0], 0);
+  EXPECT_GT(by_bin[1], 0);
+  EXPECT_GT(by_bin[2], 0);
+  EXPECT_LT(steps, 0.8 * 4 * material);
 }

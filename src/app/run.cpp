@@ -448,6 +448,11 @@ class RunDriver {
                      r.initial_mass - r.discharged_mass - r.residual_mass, r.open_time, r.discharge_time,
                      r.peak_flow_rate, r.mean_flow_rate, r.beverloo, r.heap_angle_deg,
                      static_cast<long long>(r.over_opening));
+        // The steady W (10% to 50% of the bed out, doc/silo.md) and the times after opening at
+        // which 10/50/90/95% were out: nan where not reached.
+        std::fprintf(f, "steady_flow_rate_kg_s: %.6g\n", r.steady_flow_rate);
+        for (int k = 0; k < 4; ++k)
+          std::fprintf(f, "time_%.0f_percent_out_s: %.6g\n", 100.0 * kDischargeFractions[k], r.time_out[k]);
       }
       file.commit();
     }
@@ -465,6 +470,8 @@ class RunDriver {
                   "Beverloo %.4g kg/s); residual %.6g kg, heap angle %.3g deg\n",
                   r.discharged_mass, r.initial_mass, r.discharge_time, r.mean_flow_rate, r.peak_flow_rate,
                   r.beverloo, r.residual_mass, r.heap_angle_deg);
+      PetscPrintf(comm_, "silo: steady W %.4g kg/s (10%% to 50%% out); 50/90/95%% out at %.4g/%.4g/%.4g s after opening\n",
+                  r.steady_flow_rate, r.time_out[1], r.time_out[2], r.time_out[3]);
     }
   }
 

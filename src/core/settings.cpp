@@ -179,6 +179,10 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   s.wall_layers = static_cast<int>(layers);
   r.real("-time_end", "Simulated time to stop at (s)", s.time_end);
   r.real("-time_cfl", "CFL number on the elastic wave speed (-)", s.cfl);
+  r.flag("-time_multirate",
+         "Refinement zones: each level advances at its own step, 2^k times the finest (a power-of-two hierarchy "
+         "synchronised at the coarsest step); off: every particle at the finest step",
+         s.time_multirate);
   r.integer("-time_max_steps", "Maximum number of steps", s.max_steps);
   r.real("-max_particles", "Refuse a scene estimated to hold more particles than this, 0 = limit by memory only",
          s.max_particles);
@@ -235,6 +239,10 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   r.real("-silo_stop_flow_rate", "Flow rate below which flow counts as stopped, 0 = 0.5% of peak (kg/s)",
          o.stop_flow_rate);
   r.real("-silo_stop_duration", "Stopped flow for this long ends the run (s)", o.stop_duration);
+  r.real("-silo_stop_trickle_fraction",
+         "Once the steady W is known (half the bed out), flow below this fraction of it for -silo_stop_duration "
+         "ends the run as a trickle, 0 = never (-)",
+         o.stop_trickle_fraction);
   r.real("-silo_monitor_interval", "Silo diagnostics interval and flow-rate window (s)", o.monitor_interval);
   r.real("-silo_particles_interval", "Interval of particle files for cross-sections, 0 = none (s)",
          o.particles_interval);
@@ -368,6 +376,8 @@ void validate_silo(const Settings& s) {
   if (!(o.grain_diameter > 0.0)) bad("-silo_grain_diameter", fmt(o.grain_diameter) + " must be > 0");
   if (o.stop_flow_rate < 0.0) bad("-silo_stop_flow_rate", fmt(o.stop_flow_rate) + " must be >= 0");
   if (!(o.stop_duration > 0.0)) bad("-silo_stop_duration", fmt(o.stop_duration) + " must be > 0");
+  if (!(o.stop_trickle_fraction >= 0.0 && o.stop_trickle_fraction < 1.0))
+    bad("-silo_stop_trickle_fraction", fmt(o.stop_trickle_fraction) + " is outside [0, 1)");
   if (!(o.monitor_interval > 0.0)) bad("-silo_monitor_interval", fmt(o.monitor_interval) + " must be > 0");
   if (o.particles_interval < 0.0) bad("-silo_particles_interval", fmt(o.particles_interval) + " must be >= 0");
   if (o.diameter < 4.0 * dx) bad("-particle_spacing", fmt(dx) + " leaves fewer than four particles across the silo");
@@ -420,6 +430,9 @@ void validate(const Settings& s) {
   if (!(s.viscosity_beta >= 0.0)) bad("-viscosity_beta", fmt(s.viscosity_beta) + " must be >= 0");
   if (!(s.viscosity_hourglass >= 0.0 && s.viscosity_hourglass <= 10.0))
     bad("-viscosity_hourglass", fmt(s.viscosity_hourglass) + " is outside [0, 10]");
+  if (s.time_multirate && s.viscosity_hourglass > 0.0)
+    bad("-time_multirate", "cannot be combined with -viscosity_hourglass (it reads every particle's strain rate of "
+                           "the same step)");
   if (s.viscosity_hourglass_elastic && s.viscosity_hourglass == 0.0)
     bad("-viscosity_hourglass_elastic", "needs -viscosity_hourglass > 0 (hourglass control is off)");
   if (s.artificial_stress_exponent < 1 || s.artificial_stress_exponent > 8)

@@ -129,7 +129,8 @@ std::vector<std::string> field_names() {
                                                          {&ps.mass, "mass"}, {&ps.rho, "rho"},
                                                          {&ps.plastic_strain, "plastic_strain"},
                                                          {&ps.marker, "marker"},
-                                                         {&ps.level, "level"}};
+                                                         {&ps.level, "level"},
+                                                         {&ps.time_bin, "time_bin"}};
   for (int d = 0; d < D; ++d) {
     known.emplace_back(&ps.x[d], std::string("x_") + axes[d]);
     known.emplace_back(&ps.x_ref[d], std::string("xref_") + axes[d]);

@@ -44,14 +44,24 @@ std::int64_t Decomposition::partition(const CellGrid<D>& grid, const ParticleSet
                                       bool keep_close) {
   const std::int64_t ncell = grid.num_cells();
   if (ncell > (std::int64_t{1} << 31)) throw InputError("background grid too large for the partitioner");
-  std::vector<int> weight(static_cast<std::size_t>(ncell), 0), total;
+  // Per cell, the weight of each balance constraint (one in a single-rate run).
+  const int ncon = balance_constraints(ps, comm_);
+  if (ncell * ncon > (std::int64_t{1} << 31)) throw InputError("background grid too large for the partitioner");
+  std::vector<int> weight(static_cast<std::size_t>(ncell * ncon), 0), totals;
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     std::array<int, D> c{};
     for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][i]);
-    weight[static_cast<std::size_t>(grid.key(c))] += particle_work(ps.kind[i]);
+    const std::size_t cell = static_cast<std::size_t>(grid.key(c));
+    for (int l = 0; l <= ps.time_bin[i]; ++l) weight[cell * ncon + l] += particle_work(ps.kind[i]);
   }
-  if (rank_ == 0) total.resize(weight.size());
-  MPI_Reduce(weight.data(), total.data(), static_cast<int>(ncell), MPI_INT, MPI_SUM, 0, comm_);
+  if (rank_ == 0) totals.resize(weight.size());
+  MPI_Reduce(weight.data(), totals.data(), static_cast<int>(ncell * ncon), MPI_INT, MPI_SUM, 0, comm_);
+  // The first constraint, all particles, is the work that decides which cells are occupied.
+  std::vector<int> total;
+  if (rank_ == 0) {
+    total.resize(static_cast<std::size_t>(ncell));
+    for (std::int64_t c = 0; c < ncell; ++c) total[c] = totals[c * ncon];
+  }
 
   std::vector<int> previous = owner_;
   std::vector<int> next(static_cast<std::size_t>(ncell), -1);
@@ -72,13 +82,13 @@ std::int64_t Decomposition::partition(const CellGrid<D>& grid, const ParticleSet
           if (vertex_of[nb] >= 0) adj.push_back(vertex_of[nb]);
         });
         xadj.push_back(static_cast<idx_t>(adj.size()));
-        vwgt.push_back(total[c]);
+        for (int l = 0; l < ncon; ++l) vwgt.push_back(totals[c * ncon + l]);
       }
-      idx_t nvtx = nv, ncon = 1, nparts = size_, objval = 0;
+      idx_t nvtx = nv, ncons = ncon, nparts = size_, objval = 0;
       idx_t options[METIS_NOPTIONS];
       METIS_SetDefaultOptions(options);
       options[METIS_OPTION_SEED] = 7;  // deterministic partitions
-      const int status = METIS_PartGraphKway(&nvtx, &ncon, xadj.data(), adj.data(), vwgt.data(),
+      const int status = METIS_PartGraphKway(&nvtx, &ncons, xadj.data(), adj.data(), vwgt.data(),
                                              nullptr, nullptr, &nparts, nullptr, nullptr, options,
                                              &objval, part.data());
       if (status != METIS_OK) throw RunError("METIS_PartGraphKway failed");

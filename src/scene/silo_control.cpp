@@ -48,13 +48,22 @@ SiloControl<D>::SiloControl(const Settings& s, MPI_Comm comm, double resume_time
 template <int D>
 std::vector<double> SiloControl<D>::state() const {
   return {opened_ ? 1.0 : 0.0, initial_mass_,      last_monitor_time_, last_discharged_,
-          peak_rate_,          stopped_since_,     last_outflow_time_, next_particles_time_};
+          peak_rate_,          stopped_since_,     last_outflow_time_, next_particles_time_,
+          time_out_[0],        time_out_[1],       time_out_[2],       time_out_[3],
+          stopped_discharged_};
+}
+
+template <int D>
+double SiloControl<D>::steady_rate() const {
+  const double t0 = time_out_[kSteadyFrom], t1 = time_out_[kSteadyTo];
+  if (t0 < 0.0 || t1 <= t0) return -1.0;
+  return (kDischargeFractions[kSteadyTo] - kDischargeFractions[kSteadyFrom]) * initial_mass_ / (t1 - t0);
 }
 
 template <int D>
 void SiloControl<D>::restore(const std::vector<double>& v) {
-  if (v.size() != 8) throw InputError("checkpoint: the silo state stored in it has " + std::to_string(v.size()) +
-                                      " values, expected 8 (not a silo checkpoint?)");
+  if (v.size() != 13) throw InputError("checkpoint: the silo state stored in it has " + std::to_string(v.size()) +
+                                       " values, expected 13 (not a silo checkpoint?)");
   opened_ = v[0] != 0.0;
   initial_mass_ = v[1];
   last_monitor_time_ = v[2];
@@ -63,6 +72,8 @@ void SiloControl<D>::restore(const std::vector<double>& v) {
   stopped_since_ = v[5];
   last_outflow_time_ = v[6];
   next_particles_time_ = v[7];
+  for (int k = 0; k < 4; ++k) time_out_[k] = v[8 + k];
+  stopped_discharged_ = v[12];
 }
 
 template <int D>

@@ -88,7 +88,7 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
 }
 
 template <class Geo, class Kernel>
-double Simulation<Geo, Kernel>::stable_dt() const {
+double Simulation<Geo, Kernel>::stable_dt(int levels) const {
   double vmax2 = 0.0;
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {
     if (ps_.kind[i] != Kind::Material) continue;
@@ -96,18 +96,63 @@ double Simulation<Geo, Kernel>::stable_dt() const {
     for (int d = 0; d < D; ++d) v2 += ps_.v[d][i] * ps_.v[d][i];
     vmax2 = std::max(vmax2, v2);
   }
-  const double h = zones_.active() ? kernel_.h * min_scale_ : kernel_.h;  // single rate: the finest h
+  const double h = zones_.active() ? kernel_.h * min_scale_ : kernel_.h;  // the finest h
   double dt = settings_.cfl * h / (settings_.material.wave_speed() + std::sqrt(vmax2));
-  if (max_accel_ > 0.0) dt = std::min(dt, 0.25 * std::sqrt(h / max_accel_));
+  if (max_accel_ > 0.0) {
+    // Multi-rate: a particle stepping 2^L times the finest step has 2^L times its h at most; the
+    // acceleration limit grows only with the root of h, so it is taken for the coarsest step.
+    const double limit = 0.25 * std::sqrt(h / max_accel_);
+    dt = std::min(dt, levels == 0 ? limit : limit / std::sqrt(std::ldexp(1.0, levels)));
+  }
   // Exact minimum over ranks: every rank takes the same step.
   MPI_Allreduce(MPI_IN_PLACE, &dt, 1, MPI_DOUBLE, MPI_MIN, comm_);
   return dt;
 }
 
 template <class Geo, class Kernel>
+int Simulation<Geo, Kernel>::multirate_levels() const {
+  // Relaxation freezes the refinement and runs at one rate (its pseudo-time needs no hierarchy).
+  return settings_.time_multirate && zones_.active() && !refinement_frozen_ ? zones_.levels() : 0;
+}
+
+template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::step() {
+  const int levels = multirate_levels();
+  if (levels == 0) {
+    update_neighbours();
+    dt_ = stable_dt(0);
+    reduce_max_acceleration(sub_step(ActiveSet::single_rate(dt_), true));
+    time_ += dt_;
+  } else {
+    // A cycle: 2^L sub-steps of the finest step. Particles split only at its start, so every
+    // particle keeps one time bin through it; a rebuild within it leaves the splits to the next.
+    if (refinement_due())
+      rebuild_neighbours(true);
+    else
+      update_neighbours();
+    assign_time_bins(levels);
+    const double dt = stable_dt(levels);
+    double amax = 0.0;
+    in_cycle_ = true;
+    for (long k = 0; k < (1L << levels); ++k) {
+      if (k > 0) update_neighbours();
+      const ActiveSet steps{ps_.time_bin.data(), lowest_active_bin(k, levels), levels, dt};
+      amax = std::max(amax, sub_step(steps, k == 0));
+      time_ += dt;
+      if (k + 1 < (1L << levels)) remove_escaped_outflow();
+    }
+    in_cycle_ = false;
+    reduce_max_acceleration(amax);
+    dt_ = std::ldexp(dt, levels);
+  }
+  ++step_;
+  remove_escaped_outflow();
+  check_state();
+}
+
+template <class Geo, class Kernel>
+double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
   const auto& ev = log_events();
-  update_neighbours();
   {
     LogScope ls(ev.walls);
     walls_.extrapolate(ps_, neighbours_, kernel_, scales());
@@ -116,32 +161,43 @@ void Simulation<Geo, Kernel>::step() {
     LogScope ls(ev.halo);
     refresh_ghosts(wall_fields_);
   }
-  dt_ = stable_dt();
   {
     LogScope ls(ev.rates);
-    material_steps_ += static_cast<double>(stress_update_.run(ps_, neighbours_, kernel_, geo_, dt_, scales()));
+    material_steps_ += static_cast<double>(stress_update_.run(ps_, neighbours_, kernel_, geo_, steps, scales()));
   }
   {
     LogScope ls(ev.halo);
     refresh_stress_ghosts();
   }
-  filter_and_measure_stress();
+  // The filter averages every particle's stress: only where all are in step (a cycle's start).
+  if (first) filter_and_measure_stress();
   {
     LogScope ls(ev.forces);
     pair_forces_.run(ps_, neighbours_, kernel_, geo_, walls_.pair_params(),
                      stress_update_.keeps_strain_rate() ? &stress_update_.strain_rate() : nullptr,
-                     stress_update_.hourglass_weight().data(), scales());
+                     stress_update_.hourglass_weight().data(), scales(), steps.bin != nullptr ? &steps : nullptr);
   }
-  {
-    LogScope ls(ev.integrate);
-    const double damping = time_ < settings_.damping_end ? settings_.damping : 0.0;
-    reduce_max_acceleration(integrator_.advance(ps_, pair_forces_.forces(), stress_update_.hoop(), walls_, mirrors_,
-                                                dt_, damping, wall_rise_));
+  LogScope ls(ev.integrate);
+  const double damping = time_ < settings_.damping_end ? settings_.damping : 0.0;
+  return integrator_.advance(ps_, pair_forces_.forces(), stress_update_.hoop(), walls_, mirrors_, steps, damping,
+                             wall_rise_);
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::assign_time_bins(int levels) {
+  // Each material particle's step may be as many times the finest as its finest pair's smoothing
+  // length (the list's pairs, the skin included) is the finest anywhere: so next to a finer
+  // level a coarse particle steps at the finer rate, and no pair steps beyond its own limit.
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    if (ps_.kind[i] != Kind::Material) {
+      ps_.time_bin[i] = static_cast<std::uint8_t>(levels);  // walls take the material's state every sub-step
+      continue;
+    }
+    double pair = h_scale_[i];
+    for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1]; ++q)
+      pair = std::min(pair, 0.5 * (h_scale_[i] + h_scale_[neighbours_.index[q]]));
+    ps_.time_bin[i] = static_cast<std::uint8_t>(time_bin_for_ratio(pair / min_scale_, levels));
   }
-  time_ += dt_;
-  ++step_;
-  remove_escaped_outflow();
-  check_state();
 }
 
 template <class Geo, class Kernel>

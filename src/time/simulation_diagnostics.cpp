@@ -123,13 +123,20 @@ std::int64_t Simulation<Geo, Kernel>::material_finer_than_zone() const {
 
 template <class Geo, class Kernel>
 double Simulation<Geo, Kernel>::imbalance() const {
-  double work = 0.0;
-  for (std::size_t i = 0; i < ps_.n_owned; ++i) work += particle_work(ps_.kind[i]);
-  double mx = work, sum = work;
-  MPI_Allreduce(MPI_IN_PLACE, &mx, 1, MPI_DOUBLE, MPI_MAX, comm_);
-  MPI_Allreduce(MPI_IN_PLACE, &sum, 1, MPI_DOUBLE, MPI_SUM, comm_);
-  const double mean = sum / decomp_.size();
-  return mean > 0.0 ? mx / mean : 1.0;
+  // The worst of the balance constraints (one in a single-rate run; decomposition.hpp).
+  const int ncon = balance_constraints(ps_, comm_);
+  std::vector<double> work(static_cast<std::size_t>(ncon), 0.0), mx, sum;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i)
+    for (int l = 0; l <= ps_.time_bin[i]; ++l) work[l] += particle_work(ps_.kind[i]);
+  mx = sum = work;
+  MPI_Allreduce(MPI_IN_PLACE, mx.data(), ncon, MPI_DOUBLE, MPI_MAX, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, sum.data(), ncon, MPI_DOUBLE, MPI_SUM, comm_);
+  double worst = 1.0;
+  for (int l = 0; l < ncon; ++l) {
+    const double mean = sum[l] / decomp_.size();
+    if (mean > 0.0) worst = l == 0 ? mx[l] / mean : std::max(worst, mx[l] / mean);
+  }
+  return worst;
 }
 
 template <class Geo, class Kernel>

@@ -55,8 +55,11 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   if (reset_reference) {
     for (int d = 0; d < D; ++d) ps_.x_ref[d] = ps_.x[d];
     remove_outflow();
-    split_rings();
-    refine_particles();
+    // Within a multi-rate cycle the splits wait for the next cycle (its particles keep their bins).
+    if (!in_cycle_) {
+      split_rings();
+      refine_particles();
+    }
   }
   {
     LogScope ls(ev.migrate);

@@ -113,6 +113,19 @@ std::vector<std::int64_t> Simulation<Geo, Kernel>::all_parent_ids(const std::vec
 }
 
 template <class Geo, class Kernel>
+bool Simulation<Geo, Kernel>::refinement_due() const {
+  int due = 0;
+  if (zones_.active() && !refinement_frozen_)
+    for (std::size_t i = 0; i < ps_.n_owned && !due; ++i) {
+      std::array<double, D> p;
+      for (int d = 0; d < D; ++d) p[d] = ps_.x_ref[d][i];
+      due = ps_.level[i] < zones_.target_level(p);
+    }
+  MPI_Allreduce(MPI_IN_PLACE, &due, 1, MPI_INT, MPI_MAX, comm_);
+  return due != 0;
+}
+
+template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::refine_particles() {
   if (!zones_.active() || refinement_frozen_) return;
   constexpr int kids = 1 << D;

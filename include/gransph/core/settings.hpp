@@ -79,6 +79,7 @@ struct SiloSettings {
   double grain_diameter = 0.012;   // m: for the Beverloo prediction
   double stop_flow_rate = 0.0;     // kg/s: flow counts as stopped below this; 0 = 0.5% of peak
   double stop_duration = 1.0;      // s: stopped flow for this long ends the run
+  double stop_trickle_fraction = 0.05;  // flow below this fraction of the steady W ends the run; 0 = never
   double monitor_interval = 0.05;  // s: silo diagnostics cadence (and flow-rate window)
   double particles_interval = 0.0; // s: particle files for cross-sections; 0 = none
   SiloBuild build = SiloBuild::Lattice;
@@ -153,6 +154,7 @@ struct Settings {
   int wall_layers = 0;                    // 0: as deep as the kernel support
   double time_end = 1.0;                  // s
   double cfl = 0.3;
+  bool time_multirate = false;            // refined runs: each level at its own step (doc/adaptive.md)
   long max_steps = 1000000000L;
   double max_particles = 0.0;             // refuse a scene estimated above this many particles (0: memory only)
   double damping = 0.0;                   // 1/s, viscous damping a -= damping * v

@@ -30,6 +30,7 @@ struct ParticleSet {
   std::vector<double> plastic_strain;    // accumulated equivalent plastic shear strain (-)
   std::vector<double> marker;            // initial height, for level-marker colouring (m)
   std::vector<std::uint8_t> level;       // refinement level: spacing dx 2^-level, smoothing length h 2^-level
+  std::vector<std::uint8_t> time_bin;    // multi-rate steps: the particle's time bin (time_bins.hpp), else 0
 
   std::size_t size() const { return gid.size(); }
   std::size_t n_ghost() const { return size() - n_owned; }
@@ -83,6 +84,7 @@ struct ParticleSet {
     f(&ParticleSet::plastic_strain);
     f(&ParticleSet::marker);
     f(&ParticleSet::level);
+    f(&ParticleSet::time_bin);
   }
 
  public:

@@ -14,6 +14,7 @@
 #include "gransph/physics/kernels.hpp"
 #include "gransph/core/lanes.hpp"
 #include "gransph/particles/particle_set.hpp"
+#include "gransph/particles/time_bins.hpp"
 #include "gransph/physics/rates.hpp"
 
 namespace gransph {
@@ -68,7 +69,8 @@ template <bool kArtificialStress, bool kShearFreeWalls, bool kHourglass, bool kR
           int D = Geo::dim>
 void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                          const ViscosityParams& visc, const ArtificialStressParams& art, bool wall_sums,
-                         const HourglassFields<D>& hourglass, const double* scale, Forces<D>& out) {
+                         const HourglassFields<D>& hourglass, const double* scale, Forces<D>& out,
+                         const ActiveSet* active) {
   const std::size_t n = ps.n_owned;
   for (int d = 0; d < D; ++d) {
     out.a[d].assign(n, 0.0);
@@ -119,6 +121,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   const double hourglass_c = visc.hourglass * visc.sound_speed;
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
+    if (active != nullptr && !active->active(i)) continue;  // multi-rate: its last acceleration holds
     double xi[D], vi[D], si[nc], ri[nc] = {}, Ei[nc] = {};
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
     double hg_i = 0.0;
@@ -241,15 +244,18 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
 }
 
 /// `hourglass`: read where visc.hourglass > 0 and both its fields are given. `scale`: each
-/// particle's smoothing-length scale in a refined run, else null.
+/// particle's smoothing-length scale in a refined run, else null. `active` (multi-rate steps,
+/// else null): the accelerations of its active particles only (the others' are left 0).
 template <class Geo, class Kernel, int D = Geo::dim>
 void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                     const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
-                    const HourglassFields<D>& hourglass, Forces<D>& out, const double* scale = nullptr) {
+                    const HourglassFields<D>& hourglass, Forces<D>& out, const double* scale = nullptr,
+                    const ActiveSet* active = nullptr) {
   const bool f = walls.friction;
   auto with_scale = [&](auto art_on, auto shear_free, auto hourglass_on, auto refined) {
     compute_forces_with<decltype(art_on)::value, decltype(shear_free)::value, decltype(hourglass_on)::value,
-                        decltype(refined)::value>(ps, nl, kernel, geo, visc, art, f, hourglass, scale, out);
+                        decltype(refined)::value>(ps, nl, kernel, geo, visc, art, f, hourglass, scale, out,
+                                                                       active);
   };
   auto with = [&](auto art_on, auto shear_free, auto hourglass_on) {
     scale ? with_scale(art_on, shear_free, hourglass_on, std::true_type{})

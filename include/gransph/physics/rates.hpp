@@ -12,6 +12,7 @@
 
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
+#include "gransph/particles/time_bins.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/core/lanes.hpp"
 
@@ -72,11 +73,12 @@ bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, 
 /// density nor the axisymmetric hoop factor is on (those read the neighbours' densities).
 ///
 /// `scale` (refined runs, else null): each particle's smoothing-length scale s_j (owned and
-/// ghosts); a pair's kernel is then the one at h (s_i + s_j) / 2 (kernels.hpp).
+/// ghosts); a pair's kernel is then the one at h (s_i + s_j) / 2 (kernels.hpp). `active`
+/// (multi-rate steps, else null): only its active particles are visited.
 template <bool summation, bool refined, class Geo, class Kernel, class Visit, int D = Geo::dim>
 void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                              bool correct, bool normalise, const double* scale, std::vector<double>& weights,
-                             Visit&& visit) {
+                             Visit&& visit, const ActiveSet* active = nullptr) {
   const std::size_t n = ps.n_owned;
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   // The neighbours' volumes once per particle (owned and ghosts): no division in the pair loop.
@@ -91,6 +93,7 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
   const double *mass = ps.mass.data(), *rho = ps.rho.data(), *weight = weights.data();
   for (std::size_t i = 0; i < n; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
+    if (active != nullptr && !active->active(i)) continue;
     const double s_i = refined ? scale[i] : 1.0;
     const double scale_i = geom.gradient_scale(ps.rho[i], ps.x[0][i]);
     const double hoop_i = 1.0 / (geom.ring(ps.x[0][i]) * ps.rho[i] * ps.rho[i]);
@@ -175,10 +178,10 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
 template <class Geo, class Kernel, class Visit, int D = Geo::dim>
 void visit_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo, bool correct,
                  bool summation, bool normalise, std::vector<double>& weights, Visit&& visit,
-                 const double* scale = nullptr) {
+                 const double* scale = nullptr, const ActiveSet* active = nullptr) {
   auto with = [&](auto sum, auto refined) {
     for_each_particle_rates<decltype(sum)::value, decltype(refined)::value>(ps, nl, kernel, geo, correct, normalise,
-                                                                            scale, weights, visit);
+                                                                            scale, weights, visit, active);
   };
   auto with_scale = [&](auto sum) { scale ? with(sum, std::true_type{}) : with(sum, std::false_type{}); };
   summation ? with_scale(std::true_type{}) : with_scale(std::false_type{});

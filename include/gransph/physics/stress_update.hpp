@@ -32,6 +32,12 @@ class StressUpdate {
   /// in a refined run, else null.
   std::size_t run(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo, double dt,
                   const double* scale = nullptr) {
+    return run(ps, nl, kernel, geo, ActiveSet::single_rate(dt), scale);
+  }
+
+  /// The same for the active particles of a multi-rate sub-step, each over its own step.
+  std::size_t run(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
+                  const ActiveSet& steps, const double* scale = nullptr) {
     // Summation density and the hoop factor read the neighbours' densities: the new ones wait.
     const bool defer_density = density_.summation() || Geo::axisymmetric;
     if (defer_density) next_rho_.resize(ps.n_owned);
@@ -60,6 +66,7 @@ class StressUpdate {
         L[2][2] = ps.v[0][i] * ps.rho[i] * r.hoop;  // hoop strain rate, v_r / r off the axis
         div += L[2][2];
       }
+      const double dt = steps.step(i);
       const double rho = density_.next(ps.rho[i], div, dt, r.rho_sum);
       (defer_density ? next_rho_[i] : ps.rho[i]) = rho;
       if (density_.loose(rho)) {
@@ -72,10 +79,10 @@ class StressUpdate {
       ps.plastic_strain[i] += plastic;
       if (keep_strain_rate_ && elastic_only_) hourglass_weight_[i] = plastic > 0.0 ? 0.0 : 1.0;
       for (int c = 0; c < 6; ++c) ps.s[c][i] = s[c];
-    }, scale);
+    }, scale, steps.bin != nullptr ? &steps : nullptr);
     if (defer_density)
       for (std::size_t i = 0; i < ps.n_owned; ++i)
-        if (ps.kind[i] == Kind::Material) ps.rho[i] = next_rho_[i];
+        if (ps.kind[i] == Kind::Material && steps.active(i)) ps.rho[i] = next_rho_[i];
     return visited;
   }
 

@@ -30,9 +30,10 @@ class WallModel {
 
   /// Coulomb walls: limit the tangential velocity relative to the walls (which relaxation may
   /// slide up at wall_rise m/s) by mu_w times the wall's normal force. Nothing for other walls.
+  /// `steps`: the particles this (sub-)step advances and by how much each.
   template <int D>
-  void apply_friction(const ParticleSet<D>& ps, Forces<D>& f, double dt, double wall_rise) const {
-    if (condition_ == WallCondition::Coulomb) apply_wall_friction(ps, f, friction_, dt, wall_rise);
+  void apply_friction(const ParticleSet<D>& ps, Forces<D>& f, const ActiveSet& steps, double wall_rise) const {
+    if (condition_ == WallCondition::Coulomb) apply_wall_friction(ps, f, friction_, steps, wall_rise);
   }
 
  private:

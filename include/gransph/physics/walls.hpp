@@ -14,6 +14,7 @@
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
+#include "gransph/particles/time_bins.hpp"
 #include "gransph/physics/forces.hpp"
 #include "gransph/physics/kernels.hpp"
 
@@ -87,8 +88,16 @@ void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Ker
 /// vertical; not the floor, on which nothing settles) upward at wall_rise (m/s).
 template <int D>
 void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu, double dt, double wall_rise = 0.0) {
+  apply_wall_friction(ps, f, mu, ActiveSet::single_rate(dt), wall_rise);
+}
+
+/// The same for the active particles of a multi-rate sub-step, each over its own step.
+template <int D>
+void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu, const ActiveSet& steps,
+                         double wall_rise = 0.0) {
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
-    if (ps.kind[i] != Kind::Material) continue;
+    if (ps.kind[i] != Kind::Material || !steps.active(i)) continue;
+    const double dt = steps.step(i);
     double nn = 0.0;
     for (int d = 0; d < D; ++d) nn += f.n_wall[d][i] * f.n_wall[d][i];
     if (nn <= 0.0) continue;

@@ -14,10 +14,20 @@
 
 namespace gransph {
 
+/// The fractions of the bed whose discharge times a silo run reports, and the steady window:
+/// the steady W is the mean rate between the times at which 10% and 50% of the bed were out
+/// (after the start-up, before a flat bottom's dead zone or a hopper's emptying slows it).
+inline constexpr double kDischargeFractions[] = {0.1, 0.5, 0.9, 0.95};
+inline constexpr int kSteadyFrom = 0, kSteadyTo = 1;  // indices into kDischargeFractions
+
 struct SiloReport {
   double discharged_mass = 0.0, residual_mass = 0.0, initial_mass = 0.0;
   double open_time = 0.0, discharge_time = 0.0;  // discharge_time: opening to last outflow
   double peak_flow_rate = 0.0, mean_flow_rate = 0.0, beverloo = 0.0;
+  // Times after opening at which each of kDischargeFractions of the bed was out (NaN: not
+  // reached), and the steady W between the first two (NaN until half the bed is out).
+  double time_out[4] = {0.0, 0.0, 0.0, 0.0};
+  double steady_flow_rate = 0.0;
   double heap_angle_deg = 0.0;
   std::int64_t over_opening = 0;  // material particles resting over the open outlet (an arch)
 };
@@ -74,6 +84,10 @@ class SiloControl {
   double last_monitor_time_ = -1e300, last_discharged_ = 0.0;
   double peak_rate_ = 0.0, stopped_since_ = -1.0, last_outflow_time_ = 0.0;
   double next_particles_time_ = 0.0;
+  double time_out_[4] = {-1.0, -1.0, -1.0, -1.0};  // absolute times; < 0: not reached yet
+  double stopped_discharged_ = 0.0;                 // discharged mass as the slow spell began
+  /// The steady W (kg/s) once half the bed is out, else a negative number.
+  double steady_rate() const;
   bool particles_due_ = false;
   std::FILE* series_ = nullptr;
   std::FILE* wall_ = nullptr;

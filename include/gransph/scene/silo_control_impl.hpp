@@ -35,6 +35,12 @@ std::string SiloControl<D>::after_step(Sim& sim) {
   const double dt = last_monitor_time_ > -1e299 ? t - last_monitor_time_ : 0.0;
   const double rate = dt > 0.0 ? (discharged - last_discharged_) / dt : 0.0;
   if (discharged > last_discharged_) last_outflow_time_ = t;
+  // The times at which each fraction of the bed was out, linear between monitor samples.
+  for (int k = 0; k < 4; ++k) {
+    const double target = kDischargeFractions[k] * initial_mass_;
+    if (time_out_[k] < 0.0 && discharged >= target && discharged > last_discharged_)
+      time_out_[k] = last_monitor_time_ + (target - last_discharged_) / (discharged - last_discharged_) * dt;
+  }
   last_monitor_time_ = t;
   last_discharged_ = discharged;
   peak_rate_ = std::max(peak_rate_, rate);
@@ -49,9 +55,21 @@ std::string SiloControl<D>::after_step(Sim& sim) {
   }
   if (diag.n_material == 0) return "silo empty";
   if (opened_ && t > s_.silo.open_time + s_.silo.stop_duration) {
-    const double threshold = s_.silo.stop_flow_rate > 0.0 ? s_.silo.stop_flow_rate : 0.005 * peak_rate_;
-    if (rate <= threshold) {
-      if (stopped_since_ < 0.0) stopped_since_ = t;
+    const double stopped = s_.silo.stop_flow_rate > 0.0 ? s_.silo.stop_flow_rate : 0.005 * peak_rate_;
+    // A trickle: below a fraction of the steady W, once that is known (half the bed out).
+    const double steady = steady_rate();
+    const double trickle = steady > 0.0 ? s_.silo.stop_trickle_fraction * steady : 0.0;
+    if (rate <= std::max(stopped, trickle)) {
+      if (stopped_since_ < 0.0) stopped_since_ = t, stopped_discharged_ = discharged;
+      // Grains leave one by one: the rate over the whole slow spell tells a trickle from a stop.
+      const double spell = t - stopped_since_;
+      const double slow_rate = spell > 0.0 ? (discharged - stopped_discharged_) / spell : rate;
+      if (spell >= s_.silo.stop_duration && slow_rate > stopped) {
+        char b[256];
+        std::snprintf(b, sizeof b, "discharge fell to a trickle (%.3g kg/s, below %.3g of the steady %.4g kg/s)",
+                      slow_rate, s_.silo.stop_trickle_fraction, steady);
+        return b;
+      }
       if (t - stopped_since_ >= s_.silo.stop_duration) {
         // A dead heap leaves the outlet clear; material still resting over it is an arch. At a
         // few particles across the opening that arch is a resolution artefact: say so.
@@ -85,6 +103,8 @@ SiloReport SiloControl<D>::report(Sim& sim) {
   r.discharge_time = std::max(0.0, last_outflow_time_ - s_.silo.open_time);
   r.peak_flow_rate = peak_rate_;
   r.mean_flow_rate = r.discharge_time > 0.0 ? r.discharged_mass / r.discharge_time : 0.0;
+  for (int k = 0; k < 4; ++k) r.time_out[k] = time_out_[k] >= 0.0 ? time_out_[k] - s_.silo.open_time : std::nan("");
+  r.steady_flow_rate = steady_rate() > 0.0 ? steady_rate() : std::nan("");
   r.beverloo = geo_.beverloo(s_.material.density, s_.gravity);
   r.over_opening = count_over_opening(sim.particles());
   // Residual heap: surface height in radial bins, a straight line through the bins that hold

@@ -23,6 +23,7 @@
 #include "gransph/physics/wall_model.hpp"
 #include "gransph/particles/refinement.hpp"
 #include "gransph/particles/run_state.hpp"
+#include "gransph/particles/time_bins.hpp"
 #include "gransph/scene/run_view.hpp"
 #include "gransph/scene/scene.hpp"
 #include "gransph/time/integrator.hpp"
@@ -229,7 +230,20 @@ class Simulation {
     return counts[1];
   }
 
-  double stable_dt() const;
+  /// The step of the finest particles; `levels`: multi-rate's L (0: single rate).
+  double stable_dt(int levels) const;
+  /// Multi-rate steps: the levels L of the time-bin hierarchy (a cycle is 2^L sub-steps), 0 for
+  /// single rate (-time_multirate off, no refinement zones, or relaxation's frozen refinement).
+  int multirate_levels() const;
+  /// One (sub-)step after the neighbour update: walls, stress update, forces, integrator for the
+  /// particles `steps` holds active; `first`: all particles are in step (the stress filter runs).
+  /// Returns this rank's largest acceleration.
+  double sub_step(const ActiveSet& steps, bool first);
+  /// Multi-rate: each owned particle's time bin, from its list's pairs (time_bins.hpp).
+  void assign_time_bins(int levels);
+  /// Has any particle a reference position in a zone finer than its level (collective)? A
+  /// rebuild within a multi-rate cycle leaves such particles unsplit until the next cycle.
+  bool refinement_due() const;
   void check_state();
   /// Kinetic energy minus the gravitational energy released since the particles' initial
   /// heights (markers), and the elastic energy stored in the stress (collective).
@@ -296,6 +310,7 @@ class Simulation {
   std::vector<double> h_scale_;  // refined runs: 2^-level of every particle (owned, ghosts, mirrors)
   double min_scale_ = 1.0;       // refined runs: the finest scale of any particle (all ranks)
   bool refinement_frozen_ = false;
+  bool in_cycle_ = false;        // within a multi-rate cycle: rebuilds leave the splits for later
   // The stages of a step.
   WallModel walls_;
   StressUpdate<Geo, Kernel> stress_update_;
