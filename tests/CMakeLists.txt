@@ -92,6 +92,9 @@ add_test(NAME test_plot_scripts_name_missing_packages
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plot_scripts_need.sh ${CMAKE_SOURCE_DIR})
 add_test(NAME test_layering
          COMMAND ${GRANSPH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${CMAKE_SOURCE_DIR})
+# Every table of measured figures in doc/ has the script that rewrites it (scripts/validation_tables.py).
+add_test(NAME test_doc_tables_have_scripts
+         COMMAND ${GRANSPH_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/validation_tables.py --list)
 
 # A full disk: one line naming the file, a non-zero exit, no crash or hang (skipped without mount).
 add_test(NAME test_disk_full
@@ -117,7 +120,8 @@ endif()
 # `validation` compares with analytic or published results; `known-issue` pins a documented
 # defect (doc/stability.md case 7, the jam at 3 particles across an outlet).
 set_tests_properties(test_kernels test_neighbours test_constitutive test_momentum test_bad_options test_layering
-                     test_checkpoint test_scenes test_plot_scripts_name_missing_packages PROPERTIES LABELS unit)
+                     test_checkpoint test_scenes test_plot_scripts_name_missing_packages test_doc_tables_have_scripts
+                     PROPERTIES LABELS unit)
 set_tests_properties(test_column_rest test_axisymmetric test_stability test_relaxation test_pressure_noise test_refinement
                      test_blowup_detected PROPERTIES LABELS validation)
 set_tests_properties(test_relaxation_parallel_2ranks test_relaxation_parallel_3ranks_oversubscribed

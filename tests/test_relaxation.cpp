@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <map>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -143,7 +144,8 @@ TEST(Relaxation, ConvergedStateDoesNotDependOnDampingOrViscosity) {
 }
 
 struct JanssenFit {
-  double K = 0.0, worst = 0.0, worst_hydro = 0.0;
+  double K = 0.0, worst = 0.0, worst_hydro = 0.0;  // K: measured, or the one fixed in advance
+  double K_measured = 0.0;
   std::vector<double> sigma_v;  // mean vertical stress of each compared layer, top down (Pa)
 };
 
@@ -151,9 +153,10 @@ struct JanssenFit {
 /// mean vertical stress of the layer (an axisymmetric ring's mass grows with its radius), K from
 /// the wall-normal stress of the material within one support of the side wall; compared from one
 /// diameter of depth down to two supports above the bottom. A/U is W/2 for the plane-strain slot
-/// and D/4 for a cylinder (3D, or axisymmetric with x the radius).
+/// and D/4 for a cylinder (3D, or axisymmetric with x the radius). `K_fixed` > 0: Janssen's curve
+/// with that K, fixed in advance (the measured one is still reported).
 template <class Sim>
-JanssenFit janssen_fit(const Sim& sim, const Settings& s, double mu, bool cylinder) {
+JanssenFit janssen_fit(const Sim& sim, const Settings& s, double mu, bool cylinder, double K_fixed = 0.0) {
   constexpr int D = Sim::D;
   const auto& ps = sim.particles();
   const double W = s.silo.diameter, H = s.silo.fill_height, dx = s.spacing;
@@ -183,6 +186,8 @@ JanssenFit janssen_fit(const Sim& sim, const Settings& s, double mu, bool cylind
   EXPECT_GT(kn, 5);
   if (kn == 0) return fit;
   fit.K /= kn;
+  fit.K_measured = fit.K;
+  if (K_fixed > 0.0) fit.K = K_fixed;
   const double rho_g = s.material.density * s.gravity, AU = cylinder ? 0.25 * W : 0.5 * W;
   for (int k = 0; k < n; ++k) {
     if (!compared(k)) continue;
@@ -196,9 +201,11 @@ JanssenFit janssen_fit(const Sim& sim, const Settings& s, double mu, bool cylind
                   (sh[k] / mass_w[k]) / mean);
     fit.worst_hydro = std::max(fit.worst_hydro, std::abs(mean / (rho_g * z) - 1.0));
   }
-  std::printf("Janssen (%s, mu = %.2f): measured K = %.3f; worst |sigma_v/Janssen - 1| = %.4f "
+  std::printf("Janssen (%s, mu = %.2f): measured K = %.3f%s; worst |sigma_v/Janssen - 1| = %.4f "
               "below one diameter (hydrostatic would be off by up to %.3f)\n",
-              Sim::Geometry::name, mu, fit.K, fit.worst, fit.worst_hydro);
+              Sim::Geometry::name, mu, fit.K_measured, K_fixed > 0.0 ? ", compared with K fixed in advance" : "",
+              fit.worst, fit.worst_hydro);
+  if (K_fixed > 0.0) std::printf("  K fixed in advance: %.4f\n", K_fixed);
   return fit;
 }
 
@@ -342,6 +349,36 @@ TEST(Relaxation, JanssenAxisymmetricCylinderWallSlip) {
     worst_change = std::max(worst_change, std::abs(fit1.sigma_v[k] / fit.sigma_v[k] - 1.0));
   std::printf("alpha = 1 during relaxation changes a layer's mean vertical stress by at most %.4f\n", worst_change);
   EXPECT_LT(worst_change, 0.02);
+}
+
+// Janssen with K fixed in advance, not measured in the same run: a bed that stays elastic under
+// its weight in a laterally rigid container has K = nu / (1 - nu) (uniaxial strain). A 2 m
+// cylinder, 6 m fill, mu_w 0.3, the yield slope of phi = 30 deg (c1 = 1.2 by the compression
+// fit): the relaxed bed's q/p = 3 (1 - K) / (1 + 2K) = 0.43 at nu = 0.4 stays well inside it. EN
+// 1991-4's K = 1.1 (1 - sin phi) = 0.55 for the same bed, a design value meant as an upper
+// bound on the wall pressure, is printed beside it for comparison.
+TEST(Relaxation, JanssenWithKFixedInAdvanceAxisymmetric) {
+  Settings s = rough_cylinder(Model::Axisymmetric, 0.1);
+  s.wall_friction = 0.3;
+  s.silo.diameter = 2.0;
+  s.silo.height = 6.3;
+  s.silo.fill_height = 6.0;
+  s.silo.outlet_width = 0.4;
+  s.material.law.set("dp_c1", 1.2);
+  const double K0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
+  using Sim = Simulation<Axisymmetric, WendlandC2<2>>;
+  Sim sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);
+  const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
+  std::printf("relaxed 2 m cylinder: %ld iterations, wall %.2f s, |F|/|mg| = %.2e\n", r.iterations, r.wall_seconds,
+              r.force_ratio);
+  const JanssenFit fixed = janssen_fit(sim, s, 0.3, true, K0);
+  const JanssenFit measured = janssen_fit(sim, s, 0.3, true);
+  const JanssenFit en = janssen_fit(sim, s, 0.3, true, 1.1 * (1.0 - std::sin(30.0 * std::numbers::pi / 180.0)));
+  std::printf("K fixed nu/(1-nu) = %.3f: worst %.4f; K measured %.3f: worst %.4f; EN 1991-4 K 0.55: worst %.4f\n",
+              K0, fixed.worst, measured.K, measured.worst, en.worst);
+  EXPECT_NEAR(measured.K, K0, 0.1 * K0) << "the elastic bed's lateral ratio";
+  EXPECT_LT(fixed.worst, 0.10) << "mean vertical stress vs Janssen with K fixed in advance";
+  EXPECT_GT(fixed.worst_hydro, 0.2) << "walls carry no weight: not a Janssen state";
 }
 
 // 3D needs about 15 particles across the diameter: 9.4% here, 14.1% at 10 across. alpha = 1

@@ -341,7 +341,9 @@ namespace {
 
 void validate_silo(const Settings& s) {
   const auto& o = s.silo;
-  const double dx = s.spacing;
+  // The outlet's spacing: with refinement zones (centred on the outlet, or where -refine_centre
+  // puts them) the finest zone's.
+  const double dx = std::ldexp(s.spacing, -s.refine.levels());
   if (!(o.diameter > 0.0)) bad("-silo_diameter", fmt(o.diameter) + " must be > 0");
   if (s.dim == 3 && o.shape == SiloShape::Box && !(o.depth > 0.0)) bad("-silo_depth", fmt(o.depth) + " must be > 0");
   if (!(o.height > 0.0)) bad("-silo_height", fmt(o.height) + " must be > 0");
@@ -350,7 +352,7 @@ void validate_silo(const Settings& s) {
     bad("-silo_fill_height", fmt(o.fill_height) + " is above the silo wall height " + fmt(o.height));
   if (!(o.outlet_width > 0.0)) bad("-silo_outlet_width", fmt(o.outlet_width) + " must be > 0");
   if (o.outlet_width < 2.0 * dx)
-    bad("-silo_outlet_width", fmt(o.outlet_width) + " is narrower than two particle spacings");
+    bad("-silo_outlet_width", fmt(o.outlet_width) + " is narrower than two particle spacings (" + fmt(dx) + " m)");
   if (std::abs(o.outlet_offset) + 0.5 * o.outlet_width > 0.5 * o.diameter + 1e-12)
     bad("-silo_outlet_width", "the outlet (width " + fmt(o.outlet_width) + ", offset " + fmt(o.outlet_offset) +
                                   ") does not fit in the silo of diameter " + fmt(o.diameter));
@@ -370,7 +372,7 @@ void validate_silo(const Settings& s) {
   if (o.valve_opening > o.outlet_width)
     bad("-silo_valve_opening", fmt(o.valve_opening) + " is wider than the outlet " + fmt(o.outlet_width));
   if (o.valve_opening > 0.0 && o.valve_opening < 2.0 * dx)
-    bad("-silo_valve_opening", fmt(o.valve_opening) + " is narrower than two particle spacings");
+    bad("-silo_valve_opening", fmt(o.valve_opening) + " is narrower than two particle spacings (" + fmt(dx) + " m)");
   if (o.open_time < 0.0) bad("-silo_open_time", fmt(o.open_time) + " must be >= 0");
   if (o.removal_depth < 0.0) bad("-silo_removal_depth", fmt(o.removal_depth) + " must be >= 0");
   if (!(o.grain_diameter > 0.0)) bad("-silo_grain_diameter", fmt(o.grain_diameter) + " must be > 0");
@@ -380,7 +382,8 @@ void validate_silo(const Settings& s) {
     bad("-silo_stop_trickle_fraction", fmt(o.stop_trickle_fraction) + " is outside [0, 1)");
   if (!(o.monitor_interval > 0.0)) bad("-silo_monitor_interval", fmt(o.monitor_interval) + " must be > 0");
   if (o.particles_interval < 0.0) bad("-silo_particles_interval", fmt(o.particles_interval) + " must be >= 0");
-  if (o.diameter < 4.0 * dx) bad("-particle_spacing", fmt(dx) + " leaves fewer than four particles across the silo");
+  if (o.diameter < 4.0 * s.spacing)
+    bad("-particle_spacing", fmt(s.spacing) + " leaves fewer than four particles across the silo");
 }
 
 void validate_refinement(const Settings& s) {

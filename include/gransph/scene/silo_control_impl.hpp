@@ -46,7 +46,7 @@ std::string SiloControl<D>::after_step(Sim& sim) {
   peak_rate_ = std::max(peak_rate_, rate);
   monitor(t, discharged, diag.mass, sim.particles(), sim.grid().cell_size);
   if (series_)
-    std::fprintf(series_, "%.6e,%.9e,%.6e,%.9e,%lld\n", t, discharged, rate, factor_ * diag.mass,
+    std::fprintf(series_, "%.6e,%.15e,%.6e,%.15e,%lld\n", t, discharged, rate, factor_ * diag.mass,
                  static_cast<long long>(diag.n_material));
   check_files_written();
   if (s_.silo.particles_interval > 0.0 && t >= next_particles_time_ && s_.write_output) {

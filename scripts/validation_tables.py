@@ -1,0 +1,92 @@
+#!/usr/bin/env python3
+"""The one entry that reruns the validation and comparison cases and rewrites every table of
+measured figures in doc/ (each between <!-- NAME:begin --> and <!-- NAME:end --> markers), so no
+table there can go stale. Each table belongs to one script; this runs them in turn.
+
+  python3 scripts/validation_tables.py --list          # the tables, their scripts and costs
+  python3 scripts/validation_tables.py NAME [NAME ...]  # rerun those
+  python3 scripts/validation_tables.py --all           # rerun all (most of a day on 2 cores)
+  python3 scripts/validation_tables.py --quick         # those under 10 minutes
+
+Run it on an otherwise idle machine: several tables hold wall times. Options after `--` go to
+every script (e.g. `-- --binary build/gransph`). It ends with the tables that failed, if any,
+and a non-zero exit.
+"""
+import argparse
+import os
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))  # no package needed to list the tables
+
+# name: (script and its arguments, the markers it writes, doc, minutes on 2 idle cores)
+TABLES = {
+    "pairing": (["stability_pairing.py"], ["stability_pairing", "stability_pairing_ctest"], "stability.md", 1),
+    "laws": (["compare_laws.py"], ["compare_laws"], "validation.md", 30),
+    "walls": (["compare_walls.py"], ["compare_walls"], "validation.md", 40),
+    "hourglass": (["compare_hourglass.py"], ["compare_hourglass"], "validation.md", 30),
+    "refinement": (["compare_refinement.py", "--cases", "thesis", "slot"],
+                   ["compare_refinement_thesis", "compare_refinement_slot"], "adaptive.md", 35),
+    "multirate": (["compare_refinement.py", "--cases", "thesis-multirate", "slot-multirate"],
+                  ["compare_refinement_thesis-multirate", "compare_refinement_slot-multirate"], "adaptive.md", 10),
+    "modulus": (["compare_modulus.py"], ["compare_modulus"], "adaptive.md", 2),
+    "pareto": (["pareto.py", "--out", "doc/figures/pareto.png", "--doc", "doc/performance.md"], ["pareto"],
+               "performance.md", 60),
+    "edinburgh-axi": (["edinburgh_axi.py"], ["edinburgh_axi"], "silo.md", 60),
+}
+
+
+def check_markers():
+    """Every marker in doc/ has its script here, and every script's markers exist."""
+    import glob
+    import re
+    found = set()
+    for path in glob.glob(os.path.join(ROOT, "doc", "*.md")):
+        found |= set(re.findall(r"<!-- ([A-Za-z0-9_-]+):begin -->", open(path, encoding="utf-8").read()))
+    known = {m for _, markers, _, _ in TABLES.values() for m in markers}
+    return sorted(found - known), sorted(known - found)
+
+
+def main():
+    argv = sys.argv[1:]
+    passthrough = []
+    if "--" in argv:
+        i = argv.index("--")
+        argv, passthrough = argv[:i], argv[i + 1:]
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("names", nargs="*", choices=[[]] + list(TABLES), metavar="NAME")
+    ap.add_argument("--list", action="store_true")
+    ap.add_argument("--all", action="store_true")
+    ap.add_argument("--quick", action="store_true", help="the tables that take under 10 minutes")
+    a = ap.parse_args(argv)
+    orphans, missing = check_markers()
+    if a.list or not (a.names or a.all or a.quick):
+        print("| name | script | tables (markers) | doc | minutes |\n|---|---|---|---|---|")
+        for name, (cmd, markers, doc, minutes) in TABLES.items():
+            print("| %s | scripts/%s | %s | doc/%s | ~%d |" % (name, " ".join(cmd), ", ".join(markers), doc, minutes))
+        if orphans:
+            print("tables in doc/ that no script here writes:", ", ".join(orphans))
+        if missing:
+            print("markers of the scripts here that doc/ lacks:", ", ".join(missing))
+        return 1 if orphans or missing else 0
+    names = list(TABLES) if a.all else [n for n in TABLES if TABLES[n][3] < 10] if a.quick else a.names
+    py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
+    failed = []
+    for name in names:
+        cmd, markers, doc, minutes = TABLES[name]
+        print("== %s (scripts/%s, ~%d min): %s in doc/%s" % (name, cmd[0], minutes, ", ".join(markers), doc),
+              flush=True)
+        t0 = time.time()
+        rc = subprocess.run([py, os.path.join(ROOT, "scripts", cmd[0])] + cmd[1:] + passthrough, cwd=ROOT).returncode
+        print("== %s: %s in %.0f s" % (name, "done" if rc == 0 else "FAILED (exit %d)" % rc, time.time() - t0),
+              flush=True)
+        if rc != 0:
+            failed.append(name)
+    if failed:
+        sys.exit("tables not rewritten: " + ", ".join(failed))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
