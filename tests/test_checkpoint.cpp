@@ -171,15 +171,17 @@ TEST(Checkpoint, RestartWithHourglassControlMatchesOneRankRun) {
   }
 }
 
-// Refinement: particles keep splitting as the collapsing column's toe runs into the zones, before
-// and after the checkpoint; a restart must split the same particles at the same steps with the
-// same new ids (the checkpoint carries each particle's level and the count of splits so far).
-TEST(Checkpoint, RestartWithRefinementMatchesOneRankRun) {
+namespace {
+
+/// The small column collapsing into refinement zones: `n` steps, a checkpoint, `n` more after a
+/// restart on the world, against 2n straight steps on one rank; particles split before the
+/// checkpoint (and go on splitting after it).
+void check_refined_restart(bool multirate, int n) {
   TempDir dir;
   Settings s = test::small_column(2);
   s.refine.radii = {0.06, 0.03};
   s.refine.centre = {0.12, 0.0};
-  const int n = 100;
+  s.time_multirate = multirate;
   std::vector<double> reference;
   if (rank_of(MPI_COMM_WORLD) == 0) reference = straight_run<Sim2>(s, MPI_COMM_SELF, 2 * n);
   Clock clock;
@@ -192,26 +194,16 @@ TEST(Checkpoint, RestartWithRefinementMatchesOneRankRun) {
   }
 }
 
+}  // namespace
+
+// Refinement: particles keep splitting as the collapsing column's toe runs into the zones, before
+// and after the checkpoint; a restart must split the same particles at the same steps with the
+// same new ids (the checkpoint carries each particle's level and the count of splits so far).
+TEST(Checkpoint, RestartWithRefinementMatchesOneRankRun) { check_refined_restart(false, 100); }
+
 // Multi-rate steps: a checkpoint falls between cycles; the restart recomputes the time bins and
 // the splits due at the next cycle's start as the uninterrupted run does.
-TEST(Checkpoint, RestartWithMultirateMatchesOneRankRun) {
-  TempDir dir;
-  Settings s = test::small_column(2);
-  s.refine.radii = {0.06, 0.03};
-  s.refine.centre = {0.12, 0.0};
-  s.time_multirate = true;
-  const int n = 25;
-  std::vector<double> reference;
-  if (rank_of(MPI_COMM_WORLD) == 0) reference = straight_run<Sim2>(s, MPI_COMM_SELF, 2 * n);
-  Clock clock;
-  const std::string path = run_and_checkpoint<Sim2>(s, MPI_COMM_WORLD, n, dir.path(), &clock);
-  EXPECT_GT(clock.split_count, 0) << "particles split before the checkpoint";
-  const auto state = restart_and_run<Sim2>(s, MPI_COMM_WORLD, path, n);
-  if (rank_of(MPI_COMM_WORLD) == 0) {
-    EXPECT_GT(reference.size(), 0u);
-    EXPECT_TRUE(test::bitwise_equal(state, reference)) << "on " << size_of(MPI_COMM_WORLD) << " rank(s)";
-  }
-}
+TEST(Checkpoint, RestartWithMultirateMatchesOneRankRun) { check_refined_restart(true, 25); }
 
 TEST(Checkpoint, WrittenOnTwoRanksRestartsOnOtherRankCounts) {
   if (size_of(MPI_COMM_WORLD) < 2) GTEST_SKIP() << "needs 2 or more ranks";
