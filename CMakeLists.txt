@@ -56,6 +56,7 @@ add_library(gransph_lib
   src/physics/materials/viscoplastic_drucker_prager.cpp
   src/physics/materials/mu_i.cpp
   src/core/log_events.cpp
+  src/scene/chute.cpp
   src/scene/column.cpp
   src/scene/rings.cpp
   src/scene/silo.cpp

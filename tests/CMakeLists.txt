@@ -12,11 +12,11 @@ function(gransph_test name)
 endfunction()
 
 foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric
-        test_scenes test_stability test_refinement test_walls)
+        test_scenes test_stability test_refinement test_walls test_chute)
   gransph_test(${t})
 endforeach()
 foreach(t test_kernels test_neighbours test_constitutive test_momentum test_column_rest test_axisymmetric
-        test_scenes)
+        test_scenes test_chute)
   add_test(NAME ${t} COMMAND ${t})
   set_tests_properties(${t} PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 endforeach()
@@ -133,7 +133,7 @@ endif()
 set_tests_properties(test_kernels test_neighbours test_constitutive test_momentum test_bad_options test_layering
                      test_checkpoint test_scenes test_plot_scripts_name_missing_packages test_doc_tables_have_scripts
                      PROPERTIES LABELS unit)
-set_tests_properties(test_column_rest test_axisymmetric test_walls test_stability test_relaxation test_pressure_noise test_refinement
+set_tests_properties(test_column_rest test_axisymmetric test_walls test_stability test_relaxation test_pressure_noise test_refinement test_chute
                      test_blowup_detected PROPERTIES LABELS validation)
 set_tests_properties(test_relaxation_parallel_2ranks test_relaxation_parallel_3ranks_oversubscribed
                      test_parallel_2ranks test_parallel_4ranks_oversubscribed test_checkpoint_2ranks

@@ -38,6 +38,12 @@ check -refine_radii -refine_radii 0.05,0.1 -refine_centre 0.1,0.05
 check -refine_radii -refine_radii 0.1,abc -refine_centre 0.1,0.05
 check -refine_centre -refine_radii 0.05
 check -refine_centre -refine_radii 0.05 -refine_centre 0.1,0.05,0.2
+# The chute: a period shorter than two list radii, a slope past 60 degrees, relaxation (vertical
+# gravity only), a mirror model of a periodic layer.
+check -chute_length -scene_type chute -chute_length 0.01
+check -chute_angle -scene_type chute -chute_angle 70
+check -relax -scene_type chute -relax
+check -model -scene_type chute -scene_dim 3 -model quarter -particle_spacing 0.005
 check -refine_radii_outlet -refine_radii_outlet 1
 check -refine_band -refine_radii 0.05 -refine_centre 0.1,0.05 -refine_band -1
 check -time_multirate -refine_radii 0.05 -refine_centre 0.1,0.05 -time_multirate -viscosity_hourglass 0.2

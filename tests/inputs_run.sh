@@ -22,6 +22,9 @@ for f in "$src"/inputs/*.opts "$src"/inputs/*.yaml "$src"/inputs/*/*.opts; do
       echo "FAIL $name: a silo's summary carries the column's run-out"; fail=1
     elif grep -q "^scene: column" "$work/$name/summary.txt" && ! grep -q "^runout_m:" "$work/$name/summary.txt"; then
       echo "FAIL $name: a column's summary lacks its run-out"; fail=1
+    elif grep -q "^scene: chute" "$work/$name/summary.txt" && { grep -q "^runout_m:" "$work/$name/summary.txt" ||
+         ! grep -q "^mean_velocity_m_s:" "$work/$name/summary.txt"; }; then
+      echo "FAIL $name: a chute's summary carries a run-out or lacks its mean velocity"; fail=1
     else
       echo "ok   $name"
     fi

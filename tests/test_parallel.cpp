@@ -6,6 +6,7 @@
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/kernels.hpp"
+#include "gransph/scene/chute.hpp"
 #include "gransph/scene/column.hpp"
 #include "gransph/time/simulation.hpp"
 #include "test_support.hpp"
@@ -25,12 +26,12 @@ int world_size() {
   return r;
 }
 
-/// Run `steps` steps of the small column on `comm` and return the gathered state (rank 0 of comm).
+/// Run `steps` steps of the small column (or a chute) on `comm` and return the gathered state (rank 0 of comm).
 template <class Geo, class Kernel>
 std::vector<double> run_on(MPI_Comm comm, const Settings& s, int steps) {
   int rank = 0;
   MPI_Comm_rank(comm, &rank);
-  Simulation<Geo, Kernel> sim(s, build_column<Geo::dim>(s, rank), comm);
+  Simulation<Geo, Kernel> sim(s, s.is_chute() ? build_chute<Geo::dim>(s, rank) : build_column<Geo::dim>(s, rank), comm);
   for (int k = 0; k < steps; ++k) sim.step();
   // The split is real: every rank owns material.
   std::int64_t material = 0;
@@ -90,6 +91,23 @@ TEST(Parallel, MultirateRefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
   s.refine.centre = {0.12, 0.0};
   s.time_multirate = true;
   check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 50);
+}
+
+// A chute, periodic along its slope (and across it in 3D), flowing: the periodic images come from
+// owned particles and from MPI ghosts across the periodic ends, on any number of ranks.
+TEST(Parallel, ChuteFlowBitIdenticalAcrossRankCounts2D) {
+  Settings s = test::bagnold_chute(2, 0.0025);
+  s.chute.length = 0.1;  // long enough that the ranks split it along the slope
+  s.chute.depth = 0.02;
+  check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 300);
+}
+
+TEST(Parallel, ChuteFlowBitIdenticalAcrossRankCounts3D) {
+  Settings s = test::bagnold_chute(3, 0.005);
+  s.chute.length = 0.08;
+  s.chute.width = 0.04;
+  s.chute.depth = 0.03;
+  check_rank_invariance<ThreeD, WendlandC2<3>>(s, 60);
 }
 
 TEST(Parallel, HaloHoldsEveryParticleNearABoundaryExactlyOnce) {

@@ -109,6 +109,30 @@ inline Settings small_column(int dim = 2) {
   return s;
 }
 
+/// The chute of inputs/chute-bagnold.opts: a mu(I) layer of glass beads (d = 5 mm) 5 cm deep on
+/// a rough floor at 25 degrees, periodic along the slope, at `spacing`.
+inline Settings bagnold_chute(int dim, double spacing) {
+  Settings s;
+  s.dim = dim;
+  s.scene = "chute";
+  s.spacing = spacing;
+  s.chute.angle = 25.0;
+  s.chute.depth = 0.05;
+  s.chute.length = 0.05;
+  s.chute.width = 0.02;
+  s.material.model = "mu_i";
+  s.material.density = 1470.0;
+  s.material.shear_modulus = 2e5;
+  s.material.poisson_ratio = 0.3;
+  s.material.law.set("mui_grain_diameter", 0.005);
+  s.geostatic = true;
+  s.wall = WallCondition::NoSlip;
+  s.viscosity_alpha = 0.1;
+  s.viscosity_hourglass = 0.2;
+  s.write_output = false;
+  return s;
+}
+
 /// The raw state of all owned particles (gid, x, v, rho, stress, plastic strain) in global-id
 /// order, gathered on rank 0 (empty elsewhere).
 template <int D>

@@ -25,6 +25,7 @@
 #include "gransph/io/time_series.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/physics/material.hpp"
+#include "gransph/scene/chute.hpp"
 #include "gransph/scene/column.hpp"
 #include "gransph/scene/model.hpp"
 #include "gransph/scene/rings.hpp"
@@ -55,6 +56,7 @@ template <int D>
 Scene<D> build_scene(const Settings& s, int rank) {
   if (s.scene == "silo") return build_silo<D>(s, rank);
   if (s.scene == "rings") return build_rings<D>(s, rank);
+  if (s.is_chute()) return build_chute<D>(s, rank);
   return build_column<D>(s, rank);
 }
 
@@ -225,6 +227,15 @@ class RunDriver {
         series_ = std::make_unique<TimeSeries>(s.output_dir + "/series.csv", rank_, restarting_ ? sim_.step_count() : -1);
       });
     }
+    if (s.is_chute()) {
+      const BagnoldFlow b = bagnold_flow(s);
+      PetscPrintf(comm_, "  chute: %g deg, layer %g m, period %g m along the slope%s",
+                  s.chute.angle, s.chute.depth, chute_period(s.chute.length, s.spacing), D == 3 ? "" : "\n");
+      if (D == 3) PetscPrintf(comm_, " and %g m across\n", chute_period(s.chute.width, s.spacing));
+      if (b.steady)
+        PetscPrintf(comm_, "  chute: steady mu(I) flow at I = %.4g: mean velocity %.4g m/s, surface %.4g m/s (Bagnold)\n",
+                    b.inertial_number, b.mean_velocity(), b.surface_velocity());
+    }
     if (s.scene == "silo") {
       silo_ = std::make_unique<SiloControl<D>>(s, comm_, restarting_ ? sim_.time() : -1.0);
       if (restarting_) silo_->restore(resumed_.extras.scene_state);
@@ -385,7 +396,15 @@ class RunDriver {
     measure_memory(out);
     if (silo_) out.silo = silo_->report(sim_);
     const auto rows = gather_particles(sim_.particles(), comm_);
-    if (rank_ == 0) {
+    if (rank_ == 0 && s.is_chute()) {
+      // The layer's mean velocity down the slope (mass-weighted: its depth average).
+      double m = 0.0, mv = 0.0;
+      for (const auto& r : rows)
+        if (r[1] == 0.0) m += r[8 + 2 * D], mv += r[8 + 2 * D] * r[2 + D];
+      out.chute_mean_velocity = m > 0.0 ? mv / m : 0.0;
+    }
+    MPI_Bcast(&out.chute_mean_velocity, 1, MPI_DOUBLE, 0, comm_);
+    if (rank_ == 0 && !s.is_chute()) {
       for (const auto& r : rows) {
         if (r[1] != 0.0) continue;
         // A cylinder's run-out is the deposit's radius about its axis.
@@ -453,6 +472,14 @@ class RunDriver {
       else if (s_.scene == "column")
         std::fprintf(f, "runout_m: %.5g\nfinal_height_m: %.5g\ninitial_length_m: %.5g\ninitial_height_m: %.5g\n",
                      out.runout, out.final_height, s_.column.length, s_.column.height);
+      if (s_.is_chute()) {
+        const BagnoldFlow b = bagnold_flow(s_);
+        std::fprintf(f, "chute_angle_deg: %.6g\nchute_depth_m: %.6g\nmean_velocity_m_s: %.6g\n", s_.chute.angle,
+                     s_.chute.depth, out.chute_mean_velocity);
+        if (b.steady)
+          std::fprintf(f, "bagnold_inertial_number: %.6g\nbagnold_mean_velocity_m_s: %.6g\n", b.inertial_number,
+                       b.mean_velocity());
+      }
       if (out.silo) {
         const auto& r = *out.silo;
         std::fprintf(f, "initial_mass_kg: %.6g\ndischarged_mass_kg: %.6g\nresidual_mass_kg: %.6g\n"
@@ -483,6 +510,11 @@ class RunDriver {
     if (s_.scene == "column")
       PetscPrintf(comm_, "; run-out %s%.4g m, height %.4g m", s_.column.cylinder() ? "radius " : "", out.runout,
                   out.final_height);
+    if (s_.is_chute()) {
+      PetscPrintf(comm_, "; mean velocity %.4g m/s", out.chute_mean_velocity);
+      const BagnoldFlow b = bagnold_flow(s_);
+      if (b.steady) PetscPrintf(comm_, " (steady Bagnold flow %.4g m/s)", b.mean_velocity());
+    }
     PetscPrintf(comm_, "\n");
     if (out.silo) {
       const auto& r = *out.silo;

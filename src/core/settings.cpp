@@ -20,6 +20,14 @@ double MaterialSettings::wave_speed() const {
   return std::sqrt((bulk_modulus() + 4.0 * shear_modulus / 3.0) / density);
 }
 
+double Settings::gravity_normal() const {
+  return is_chute() ? gravity * std::cos(chute.angle * std::numbers::pi / 180.0) : gravity;
+}
+
+double Settings::gravity_along_slope() const {
+  return is_chute() ? gravity * std::sin(chute.angle * std::numbers::pi / 180.0) : 0.0;
+}
+
 int Settings::effective_wall_layers() const {
   if (wall_layers > 0) return wall_layers;
   // Enough layers that a particle touching the wall sees a full kernel support of wall.
@@ -87,6 +95,11 @@ std::vector<std::pair<std::string, std::string>> scene_shaping_options(const Set
                        {"-rings_outer_radius", num(s.rings.outer_radius)},
                        {"-rings_gap", num(s.rings.gap)},
                        {"-rings_speed", num(s.rings.speed)}});
+  } else if (s.is_chute()) {
+    o.insert(o.end(), {{"-chute_angle", num(s.chute.angle)},
+                       {"-chute_depth", num(s.chute.depth)},
+                       {"-chute_length", num(s.chute.length)}});
+    if (s.dim == 3) o.push_back({"-chute_width", num(s.chute.width)});
   }
   return o;
 }
@@ -140,7 +153,7 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   long dim = s.dim;
   r.integer("-scene_dim", "Dimension: 2 (plane strain) or 3", dim);
   s.dim = static_cast<int>(dim);
-  r.text("-scene_type", "Scene to build: column|silo|rings", s.scene);
+  r.text("-scene_type", "Scene to build: column|silo|rings|chute", s.scene);
   r.choice("-model", "3D scenes: auto|3d|half|quarter|axisymmetric (auto: the cheapest the scene allows)",
            {"auto", "3d", "half", "quarter", "axisymmetric"}, s.model);
   r.flag("-scene_geostatic", "Start from the elastic at-rest stress sigma_h = nu/(1-nu) sigma_v",
@@ -234,6 +247,12 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   r.real("-rings_outer_radius", "Rings scene: outer radius of each ring (m)", s.rings.outer_radius);
   r.real("-rings_gap", "Rings scene: gap between the rings, 0 = one kernel support (m)", s.rings.gap);
   r.real("-rings_speed", "Rings scene: speed of each ring, 0 = 0.059 sqrt(K/rho0) (m/s)", s.rings.speed);
+  r.real("-chute_angle", "Chute scene: inclination of the floor; gravity tilts by it in the slope's frame (degrees)",
+         s.chute.angle);
+  r.real("-chute_depth", "Chute scene: thickness of the layer, normal to the floor (m)", s.chute.depth);
+  r.real("-chute_length", "Chute scene: period along the slope (x), rounded to whole spacings (m)", s.chute.length);
+  r.real("-chute_width", "Chute scene, 3D: period across the slope (y), rounded to whole spacings (m)",
+         s.chute.width);
   auto& o = s.silo;
   r.choice("-silo_shape", "Silo cross-section: cylinder|box", {"cylinder", "box"}, o.shape);
   r.real("-silo_diameter", "Silo diameter, or box/channel width along x (m)", o.diameter);
@@ -436,6 +455,24 @@ void validate_silo(const Settings& s) {
     bad("-particle_spacing", fmt(s.spacing) + " leaves fewer than four particles across the silo");
 }
 
+void validate_chute(const Settings& s) {
+  const auto& c = s.chute;
+  if (!(c.angle >= 0.0 && c.angle < 60.0)) bad("-chute_angle", fmt(c.angle) + " is outside [0, 60) degrees");
+  if (!(c.depth >= 2.0 * s.spacing))
+    bad("-chute_depth", fmt(c.depth) + " leaves fewer than two particles across the layer");
+  // A period shorter than two list radii would need images of images.
+  const double radius = kernel_support_factor(s.kernel) * s.smoothing_length() * (1.0 + s.neighbour_skin);
+  if (!(chute_period(c.length, s.spacing) >= 2.0 * radius))
+    bad("-chute_length", fmt(c.length) + " is shorter than two neighbour-list radii (" + fmt(2.0 * radius) + " m)");
+  if (s.dim == 3 && !(chute_period(c.width, s.spacing) >= 2.0 * radius))
+    bad("-chute_width", fmt(c.width) + " is shorter than two neighbour-list radii (" + fmt(2.0 * radius) + " m)");
+  if (s.relax.enabled)
+    bad("-relax", "relaxes a bed at rest under vertical gravity: not a chute (start it with -scene_geostatic)");
+  if (s.refine.levels() > 0) bad("-refine_radii", "refinement zones are not available on a chute");
+  if (s.dim == 3 && s.model != Model::Auto && s.model != Model::ThreeD)
+    bad("-model", "a chute has no symmetry plane to exploit (it is periodic): use -model 3d");
+}
+
 void validate_refinement(const Settings& s) {
   const auto& z = s.refine;
   if (!z.radii.empty() && !z.radii_outlet.empty())
@@ -473,8 +510,8 @@ void validate_refinement(const Settings& s) {
 
 void validate(const Settings& s) {
   if (s.dim != 2 && s.dim != 3) bad("-scene_dim", std::to_string(s.dim) + " is not 2 or 3");
-  if (s.scene != "column" && s.scene != "silo" && s.scene != "rings")
-    bad("-scene_type", "unknown scene '" + s.scene + "' (expected column|silo|rings)");
+  if (s.scene != "column" && s.scene != "silo" && s.scene != "rings" && !s.is_chute())
+    bad("-scene_type", "unknown scene '" + s.scene + "' (expected column|silo|rings|chute)");
   if (!(s.spacing > 0.0)) bad("-particle_spacing", fmt(s.spacing) + " must be > 0");
   if (!(s.h_ratio >= 0.8 && s.h_ratio <= 3.0)) bad("-kernel_h_ratio", fmt(s.h_ratio) + " is outside [0.8, 3]");
   if (!(s.neighbour_skin >= 0.0 && s.neighbour_skin <= 1.0))
@@ -535,6 +572,7 @@ void validate(const Settings& s) {
   if (s.relax.wall_slip > 0.0 && s.wall != WallCondition::Coulomb)
     bad("-relax_wall_slip", "slides Coulomb walls only (-wall_condition coulomb)");
   if (s.scene == "silo") validate_silo(s);
+  if (s.is_chute()) validate_chute(s);
   validate_refinement(s);
   if (s.scene == "rings") {
     const auto& g = s.rings;

@@ -105,7 +105,8 @@ std::size_t Halo<D>::migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const 
 }
 
 template <int D>
-void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp) {
+void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp,
+                              const PeriodicImages<D>* periodic, double radius) {
   ps.resize(ps.n_owned);
   if (decomp.size() == 1) {
     send_index_.clear();
@@ -115,9 +116,8 @@ void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const
   const int size = decomp.size(), me = decomp.rank();
   std::vector<std::vector<std::size_t>> out(size);
   std::vector<int> dest;
-  for (std::size_t i = 0; i < ps.n_owned; ++i) {
-    const auto c = grid.coords(cell_key(grid, ps, i));
-    dest.clear();
+  // The ranks owning a cell next to the cell of c, other than this one, into dest.
+  auto add_owners_around = [&](const std::array<int, D>& c) {
     const int total = D == 2 ? 9 : 27;
     for (int k = 0; k < total; ++k) {
       int rem = k;
@@ -131,6 +131,20 @@ void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const
       if (!inside) continue;
       const int o = decomp.owner(grid.key(nc));
       if (o != me && std::find(dest.begin(), dest.end(), o) == dest.end()) dest.push_back(o);
+    }
+  };
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    dest.clear();
+    if (periodic && periodic->active()) {
+      std::array<double, D> r;
+      for (int d = 0; d < D; ++d) r[d] = ps.x_ref[d][i];
+      periodic->for_each_seen_position(r, radius, [&](const std::array<double, D>& p) {
+        std::array<int, D> c;
+        for (int d = 0; d < D; ++d) c[d] = grid.coord(d, p[d]);
+        add_owners_around(c);
+      });
+    } else {
+      add_owners_around(grid.coords(cell_key(grid, ps, i)));
     }
     for (int o : dest) out[o].push_back(i);
   }

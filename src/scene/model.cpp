@@ -25,6 +25,7 @@ ModelChoice choose_model(const Settings& s) {
   // What the scene allows.
   bool axi = false, quarter = false, half = false;
   std::string why_not = "the column scene has no symmetry plane through the origin";
+  if (s.is_chute()) why_not = "a chute is periodic along its floor and has no symmetry plane to exploit";
   if (s.scene == "column" && s.column.cylinder()) {
     axi = quarter = half = true;  // a free-standing cylinder on a flat floor
   }

@@ -16,6 +16,13 @@ SceneSize estimate_scene_size(const Settings& s) {
     n.material = 2.0 * pi * (r.outer_radius * r.outer_radius - r.inner_radius * r.inner_radius) / (dx * dx);
     return n;
   }
+  if (s.is_chute()) {
+    const auto& c = s.chute;
+    const double area = chute_period(c.length, dx) * (s.dim == 3 ? chute_period(c.width, dx) : 1.0);
+    n.material = area * c.depth / std::pow(dx, s.dim);
+    n.wall = layers * area / std::pow(dx, s.dim - 1);
+    return n;
+  }
   if (s.scene == "column" && s.column.cylinder()) {
     const auto& c = s.column;
     const ModelChoice m = choose_model(s);

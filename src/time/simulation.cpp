@@ -7,6 +7,7 @@
 #include "gransph/core/error.hpp"
 #include "gransph/core/log_events.hpp"
 #include "gransph/physics/kernels.hpp"
+#include "gransph/scene/chute.hpp"
 #include "gransph/scene/model.hpp"
 
 #include "simulation_instances.hpp"
@@ -22,10 +23,17 @@ std::vector<int> mirror_axes(const Settings& s) {
 }
 
 /// The global grid, shifted so that every symmetry plane x_a = 0 is a cell boundary: mirror
-/// images then never share a cell with real particles.
+/// images then never share a cell with real particles. Along a periodic axis the period is whole
+/// cells with one margin cell beyond each end, for the images (periodic_images.hpp).
 template <int D>
-CellGrid<D> make_grid(std::array<double, D> lo, const std::array<double, D>& hi, double cell,
-                      const std::vector<int>& axes) {
+CellGrid<D> make_grid(std::array<double, D> lo, std::array<double, D> hi, double cell,
+                      const std::vector<int>& axes, const Periodicity<D>& period) {
+  if (period.active()) {
+    const auto edges = PeriodicImages<D>::cell_edges(period, cell);
+    for (int a = 0; a < D; ++a)
+      if (period.periodic(a)) lo[a] = -edges[a], hi[a] = period.length[a] + edges[a];
+    return CellGrid<D>(lo, hi, edges);
+  }
   for (int a : axes) lo[a] = -std::ceil(std::max(-lo[a], cell) / cell) * cell;
   return CellGrid<D>(lo, hi, cell);
 }
@@ -39,7 +47,7 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
       scene_(),
       grid_(make_grid<D>(scene.lo, scene.hi,
                          Kernel::support * settings.smoothing_length() * (1.0 + settings.neighbour_skin),
-                         mirror_axes(settings))),
+                         mirror_axes(settings), scene_periodicity<D>(settings))),
       decomp_(comm),
       ps_(std::move(scene.particles)),
       kernel_(settings.smoothing_length()),
@@ -49,8 +57,14 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
       walls_(settings),
       stress_update_(settings),
       pair_forces_(settings),
-      integrator_(settings.gravity) {
+      integrator_(settings.gravity_normal(), settings.gravity_along_slope()) {
   mirrors_ = MirrorGhosts<D>(mirror_axes(settings));
+  periodic_ = PeriodicImages<D>(scene_periodicity<D>(settings));
+  // Images of images are not made: a period must hold two list radii (validate() says so first).
+  for (int a = 0; a < D; ++a)
+    if (periodic_.periodicity().periodic(a) && periodic_.periodicity().length[a] < 2.0 * grid_.edge[a] * (1.0 - 1e-12))
+      throw InputError(std::string("option -chute_") + (a == 0 ? "length" : "width") +
+                       ": the period is shorter than two neighbour-list radii");
   for (int a : mirrors_.axes())
     if (!zones_.symmetric_about(a))
       throw InputError("option -refine_centre: the model's mirror plane " + std::string(1, "xyz"[a]) +
@@ -81,6 +95,8 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   // partition, so the ranks share the refined particles.
   refine_particles();
   ps_.shrink_to_fit();
+  if (periodic_.active())
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.keep_reference_inside(grid_, ps_, i);
   check_state();
   LogScope ls(log_events().rebalance);
   decomp_.partition(grid_, ps_, false);
@@ -179,8 +195,14 @@ double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
   }
   LogScope ls(ev.integrate);
   const double damping = time_ < settings_.damping_end ? settings_.damping : 0.0;
-  return integrator_.advance(ps_, pair_forces_.forces(), stress_update_.hoop(), walls_, mirrors_, steps, damping,
-                             wall_rise_);
+  const double amax = integrator_.advance(ps_, pair_forces_.forces(), stress_update_.hoop(), walls_, mirrors_, steps,
+                                          damping, wall_rise_);
+  // A chute: the work of gravity's slope component, m g_x dx over the drift just taken (this
+  // rank's share; the energy check sums the ranks).
+  if (const double gx = settings_.gravity_along_slope(); gx != 0.0)
+    for (std::size_t i = 0; i < ps_.n_owned; ++i)
+      if (ps_.kind[i] == Kind::Material) slope_work_ += ps_.mass[i] * gx * ps_.v[0][i] * steps.dt;
+  return amax;
 }
 
 template <class Geo, class Kernel>

@@ -25,12 +25,13 @@ void Simulation<Geo, Kernel>::energy_terms(double& ke_minus_released, double& el
     if (ps_.kind[i] != Kind::Material || departed(i)) continue;
     double v2 = 0.0;
     for (int d = 0; d < D; ++d) v2 += ps_.v[d][i] * ps_.v[d][i];
-    sums[0] += ps_.mass[i] * (0.5 * v2 - settings_.gravity * (ps_.marker[i] - ps_.x[D - 1][i]));
+    sums[0] += ps_.mass[i] * (0.5 * v2 - settings_.gravity_normal() * (ps_.marker[i] - ps_.x[D - 1][i]));
     double s[6];
     for (int c = 0; c < 6; ++c) s[c] = ps_.s[c][i];
     const double p = pressure(s), q = von_mises(s);
     sums[1] += ps_.mass[i] / ps_.rho[i] * (p * p / (2.0 * K) + q * q / (6.0 * G));
   }
+  sums[0] -= slope_work_;  // a chute: what gravity released down the slope (0 elsewhere)
   MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);
   ke_minus_released = sums[0];
   elastic = sums[1];

@@ -49,11 +49,16 @@ bool Simulation<Geo, Kernel>::moved_beyond_skin() const {
 template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   const auto& ev = log_events();
+  const double list_radius = Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin);
   ps_.resize(ps_.n_owned);
   // Outflow leaves only at rebuilds due to motion: their steps are the same on any rank count
   // and across restarts, unlike forced rebuilds (after a restart, removal or repartition).
   if (reset_reference) {
+    if (periodic_.active())
+      for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.wrap(ps_, i);
     for (int d = 0; d < D; ++d) ps_.x_ref[d] = ps_.x[d];
+    if (periodic_.active())
+      for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.keep_reference_inside(grid_, ps_, i);
     remove_outflow();
     // Within a multi-rate cycle the splits wait for the next cycle (its particles keep their bins).
     if (!in_cycle_) {
@@ -71,11 +76,12 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   }
   {
     LogScope ls(ev.halo);
-    halo_.exchange_ghosts(ps_, grid_, decomp_);
+    halo_.exchange_ghosts(ps_, grid_, decomp_, &periodic_, list_radius);
   }
   {
     LogScope ls(ev.neighbours);
-    mirrors_.build(ps_, grid_, Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin));
+    mirrors_.build(ps_, grid_, list_radius);
+    periodic_.build(ps_, grid_, list_radius);
     cells_.build(grid_, ps_);
     if (zones_.active()) {
       h_scale_.resize(ps_.size());
@@ -98,6 +104,7 @@ template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::refresh_ghosts(const std::vector<std::vector<double>*>& fields) {
   halo_.update_ghosts(ps_, fields, decomp_);
   mirrors_.refresh(ps_, fields);
+  periodic_.refresh(ps_, fields);
 }
 
 template <class Geo, class Kernel>
@@ -106,6 +113,8 @@ void Simulation<Geo, Kernel>::refresh_stress_ghosts() {
   halo_.update_ghosts(ps_, stress_and_hourglass_fields_, decomp_);
   mirrors_.refresh(ps_, stress_and_weight_fields_);
   mirrors_.refresh_symmetric_tensor(stress_update_.strain_rate());
+  periodic_.refresh(ps_, stress_and_weight_fields_);
+  periodic_.refresh_tensor(stress_update_.strain_rate());
 }
 
 template <class Geo, class Kernel>

@@ -19,6 +19,7 @@ struct RunSummary {
   double particle_steps_per_core_second = 0.0;  // material particles x steps / (wall x ranks)
   double runout = 0.0;        // column: furthest material from the back wall, or a cylinder's axis (m)
   double final_height = 0.0;  // column: highest material (m)
+  double chute_mean_velocity = 0.0;  // chute: the layer's mass-weighted mean velocity down the slope (m/s)
   std::int64_t rebalances = 0;
   double mean_neighbours = 0.0;        // material particles within the kernel support
   std::int64_t finer_than_zone = 0;    // refined material that has left its zone (stays fine)

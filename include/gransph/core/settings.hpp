@@ -5,6 +5,7 @@
 // otherwise.
 #include <map>
 #include <algorithm>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -106,6 +107,17 @@ struct RingsSettings {
   double speed = 0.0;          // m/s of each ring towards the other; 0: 0.059 sqrt(K/rho0)
 };
 
+/// A chute: a layer of material on a rough (or any) floor inclined at `angle`, periodic along the
+/// slope (x) and, in 3D, across it (y): the steady uniform flow of an infinite layer, as in the
+/// inclined-plane experiments behind mu(I) (doc/chute.md). The frame is the slope's: x down the
+/// slope, z normal to the floor; gravity is g (sin angle, 0, -cos angle).
+struct ChuteSettings {
+  double angle = 25.0;   // degrees: the floor's inclination
+  double depth = 0.05;   // m: the layer's thickness normal to the floor
+  double length = 0.1;   // m: the period along x (rounded to whole spacings)
+  double width = 0.05;   // m, 3D only: the period along y (rounded to whole spacings)
+};
+
 enum class RelaxDamping { Viscous, Kinetic };
 
 /// Dynamic relaxation to the state at rest before the run proper (doc/relaxation.md). The
@@ -137,7 +149,7 @@ struct RefinementSettings {
 
 struct Settings {
   int dim = 2;                            // 2: plane strain, 3: three-dimensional
-  std::string scene = "column";          // column | silo | rings
+  std::string scene = "column";          // column | silo | rings | chute
   Model model = Model::Auto;              // 3D scenes: auto | 3d | half | quarter | axisymmetric
   bool geostatic = false;                 // start from the elastic at-rest stress (K0 = nu/(1-nu))
   double spacing = 0.005;                 // m, initial particle spacing dx
@@ -200,11 +212,22 @@ struct Settings {
   SiloSettings silo;
   RelaxSettings relax;
   RingsSettings rings;
+  ChuteSettings chute;
   RefinementSettings refine;
 
   double smoothing_length() const { return h_ratio * spacing; }
+  bool is_chute() const { return scene == "chute"; }
+  /// Gravity's component along -(vertical axis): g, or g cos(angle) on a chute.
+  double gravity_normal() const;
+  /// Gravity's component along +x, down a chute's slope: g sin(angle) (0 for other scenes).
+  double gravity_along_slope() const;
   int effective_wall_layers() const;
 };
+
+/// A chute's period along one axis: `length` rounded to a whole number of spacings (at least one).
+inline double chute_period(double length, double spacing) {
+  return std::max(1.0, std::round(length / spacing)) * spacing;
+}
 
 /// Read settings from the PETSc options database (after PetscInitialize): the run's own options
 /// and those of each section (the application passes the material laws' section). Throws

@@ -1,5 +1,5 @@
 #pragma once
-// The global background grid of cells (edge >= kernel support). It is fixed for the whole run
+// The global background grid of cells (edge >= the neighbour-list radius). It is fixed for the whole run
 // and the same on every rank, so a cell's key does not depend on the decomposition: the
 // decomposition assigns cells to ranks, and the neighbour search visits cells in key order.
 #include <algorithm>
@@ -13,16 +13,25 @@ template <int D>
 struct CellGrid {
   std::array<double, D> origin{};
   std::array<int, D> dims{};
-  double cell_size = 0.0;
-  double inv_cell = 0.0;
+  std::array<double, D> edge{};  // cell edge along each axis (all equal but along a periodic axis)
+  std::array<double, D> inv_edge{};
+  double cell_size = 0.0;        // the shortest edge: at least the list radius
 
   CellGrid() = default;
   CellGrid(const std::array<double, D>& lo, const std::array<double, D>& hi, double min_cell) {
-    cell_size = min_cell;
-    inv_cell = 1.0 / min_cell;
+    std::array<double, D> edges;
+    edges.fill(min_cell);
+    *this = CellGrid(lo, hi, edges);
+  }
+  /// Edges per axis (a periodic axis's divides its period into whole cells).
+  CellGrid(const std::array<double, D>& lo, const std::array<double, D>& hi, const std::array<double, D>& edges) {
+    cell_size = edges[0];
     for (int d = 0; d < D; ++d) {
+      edge[d] = edges[d];
+      inv_edge[d] = 1.0 / edges[d];
+      cell_size = std::min(cell_size, edges[d]);
       origin[d] = lo[d];
-      dims[d] = std::max(1, static_cast<int>(std::ceil((hi[d] - lo[d]) * inv_cell)));
+      dims[d] = std::max(1, static_cast<int>(std::ceil((hi[d] - lo[d]) * inv_edge[d])));
     }
   }
 
@@ -33,14 +42,14 @@ struct CellGrid {
   }
   bool contains(const std::array<double, D>& p) const {
     for (int d = 0; d < D; ++d) {
-      const double c = (p[d] - origin[d]) * inv_cell;
+      const double c = (p[d] - origin[d]) * inv_edge[d];
       if (!(c >= 0.0 && c < dims[d])) return false;
     }
     return true;
   }
   /// Cell coordinate along axis d, clamped into the grid.
   int coord(int d, double p) const {
-    const int c = static_cast<int>(std::floor((p - origin[d]) * inv_cell));
+    const int c = static_cast<int>(std::floor((p - origin[d]) * inv_edge[d]));
     return std::clamp(c, 0, dims[d] - 1);
   }
   std::int64_t key(const std::array<int, D>& c) const {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "gransph/neighbours/cell_grid.hpp"
+#include "gransph/neighbours/periodic_images.hpp"
 #include "gransph/parallel/decomposition.hpp"
 #include "gransph/particles/particle_set.hpp"
 
@@ -22,8 +23,11 @@ class Halo {
   std::size_t migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp);
 
   /// Build ghosts: owned particles must be sorted (the send lists index them). Received
-  /// ghosts are appended and sorted by cell and global id.
-  void exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp);
+  /// ghosts are appended and sorted by cell and global id. With periodic ends (`periodic`,
+  /// images within `radius` of an end) a particle near one end also goes to the ranks that own
+  /// the cells around its image at the other: they make the image themselves.
+  void exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp,
+                       const PeriodicImages<D>* periodic = nullptr, double radius = 0.0);
 
   /// Refresh the given per-particle fields of the ghosts from their owners.
   void update_ghosts(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields,

@@ -16,7 +16,8 @@ class WallModel {
  public:
   explicit WallModel(const Settings& s)
       : condition_(s.wall), floor_condition_(s.floor_wall_condition()), friction_(s.wall_friction),
-        floor_friction_(s.floor_wall_friction()), gravity_(s.gravity), rho0_(s.material.density),
+        floor_friction_(s.floor_wall_friction()), gravity_(s.gravity_normal()),
+        along_slope_(s.gravity_along_slope()), rho0_(s.material.density),
         bulk_modulus_(s.material.bulk_modulus()), floor_differs_(s.floor_differs()),
         pairs_{s.wall_pair_shear_free && s.wall != WallCondition::NoSlip,
                s.wall == WallCondition::Coulomb || floor_condition_ == WallCondition::Coulomb} {}
@@ -29,7 +30,7 @@ class WallModel {
   void extrapolate(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
                    const double* scale = nullptr) const {
     extrapolate_to_walls(ps, nl, kernel, condition_, gravity_, rho0_, bulk_modulus_, scale, floor_condition_,
-                         floor_differs_);
+                         floor_differs_, along_slope_);
     if (floor_differs_ && pairs_.friction)
       wall_friction_of(ps, nl, kernel, condition_ == WallCondition::Coulomb ? friction_ : 0.0,
                        floor_condition_ == WallCondition::Coulomb ? floor_friction_ : 0.0, scale, mu_of_);
@@ -52,7 +53,7 @@ class WallModel {
 
  private:
   WallCondition condition_, floor_condition_;
-  double friction_, floor_friction_, gravity_, rho0_, bulk_modulus_;
+  double friction_, floor_friction_, gravity_, along_slope_, rho0_, bulk_modulus_;
   bool floor_differs_;
   WallPairParams pairs_;
   mutable std::vector<double> mu_of_;  // per-wall friction: each owned material particle's mu

@@ -43,11 +43,12 @@ double wall_pair_weight(const ParticleSet<D>& ps, std::size_t i, std::size_t j, 
 
 /// `scale`: each particle's smoothing-length scale in a refined run (kernels.hpp), else null.
 /// `floor_condition`: the floor's (is_floor_normal), where it differs from the other walls'.
+/// `along_slope`: gravity's component along +x on a chute (else 0); the head then has its share.
 template <int D, class Kernel>
 void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
                           WallCondition wall_condition, double gravity, double rho0, double bulk_modulus,
                           const double* scale = nullptr, WallCondition floor_condition = WallCondition::NoSlip,
-                          bool floor_differs = false) {
+                          bool floor_differs = false, double along_slope = 0.0) {
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   for (std::size_t w = 0; w < ps.n_owned; ++w) {
     if (ps.kind[w] != Kind::Wall) continue;
@@ -62,6 +63,7 @@ void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Ker
       for (int c = 0; c < 6; ++c) sig[c] += ps.s[c][f] * W;
       for (int d = 0; d < D; ++d) vel[d] += ps.v[d][f] * W;
       head += ps.rho[f] * gravity * (ps.x[D - 1][f] - ps.x[D - 1][w]) * W;
+      if (along_slope != 0.0) head += ps.rho[f] * along_slope * (ps.x[0][w] - ps.x[0][f]) * W;
     }
     if (sum_w <= 0.0) {
       for (int c = 0; c < 6; ++c) ps.s[c][w] = 0.0;

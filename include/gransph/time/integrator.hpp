@@ -1,6 +1,6 @@
 #pragma once
 // Stage: the time integration of the owned material particles. The pair accelerations get the
-// body forces (gravity along the vertical axis, viscous damping), the axisymmetric hoop force
+// body forces (gravity along the vertical axis, and down a chute's slope; viscous damping), the axisymmetric hoop force
 // and the walls' friction; then one symplectic Euler step, velocity first, position with the
 // new velocity. Returns the largest acceleration on this rank (it limits the next step).
 // Multi-rate sub-steps (time_bins.hpp): the active particles are kicked over their own steps,
@@ -22,7 +22,8 @@ class Integrator {
  public:
   static constexpr int D = Geo::dim;
 
-  explicit Integrator(double gravity) : gravity_(gravity) {}
+  /// gravity: its component along -(vertical axis); along_slope: along +x (a chute's slope, else 0).
+  explicit Integrator(double gravity, double along_slope = 0.0) : gravity_(gravity), along_slope_(along_slope) {}
 
   /// hoop: the axisymmetric hoop factor of each owned particle (unused otherwise); mirrors: the
   /// symmetry planes a particle is reflected back across; wall_rise: the walls' upward speed.
@@ -31,6 +32,7 @@ class Integrator {
     for (std::size_t i = 0; i < ps.n_owned; ++i) {
       if (ps.kind[i] != Kind::Material || !steps.active(i)) continue;
       f.a[D - 1][i] -= gravity_;
+      if (along_slope_ != 0.0) f.a[0][i] += along_slope_;
       for (int d = 0; d < D; ++d) f.a[d][i] -= damping * ps.v[d][i];
     }
     if constexpr (Geo::axisymmetric) {
@@ -66,7 +68,7 @@ class Integrator {
   }
 
  private:
-  double gravity_;
+  double gravity_, along_slope_;
 };
 
 }  // namespace gransph

@@ -15,6 +15,7 @@
 #include "gransph/neighbours/cell_list.hpp"
 #include "gransph/neighbours/mirror_ghosts.hpp"
 #include "gransph/neighbours/neighbour_list.hpp"
+#include "gransph/neighbours/periodic_images.hpp"
 #include "gransph/parallel/decomposition.hpp"
 #include "gransph/parallel/halo.hpp"
 #include "gransph/physics/pair_forces.hpp"
@@ -273,7 +274,7 @@ class Simulation {
   const double* scales() const { return zones_.active() ? h_scale_.data() : nullptr; }
   /// Stage: neighbour lists rebuilt if stale, else ghosts moved with their owners.
   void update_neighbours();
-  /// Refresh ghost fields from their owners (MPI) and mirror images from their sources.
+  /// Refresh ghost fields from their owners (MPI), mirror and periodic images from their sources.
   void refresh_ghosts(const std::vector<std::vector<double>*>& fields);
   /// After the stress update: stress and density, and the strain rate and weight where hourglass
   /// control wants them, in one exchange.
@@ -292,6 +293,7 @@ class Simulation {
   ParticleSet<D> ps_;
   CellList<D> cells_;
   MirrorGhosts<D> mirrors_;
+  PeriodicImages<D> periodic_;  // a chute's periodic ends (inactive otherwise)
   NeighbourList neighbours_;
   // Ghost refreshes: positions and velocities between rebuilds; wall state after the walls'
   // extrapolation; stress and density after the stress update.
@@ -323,6 +325,7 @@ class Simulation {
   // Energy the run can ever turn into motion: kinetic plus elastic at the start (gravity's
   // share is counted as it is released); negative until measured.
   double energy_budget_ = -1.0;
+  double slope_work_ = 0.0;  // a chute: work of gravity's slope component on this rank's particles
   double time_ = 0.0, dt_ = 0.0, max_accel_ = 0.0;
   long step_ = 0;
   std::int64_t rebalances_ = 0;

@@ -1,0 +1,77 @@
+#include "gransph/scene/chute.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "gransph/physics/materials/mu_i.hpp"
+
+namespace gransph {
+
+double BagnoldFlow::velocity(double z) const {
+  const double below = std::max(depth - std::clamp(z, 0.0, depth), 0.0);
+  return coefficient * (depth * std::sqrt(depth) - below * std::sqrt(below));
+}
+
+BagnoldFlow bagnold_flow(const Settings& s) {
+  BagnoldFlow f;
+  if (!s.is_chute() || s.material.model != "mu_i") return f;
+  const MuIMaterial law(s.material);
+  const double t = std::tan(s.chute.angle * std::numbers::pi / 180.0);
+  if (!(t > law.mu_s && t < law.mu_2)) return f;
+  f.steady = true;
+  f.depth = s.chute.depth;
+  f.inertial_number = law.i0 * (t - law.mu_s) / (law.mu_2 - t);
+  f.coefficient = 2.0 / 3.0 * f.inertial_number / law.d * std::sqrt(s.material.density * s.gravity_normal() / law.rho_s);
+  return f;
+}
+
+template <int D>
+Scene<D> build_chute(const Settings& s, int rank) {
+  Scene<D> scene;
+  const double dx = s.spacing;
+  const int layers = s.effective_wall_layers();
+  constexpr int up = D - 1;
+  const auto period = scene_periodicity<D>(s);
+  const double rho0 = s.material.density;
+  const double mass = rho0 * std::pow(dx, D);
+  const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
+  // Lattice: whole spacings along each period, the floor's layers below z = 0, the layer above.
+  std::array<int, D> nlo{}, nhi{};
+  for (int d = 0; d < up; ++d) nhi[d] = static_cast<int>(std::lround(period.length[d] / dx));
+  nlo[up] = -layers;
+  nhi[up] = static_cast<int>(std::ceil(s.chute.depth / dx - 1e-9));
+  auto& ps = scene.particles;
+  std::int64_t id = 0;
+  if (rank == 0) {
+    std::array<int, D> k = nlo;
+    while (true) {
+      std::array<double, D> p{};
+      for (int d = 0; d < D; ++d) p[d] = (k[d] + 0.5) * dx;
+      if (p[up] > 0.0) {
+        ps.push_back(id++, Kind::Material, p, mass, rho0, p[up]);
+        if (s.geostatic) set_geostatic_stress(ps, ps.size() - 1, rho0, s.gravity_normal(), s.chute.depth, k0);
+        ++scene.n_material;
+      } else {
+        ps.push_back(id++, Kind::Wall, p, mass, rho0, 0.0);
+        ps.n[up].back() = 1.0;
+        ++scene.n_wall;
+      }
+      int d = 0;
+      while (d < D && ++k[d] >= nhi[d]) k[d] = nlo[d], ++d;
+      if (d == D) break;
+    }
+  }
+  // The box: one period along the slope (the images beyond its ends live in the grid's margin
+  // cells), the floor below, and room above the layer for its surface to rise.
+  for (int d = 0; d < up; ++d) scene.lo[d] = 0.0, scene.hi[d] = period.length[d];
+  scene.lo[up] = -(layers + 2) * dx;
+  scene.hi[up] = 2.0 * s.chute.depth + 4.0 * layers * dx;
+  scene.fill_height = s.chute.depth;
+  return scene;
+}
+
+template Scene<2> build_chute<2>(const Settings&, int);
+template Scene<3> build_chute<3>(const Settings&, int);
+
+}  // namespace gransph
