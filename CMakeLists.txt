@@ -51,6 +51,7 @@ add_library(gransph_lib
   src/core/options.cpp
   src/core/settings.cpp
   src/physics/material_registry.cpp
+  src/physics/wall_conditions.cpp
   src/physics/materials/drucker_prager.cpp
   src/physics/materials/elastic.cpp
   src/physics/materials/viscoplastic_drucker_prager.cpp

@@ -7,6 +7,7 @@
 #include "gransph/core/error.hpp"
 #include "gransph/core/settings.hpp"
 #include "gransph/physics/material.hpp"
+#include "gransph/physics/wall_conditions.hpp"
 #include "gransph/scene/model.hpp"
 #include "gransph/app/command_line.hpp"
 #include "gransph/app/run.hpp"
@@ -28,7 +29,8 @@ int main(int argc, char** argv) {
   int rank = 0;
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
   try {
-    const gransph::Settings settings = gransph::read_settings({gransph::material_options(), gransph::model_check()});
+    const gransph::Settings settings = gransph::read_settings(
+        {gransph::material_options(), gransph::wall_options(), gransph::model_check()});
     PetscBool help_requested = PETSC_FALSE;
     PetscOptionsHasName(nullptr, nullptr, "-help", &help_requested);
     if (!help_requested) gransph::run_simulation(settings, PETSC_COMM_WORLD);

@@ -188,24 +188,6 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   r.integer("-stress_filter_every", "Shepard-filter the stress (pressure noise) every this many steps, 0 = off",
             s.stress_filter_every);
   r.real("-gravity", "Gravitational acceleration, along -(vertical axis) (m/s^2)", s.gravity);
-  r.choice("-wall_condition", "Wall condition: no_slip|free_slip|coulomb",
-           {"no_slip", "free_slip", "coulomb"}, s.wall);
-  r.real("-wall_friction", "Coulomb wall friction coefficient mu_w (-)", s.wall_friction);
-  {
-    int floor = s.wall_floor + 1;
-    r.choice_index("-wall_floor_condition",
-                   "The floor's condition (wall particles whose normal points up within 8 deg): "
-                   "as_walls|no_slip|free_slip|coulomb",
-                   {"as_walls", "no_slip", "free_slip", "coulomb"}, floor);
-    s.wall_floor = floor - 1;
-  }
-  r.real("-wall_floor_friction", "The floor's Coulomb friction coefficient, < 0 = as -wall_friction (-)",
-         s.wall_floor_friction);
-  r.flag("-wall_pair_shear_free", "Free-slip and Coulomb wall pairs carry no shear on the wall plane",
-         s.wall_pair_shear_free);
-  long layers = s.wall_layers;
-  r.integer("-wall_layers", "Wall particle layers (0: kernel support depth)", layers);
-  s.wall_layers = static_cast<int>(layers);
   r.real("-time_end", "Simulated time to stop at (s)", s.time_end);
   r.real("-time_cfl", "CFL number on the elastic wave speed (-)", s.cfl);
   r.flag("-time_multirate",
@@ -533,14 +515,6 @@ void validate(const Settings& s) {
     bad("-ring_split_area", fmt(s.ring_split_area) + " is neither 0 (off) nor in [1.2, 10]");
   if (s.stress_filter_every < 0) bad("-stress_filter_every", "must be >= 0");
   if (!(s.gravity >= 0.0)) bad("-gravity", fmt(s.gravity) + " must be >= 0");
-  if (!(s.wall_friction >= 0.0)) bad("-wall_friction", fmt(s.wall_friction) + " must be >= 0");
-  if (s.wall_floor_friction >= 0.0 && s.floor_wall_condition() != WallCondition::Coulomb)
-    bad("-wall_floor_friction", "acts on a Coulomb floor only (-wall_floor_condition coulomb, or Coulomb walls)");
-  if (s.wall_pair_shear_free && s.floor_differs() &&
-      (s.wall == WallCondition::NoSlip) != (s.floor_wall_condition() == WallCondition::NoSlip))
-    bad("-wall_pair_shear_free", "takes the shear out of every wall pair: with a no-slip floor or no-slip walls "
-                                 "beside sliding ones it would take it from the no-slip ones too");
-  if (s.wall_layers < 0) bad("-wall_layers", "must be >= 0");
   if (!(s.time_end > 0.0)) bad("-time_end", fmt(s.time_end) + " must be > 0");
   // Above 1 the explicit step is unstable; allowed (with a warning) so that blow-up detection
   // can be exercised, but no further.

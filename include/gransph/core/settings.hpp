@@ -1,8 +1,8 @@
 #pragma once
 // Typed, validated run settings. settings.cpp reads the run's own options from the PETSc options
-// database; modules with options of their own (the material laws, physics/material.hpp) declare
-// them as an OptionSection. Everything else takes a Settings. Units are SI unless a name says
-// otherwise.
+// database; modules with options of their own declare them as an OptionSection (the material
+// laws, physics/material.hpp; the walls, physics/wall_conditions.hpp). Everything else takes a
+// Settings. Units are SI unless a name says otherwise.
 #include <map>
 #include <algorithm>
 #include <cmath>

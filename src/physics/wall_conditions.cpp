@@ -1,0 +1,69 @@
+#include "gransph/physics/wall_conditions.hpp"
+
+#include <string>
+
+namespace gransph {
+
+const std::vector<WallConditionInfo>& wall_conditions() {
+  static const std::vector<WallConditionInfo> all = {
+      {WallCondition::NoSlip, "no_slip", "the wall particles mirror the whole velocity: v = 0 on the wall", false},
+      {WallCondition::FreeSlip, "free_slip",
+       "the normal velocity is mirrored, the tangential kept; the wall carries no shear on its plane", false},
+      {WallCondition::Coulomb, "coulomb", "as free_slip, and the tangential velocity is braked by mu_w times the "
+                                          "wall's normal force", true},
+  };
+  return all;
+}
+
+namespace {
+
+std::string names(const char* first = nullptr) {
+  std::string all = first ? first : "";
+  for (const auto& c : wall_conditions()) all += std::string(all.empty() ? "" : "|") + c.name;
+  return all;
+}
+
+std::vector<const char*> choices(const char* first = nullptr) {
+  std::vector<const char*> v;
+  if (first) v.push_back(first);
+  for (const auto& c : wall_conditions()) v.push_back(c.name);
+  return v;
+}
+
+}  // namespace
+
+OptionSection wall_options() {
+  OptionSection section;
+  section.read = [](OptionReader& r, Settings& s) {
+    r.choice("-wall_condition", ("Wall condition: " + names()).c_str(), choices(), s.wall);
+    r.real("-wall_friction", "Coulomb wall friction coefficient mu_w (-)", s.wall_friction);
+    int floor = s.wall_floor + 1;
+    r.choice_index("-wall_floor_condition",
+                   ("The floor's condition (wall particles whose normal points up within 8 deg): " + names("as_walls"))
+                       .c_str(),
+                   choices("as_walls"), floor);
+    s.wall_floor = floor - 1;
+    r.real("-wall_floor_friction", "The floor's Coulomb friction coefficient, < 0 = as -wall_friction (-)",
+           s.wall_floor_friction);
+    r.flag("-wall_pair_shear_free", "Free-slip and Coulomb wall pairs carry no shear on the wall plane",
+           s.wall_pair_shear_free);
+    long layers = s.wall_layers;
+    r.integer("-wall_layers", "Wall particle layers (0: kernel support depth)", layers);
+    s.wall_layers = static_cast<int>(layers);
+  };
+  section.finish = [](Settings& s) {
+    if (!(s.wall_friction >= 0.0)) option_error("-wall_friction", format_number(s.wall_friction) + " must be >= 0");
+    if (s.wall_floor_friction >= 0.0 && !wall_conditions()[static_cast<int>(s.floor_wall_condition())].friction)
+      option_error("-wall_floor_friction",
+                   "acts on a Coulomb floor only (-wall_floor_condition coulomb, or Coulomb walls)");
+    if (s.wall_pair_shear_free && s.floor_differs() &&
+        (s.wall == WallCondition::NoSlip) != (s.floor_wall_condition() == WallCondition::NoSlip))
+      option_error("-wall_pair_shear_free",
+                   "takes the shear out of every wall pair: with a no-slip floor or no-slip walls beside sliding "
+                   "ones it would take it from the no-slip ones too");
+    if (s.wall_layers < 0) option_error("-wall_layers", "must be >= 0");
+  };
+  return section;
+}
+
+}  // namespace gransph
