@@ -92,7 +92,7 @@ def run(binary, args, env, allow_failure=False):
 
 
 
-def compare_arguments(doc, cases, work, extra=None):
+def compare_arguments(doc, cases, work, extra=None, doc_name="validation.md"):
     """The command line every comparison script shares (--cases, --binary, --work, --doc; `extra`
     adds its own to the parser), parsed, with the MPI environment and the Python for the plot
     scripts: (args, env, py)."""
@@ -102,7 +102,7 @@ def compare_arguments(doc, cases, work, extra=None):
         extra(ap)
     ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
     ap.add_argument("--work", default=os.path.join(ROOT, "out", work))
-    ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "validation.md"))
+    ap.add_argument("--doc", default=os.path.join(ROOT, "doc", doc_name))
     py = "/usr/bin/python3" if os.path.exists("/usr/bin/python3") else sys.executable
     return ap.parse_args(), mpi_env(), py
 

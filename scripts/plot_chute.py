@@ -1,11 +1,12 @@
 #!/usr/bin/env python3
-"""Velocity profile of a chute run (-scene_type chute) against the steady Bagnold flow of mu(I).
+"""Velocity profile of a chute run (-scene_type chute) against its law's steady flow in closed form.
 
 Reads particles_final.csv and summary.txt of the run, bins the material by height above the
 floor (one particle row per bin), and prints and plots each row's mean velocity down the slope and
-its stress ratio sqrt(J2)/p. The reference is the closed-form profile
-    u(z) = (5/3) u_mean [1 - (1 - z/h)^1.5]
-with u_mean the Bagnold mean velocity the run printed (bagnold_mean_velocity_m_s; mu(I) only).
+its stress ratio sqrt(J2)/p. The reference is the closed-form steady profile the run printed
+(mu(I): Bagnold's; the viscoplastic Drucker-Prager law: Perzyna's; doc/chute.md)
+    u(z) = C [a^n - max(a - z, 0)^n]
+from summary.txt (steady_profile_coefficient, _exponent, steady_shear_depth_m).
 Writes RUN_DIR/chute-profile.png.
 
   scripts/plot_chute.py out/chute-bagnold
@@ -50,32 +51,38 @@ def spacing(run_dir):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run_dir")
-    a = ap.parse_args()
+    args = ap.parse_args()
     needs.require("matplotlib")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    summary = run_output.summary(a.run_dir)
+    summary = run_output.summary(args.run_dir)
     h = float(summary["chute_depth_m"])
-    mean = summary.get("bagnold_mean_velocity_m_s")
-    prof = profile(a.run_dir, spacing(a.run_dir))
-    print("mean velocity %s m/s; Bagnold %s m/s" % (summary["mean_velocity_m_s"], mean or "(not a steady mu(I) flow)"))
-    print("z/h     u (m/s)  Bagnold  sqrt(J2)/p")
+    steady = "steady_profile_coefficient" in summary
+    if steady:
+        C, n, a = (float(summary[k]) for k in ("steady_profile_coefficient", "steady_profile_exponent",
+                                                "steady_shear_depth_m"))
+
+    def closed_form(z):
+        return C * (a ** n - max(a - min(max(z, 0.0), h), 0.0) ** n) if steady else float("nan")
+    prof = profile(args.run_dir, spacing(args.run_dir))
+    print("mean velocity %s m/s; steady flow %s" % (summary["mean_velocity_m_s"], "%s m/s (%s)" % (
+        summary["steady_mean_velocity_m_s"], summary["steady_flow_law"]) if steady else "(none in closed form)"))
+    print("z/h     u (m/s)  closed form  sqrt(J2)/p")
     for z, u, ratio in prof:
-        ref = 5.0 / 3.0 * float(mean) * (1.0 - max(1.0 - z / h, 0.0) ** 1.5) if mean else float("nan")
-        print("%.3f  %.4f   %.4f   %.4f" % (z / h, u, ref, ratio))
+        print("%.3f  %.4f   %.4f       %.4f" % (z / h, u, closed_form(z), ratio))
     fig, ax = plt.subplots(figsize=(5, 4.5))
     ax.plot([u for _, u, _ in prof], [z / h for z, _, _ in prof], "o", ms=4, label="gransph (rows)")
-    if mean:
-        zs = [k / 100.0 for k in range(101)]
-        ax.plot([5.0 / 3.0 * float(mean) * (1.0 - (1.0 - z) ** 1.5) for z in zs], zs, "k-", label="Bagnold")
+    if steady:
+        zs = [h * k / 100.0 for k in range(101)]
+        ax.plot([closed_form(z) for z in zs], [z / h for z in zs], "k-", label=summary["steady_flow_law"])
     ax.set_xlabel("velocity down the slope (m/s)")
     ax.set_ylabel("z / h")
     ax.set_title("chute at %s deg" % summary["chute_angle_deg"])
     ax.legend()
     ax.grid(alpha=0.3)
-    run_output.save_figure(fig, os.path.join(a.run_dir, "chute-profile.png"))
+    run_output.save_figure(fig, os.path.join(args.run_dir, "chute-profile.png"))
 
 
 if __name__ == "__main__":

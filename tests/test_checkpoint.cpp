@@ -13,6 +13,7 @@
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/io/checkpoint.hpp"
 #include "gransph/physics/kernels.hpp"
+#include "gransph/scene/chute.hpp"
 #include "gransph/scene/column.hpp"
 #include "gransph/time/simulation.hpp"
 #include "test_support.hpp"
@@ -65,9 +66,15 @@ MPI_Comm first_ranks(int n) {
   return sub;
 }
 
+/// The column, or a chute.
+template <int D>
+Scene<D> build_scene_of(const Settings& s, int rank) {
+  return s.is_chute() ? build_chute<D>(s, rank) : build_column<D>(s, rank);
+}
+
 template <class Sim>
 std::vector<double> straight_run(const Settings& s, MPI_Comm comm, int steps) {
-  Sim sim(s, build_column<Sim::D>(s, rank_of(comm)), comm);
+  Sim sim(s, build_scene_of<Sim::D>(s, rank_of(comm)), comm);
   for (int k = 0; k < steps; ++k) sim.step();
   return test::gathered_state(sim.particles(), comm);
 }
@@ -75,7 +82,7 @@ std::vector<double> straight_run(const Settings& s, MPI_Comm comm, int steps) {
 /// Run `steps` on comm and write a checkpoint; returns its path.
 template <class Sim>
 std::string run_and_checkpoint(const Settings& s, MPI_Comm comm, int steps, const std::string& dir, Clock* clock = nullptr) {
-  Sim sim(s, build_column<Sim::D>(s, rank_of(comm)), comm);
+  Sim sim(s, build_scene_of<Sim::D>(s, rank_of(comm)), comm);
   for (int k = 0; k < steps; ++k) sim.step();
   const std::string path = checkpoint_path(dir, sim.step_count());
   write_checkpoint<Sim::D>(path, s, sim.scene_info(), sim.particles(), sim.clock(), CheckpointExtras{1.5, {2.0, 3.0}},
@@ -151,6 +158,25 @@ TEST(Checkpoint, RestartContinuesBitIdentically3D) {
   const auto state = restart_and_run<Sim3>(s, MPI_COMM_WORLD, path, n);
   if (rank_of(MPI_COMM_WORLD) == 0) {
     EXPECT_TRUE(test::bitwise_equal(state, reference));
+  }
+}
+
+// A flowing chute: the periodic images and the wrapped positions come back from the checkpoint
+// as the uninterrupted run had them (reference positions included), on any rank count.
+TEST(Checkpoint, ChuteRestartContinuesBitIdentically) {
+  TempDir dir;
+  Settings s = test::bagnold_chute(2, 0.0025);
+  s.chute.length = 0.1;
+  s.chute.depth = 0.02;
+  // 2 x 1250 steps (0.11 s): the lists are rebuilt 10 times, and top-row particles pass the end
+  // x = L and are wrapped (measured with the same settings through the command line).
+  const int n = 1250;
+  const auto reference = straight_run<Sim2>(s, MPI_COMM_WORLD, 2 * n);
+  const std::string path = run_and_checkpoint<Sim2>(s, MPI_COMM_WORLD, n, dir.path());
+  const auto state = restart_and_run<Sim2>(s, MPI_COMM_WORLD, path, n);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    ASSERT_FALSE(reference.empty());
+    EXPECT_TRUE(test::bitwise_equal(state, reference)) << "on " << size_of(MPI_COMM_WORLD) << " rank(s)";
   }
 }
 

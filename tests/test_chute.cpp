@@ -67,7 +67,7 @@ std::array<double, 2> level_layer_spread(int steps) {
 // from the closed form by hand: theta = 25 deg, glass beads, d = 5 mm, h = 5 cm.
 TEST(Chute, BagnoldProfileClosedForm) {
   const Settings s = test::bagnold_chute(2, 0.0025);
-  const BagnoldFlow b = bagnold_flow(s);
+  const SteadyChuteFlow b = steady_chute_flow(s);
   ASSERT_TRUE(b.steady);
   const double t = std::tan(25.0 * std::numbers::pi / 180.0);
   EXPECT_NEAR(b.inertial_number, 0.279 * (t - 0.38) / (0.64 - t), 1e-15);
@@ -87,8 +87,44 @@ TEST(Chute, BagnoldProfileClosedForm) {
   Settings slow = s, fast = s;
   slow.chute.angle = 20.0;  // tan = 0.364 < 0.38
   fast.chute.angle = 33.0;  // tan = 0.649 > 0.64
-  EXPECT_FALSE(bagnold_flow(slow).steady);
-  EXPECT_FALSE(bagnold_flow(fast).steady);
+  EXPECT_FALSE(steady_chute_flow(slow).steady);
+  EXPECT_FALSE(steady_chute_flow(fast).steady);
+}
+
+// The viscoplastic law's steady flow: overstress u = (A (h - z) - c2) / G, shear rate
+// sqrt(3) gamma u^N, integrated (scene/chute.hpp). N = 1, c2 = 0: a parabola, mean = C h^2 (2/3)
+// with C = sqrt(3) gamma A / (2 G); numbers for inputs/chute-perzyna.opts worked by hand. N = 2
+// and a cohesion: the shear rate at three depths, and the plug above the sheared layer.
+TEST(Chute, PerzynaProfileClosedForm) {
+  Settings s = test::bagnold_chute(2, 0.0025);
+  s.material.model = "viscoplastic_drucker_prager";
+  s.material.law = {};
+  s.material.law.set("vp_c1", 0.6582);
+  s.material.law.set("vp_fluidity", 2e4);
+  const SteadyChuteFlow b = steady_chute_flow(s);
+  ASSERT_TRUE(b.steady);
+  const double th = 25.0 * std::numbers::pi / 180.0;
+  const double A = 1470.0 * 9.81 * (std::sqrt(3.0) * std::sin(th) - 0.6582 * std::cos(th));
+  const double C = std::sqrt(3.0) * 2e4 * A / 2e5 / 2.0;
+  EXPECT_NEAR(b.velocity(0.02), C * (0.05 * 0.05 - 0.03 * 0.03), 1e-12);
+  EXPECT_NEAR(b.mean_velocity(), C * 0.05 * 0.05 * 2.0 / 3.0, 1e-12);
+  EXPECT_NEAR(b.mean_velocity(), 0.2820, 1e-4);
+  EXPECT_NEAR(b.surface_velocity(), 1.5 * b.mean_velocity(), 1e-12);
+  s.material.law.set("vp_exponent", 2.0);
+  s.material.law.set("vp_c2", 20.0);
+  const SteadyChuteFlow c = steady_chute_flow(s);
+  ASSERT_TRUE(c.steady);
+  const double plug = 20.0 / A;  // the top of the layer, where the overstress stays below the cohesion
+  EXPECT_NEAR(c.shear_depth, 0.05 - plug, 1e-15);
+  for (double z : {0.005, 0.02, 0.035}) {
+    const double rate = (c.velocity(z + 1e-7) - c.velocity(z - 1e-7)) / 2e-7;
+    const double u = (A * (0.05 - z) - 20.0) / 2e5;
+    EXPECT_NEAR(rate, std::sqrt(3.0) * 2e4 * u * u, 1e-5 * rate);
+  }
+  EXPECT_EQ(c.velocity(0.05 - 0.5 * plug), c.surface_velocity());  // the plug moves as one
+  // A slope below the cone, sqrt(3) tan(theta) <= c1, does not flow.
+  s.chute.angle = 20.0;  // sqrt(3) tan 20 = 0.630 < 0.6582
+  EXPECT_FALSE(steady_chute_flow(s).steady);
 }
 
 // A level layer, periodic along its floor, is an infinite layer: every particle of one row sees
@@ -109,7 +145,7 @@ TEST(Chute, LevelLayerStaysUniformAlongThePeriodicFloor) {
 // The mu(I) layer at 25 degrees, h / dx = 20, from rest: the mean velocity settles (within 0.5%
 // over the last second of 5 s) within 5% of the Bagnold flow's 0.2864 m/s, and no particle has
 // sunk into the floor. Measured: 0.2733 m/s (-4.6%); at h / dx = 10 and 40 -3.1% and -2.8%
-// (doc/chute.md, scripts/chute_bagnold.py).
+// (doc/chute.md, scripts/chute_flow.py).
 TEST(Chute, MuILayerReachesTheBagnoldVelocity) {
   const Settings s = test::bagnold_chute(2, 0.0025);
   Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_chute<2>(s, 0), MPI_COMM_SELF);
@@ -117,7 +153,7 @@ TEST(Chute, MuILayerReachesTheBagnoldVelocity) {
   const double at4 = mean_velocity(sim.particles());
   while (sim.time() < 5.0) sim.step();
   const double at5 = mean_velocity(sim.particles());
-  const double bagnold = bagnold_flow(s).mean_velocity();
+  const double bagnold = steady_chute_flow(s).mean_velocity();
   double lowest = 1.0;
   for (std::size_t i = 0; i < sim.particles().n_owned; ++i)
     if (sim.particles().kind[i] == Kind::Material) lowest = std::min(lowest, sim.particles().x[1][i]);
@@ -127,4 +163,24 @@ TEST(Chute, MuILayerReachesTheBagnoldVelocity) {
   EXPECT_NEAR(at5, at4, 0.005 * at5) << "not steady yet";
   EXPECT_NEAR(at5, bagnold, 0.05 * bagnold);
   EXPECT_GT(lowest, 0.0) << "material has sunk into the floor";
+}
+
+// The same layer with the viscoplastic law of inputs/chute-perzyna.opts: within 5% of its closed
+// form's 0.2820 m/s and steady. Measured: 0.2754 m/s (-2.3%).
+TEST(Chute, PerzynaLayerReachesItsSteadyFlow) {
+  Settings s = test::bagnold_chute(2, 0.0025);
+  s.material.model = "viscoplastic_drucker_prager";
+  s.material.law = {};
+  s.material.law.set("vp_c1", 0.6582);
+  s.material.law.set("vp_fluidity", 2e4);
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_chute<2>(s, 0), MPI_COMM_SELF);
+  while (sim.time() < 4.0) sim.step();
+  const double at4 = mean_velocity(sim.particles());
+  while (sim.time() < 5.0) sim.step();
+  const double at5 = mean_velocity(sim.particles());
+  const double exact = steady_chute_flow(s).mean_velocity();
+  std::printf("viscoplastic chute at 25 deg, h/dx = 20: mean velocity %.4f m/s at 4 s, %.4f m/s at 5 s; closed "
+              "form %.4f m/s (%+.1f%%)\n", at4, at5, exact, 100.0 * (at5 / exact - 1.0));
+  EXPECT_NEAR(at5, at4, 0.005 * at5) << "not steady yet";
+  EXPECT_NEAR(at5, exact, 0.05 * exact);
 }

@@ -228,13 +228,14 @@ class RunDriver {
       });
     }
     if (s.is_chute()) {
-      const BagnoldFlow b = bagnold_flow(s);
+      const SteadyChuteFlow b = steady_chute_flow(s);
       PetscPrintf(comm_, "  chute: %g deg, layer %g m, period %g m along the slope%s",
-                  s.chute.angle, s.chute.depth, chute_period(s.chute.length, s.spacing), D == 3 ? "" : "\n");
+                  s.chute.angle, chute_period(s.chute.depth, s.spacing), chute_period(s.chute.length, s.spacing),
+                  D == 3 ? "" : "\n");
       if (D == 3) PetscPrintf(comm_, " and %g m across\n", chute_period(s.chute.width, s.spacing));
       if (b.steady)
-        PetscPrintf(comm_, "  chute: steady mu(I) flow at I = %.4g: mean velocity %.4g m/s, surface %.4g m/s (Bagnold)\n",
-                    b.inertial_number, b.mean_velocity(), b.surface_velocity());
+        PetscPrintf(comm_, "  chute: steady flow (%s): mean velocity %.4g m/s, surface %.4g m/s\n", b.law,
+                    b.mean_velocity(), b.surface_velocity());
     }
     if (s.scene == "silo") {
       silo_ = std::make_unique<SiloControl<D>>(s, comm_, restarting_ ? sim_.time() : -1.0);
@@ -473,12 +474,14 @@ class RunDriver {
         std::fprintf(f, "runout_m: %.5g\nfinal_height_m: %.5g\ninitial_length_m: %.5g\ninitial_height_m: %.5g\n",
                      out.runout, out.final_height, s_.column.length, s_.column.height);
       if (s_.is_chute()) {
-        const BagnoldFlow b = bagnold_flow(s_);
+        const SteadyChuteFlow b = steady_chute_flow(s_);
         std::fprintf(f, "chute_angle_deg: %.6g\nchute_depth_m: %.6g\nmean_velocity_m_s: %.6g\n", s_.chute.angle,
-                     s_.chute.depth, out.chute_mean_velocity);
+                     chute_period(s_.chute.depth, s_.spacing), out.chute_mean_velocity);
+        // The closed-form steady profile u(z) = C [a^n - max(a - z, 0)^n] (scene/chute.hpp).
         if (b.steady)
-          std::fprintf(f, "bagnold_inertial_number: %.6g\nbagnold_mean_velocity_m_s: %.6g\n", b.inertial_number,
-                       b.mean_velocity());
+          std::fprintf(f, "steady_flow_law: %s\nsteady_mean_velocity_m_s: %.6g\nsteady_surface_velocity_m_s: %.6g\n"
+                       "steady_profile_coefficient: %.9g\nsteady_profile_exponent: %.6g\nsteady_shear_depth_m: %.9g\n",
+                       b.law, b.mean_velocity(), b.surface_velocity(), b.coefficient, b.exponent, b.shear_depth);
       }
       if (out.silo) {
         const auto& r = *out.silo;
@@ -512,8 +515,8 @@ class RunDriver {
                   out.final_height);
     if (s_.is_chute()) {
       PetscPrintf(comm_, "; mean velocity %.4g m/s", out.chute_mean_velocity);
-      const BagnoldFlow b = bagnold_flow(s_);
-      if (b.steady) PetscPrintf(comm_, " (steady Bagnold flow %.4g m/s)", b.mean_velocity());
+      const SteadyChuteFlow b = steady_chute_flow(s_);
+      if (b.steady) PetscPrintf(comm_, " (steady flow, %s: %.4g m/s)", b.law, b.mean_velocity());
     }
     PetscPrintf(comm_, "\n");
     if (out.silo) {

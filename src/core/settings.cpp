@@ -187,7 +187,8 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
          s.artificial_stress_exponent);
   r.integer("-stress_filter_every", "Shepard-filter the stress (pressure noise) every this many steps, 0 = off",
             s.stress_filter_every);
-  r.real("-gravity", "Gravitational acceleration, along -(vertical axis) (m/s^2)", s.gravity);
+  r.real("-gravity", "Gravitational acceleration, along -(vertical axis); on a chute tilted by -chute_angle (m/s^2)",
+         s.gravity);
   r.real("-time_end", "Simulated time to stop at (s)", s.time_end);
   r.real("-time_cfl", "CFL number on the elastic wave speed (-)", s.cfl);
   r.flag("-time_multirate",
@@ -231,7 +232,8 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   r.real("-rings_speed", "Rings scene: speed of each ring, 0 = 0.059 sqrt(K/rho0) (m/s)", s.rings.speed);
   r.real("-chute_angle", "Chute scene: inclination of the floor; gravity tilts by it in the slope's frame (degrees)",
          s.chute.angle);
-  r.real("-chute_depth", "Chute scene: thickness of the layer, normal to the floor (m)", s.chute.depth);
+  r.real("-chute_depth", "Chute scene: thickness of the layer, normal to the floor, rounded to whole spacings (m)",
+         s.chute.depth);
   r.real("-chute_length", "Chute scene: period along the slope (x), rounded to whole spacings (m)", s.chute.length);
   r.real("-chute_width", "Chute scene, 3D: period across the slope (y), rounded to whole spacings (m)",
          s.chute.width);
@@ -440,7 +442,7 @@ void validate_silo(const Settings& s) {
 void validate_chute(const Settings& s) {
   const auto& c = s.chute;
   if (!(c.angle >= 0.0 && c.angle < 60.0)) bad("-chute_angle", fmt(c.angle) + " is outside [0, 60) degrees");
-  if (!(c.depth >= 2.0 * s.spacing))
+  if (!(chute_period(c.depth, s.spacing) >= 2.0 * s.spacing))
     bad("-chute_depth", fmt(c.depth) + " leaves fewer than two particles across the layer");
   // A period shorter than two list radii would need images of images.
   const double radius = kernel_support_factor(s.kernel) * s.smoothing_length() * (1.0 + s.neighbour_skin);

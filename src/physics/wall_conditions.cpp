@@ -8,7 +8,7 @@ const std::vector<WallConditionInfo>& wall_conditions() {
   static const std::vector<WallConditionInfo> all = {
       {WallCondition::NoSlip, "no_slip", "the wall particles mirror the whole velocity: v = 0 on the wall", false},
       {WallCondition::FreeSlip, "free_slip",
-       "the normal velocity is mirrored, the tangential kept; the wall carries no shear on its plane", false},
+       "the normal velocity is mirrored and the tangential kept, with no shear on the wall plane", false},
       {WallCondition::Coulomb, "coulomb", "as free_slip, and the tangential velocity is braked by mu_w times the "
                                           "wall's normal force", true},
   };
@@ -16,6 +16,18 @@ const std::vector<WallConditionInfo>& wall_conditions() {
 }
 
 namespace {
+
+const WallConditionInfo& info(WallCondition c) {
+  for (const auto& w : wall_conditions())
+    if (w.value == c) return w;
+  return wall_conditions().front();  // unreachable: every enum value is registered
+}
+
+std::string summaries() {
+  std::string all;
+  for (const auto& c : wall_conditions()) all += std::string(all.empty() ? "" : "; ") + c.name + ": " + c.summary;
+  return all;
+}
 
 std::string names(const char* first = nullptr) {
   std::string all = first ? first : "";
@@ -35,7 +47,7 @@ std::vector<const char*> choices(const char* first = nullptr) {
 OptionSection wall_options() {
   OptionSection section;
   section.read = [](OptionReader& r, Settings& s) {
-    r.choice("-wall_condition", ("Wall condition: " + names()).c_str(), choices(), s.wall);
+    r.choice("-wall_condition", ("Wall condition: " + names() + " (" + summaries() + ")").c_str(), choices(), s.wall);
     r.real("-wall_friction", "Coulomb wall friction coefficient mu_w (-)", s.wall_friction);
     int floor = s.wall_floor + 1;
     r.choice_index("-wall_floor_condition",
@@ -53,7 +65,7 @@ OptionSection wall_options() {
   };
   section.finish = [](Settings& s) {
     if (!(s.wall_friction >= 0.0)) option_error("-wall_friction", format_number(s.wall_friction) + " must be >= 0");
-    if (s.wall_floor_friction >= 0.0 && !wall_conditions()[static_cast<int>(s.floor_wall_condition())].friction)
+    if (s.wall_floor_friction >= 0.0 && !info(s.floor_wall_condition()).friction)
       option_error("-wall_floor_friction",
                    "acts on a Coulomb floor only (-wall_floor_condition coulomb, or Coulomb walls)");
     if (s.wall_pair_shear_free && s.floor_differs() &&

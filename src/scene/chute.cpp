@@ -5,24 +5,47 @@
 #include <numbers>
 
 #include "gransph/physics/materials/mu_i.hpp"
+#include "gransph/physics/materials/viscoplastic_drucker_prager.hpp"
 
 namespace gransph {
 
-double BagnoldFlow::velocity(double z) const {
-  const double below = std::max(depth - std::clamp(z, 0.0, depth), 0.0);
-  return coefficient * (depth * std::sqrt(depth) - below * std::sqrt(below));
+double SteadyChuteFlow::velocity(double z) const {
+  const double below = std::max(shear_depth - std::clamp(z, 0.0, depth), 0.0);
+  return coefficient * (std::pow(shear_depth, exponent) - std::pow(below, exponent));
 }
 
-BagnoldFlow bagnold_flow(const Settings& s) {
-  BagnoldFlow f;
-  if (!s.is_chute() || s.material.model != "mu_i") return f;
-  const MuIMaterial law(s.material);
-  const double t = std::tan(s.chute.angle * std::numbers::pi / 180.0);
-  if (!(t > law.mu_s && t < law.mu_2)) return f;
+double SteadyChuteFlow::mean_velocity() const {
+  // (1/h) [ int_0^a C (a^n - (a - z)^n) dz + (h - a) C a^n ]
+  const double an = std::pow(shear_depth, exponent);
+  return coefficient * (an * shear_depth * exponent / (exponent + 1.0) + (depth - shear_depth) * an) / depth;
+}
+
+SteadyChuteFlow steady_chute_flow(const Settings& s) {
+  SteadyChuteFlow f;
+  if (!s.is_chute()) return f;
+  const double theta = s.chute.angle * std::numbers::pi / 180.0, t = std::tan(theta);
+  const double rho_g = s.material.density * s.gravity;
+  f.depth = chute_period(s.chute.depth, s.spacing);  // the built layer: whole rows
+  if (s.material.model == "mu_i") {
+    const MuIMaterial law(s.material);
+    if (!(t > law.mu_s && t < law.mu_2)) return f;
+    f.law = "Bagnold, mu(I)";
+    f.inertial_number = law.i0 * (t - law.mu_s) / (law.mu_2 - t);
+    f.shear_depth = f.depth;
+    f.exponent = 1.5;
+    f.coefficient = 2.0 / 3.0 * f.inertial_number / law.d * std::sqrt(rho_g * std::cos(theta) / law.rho_s);
+  } else if (s.material.model == "viscoplastic_drucker_prager") {
+    const ViscoplasticDruckerPragerMaterial law(s.material);
+    const double A = rho_g * (std::sqrt(3.0) * std::sin(theta) - law.c1 * std::cos(theta));
+    if (!(A > 0.0) || !(law.c2 < A * f.depth)) return f;
+    f.law = "Perzyna";
+    f.shear_depth = f.depth - law.c2 / A;
+    f.exponent = law.exponent + 1.0;
+    f.coefficient = std::sqrt(3.0) * law.fluidity * std::pow(A / law.G, law.exponent) / f.exponent;
+  } else {
+    return f;
+  }
   f.steady = true;
-  f.depth = s.chute.depth;
-  f.inertial_number = law.i0 * (t - law.mu_s) / (law.mu_2 - t);
-  f.coefficient = 2.0 / 3.0 * f.inertial_number / law.d * std::sqrt(s.material.density * s.gravity_normal() / law.rho_s);
   return f;
 }
 
@@ -40,7 +63,8 @@ Scene<D> build_chute(const Settings& s, int rank) {
   std::array<int, D> nlo{}, nhi{};
   for (int d = 0; d < up; ++d) nhi[d] = static_cast<int>(std::lround(period.length[d] / dx));
   nlo[up] = -layers;
-  nhi[up] = static_cast<int>(std::ceil(s.chute.depth / dx - 1e-9));
+  const double depth = chute_period(s.chute.depth, dx);  // whole rows
+  nhi[up] = static_cast<int>(std::lround(depth / dx));
   auto& ps = scene.particles;
   std::int64_t id = 0;
   if (rank == 0) {
@@ -50,7 +74,7 @@ Scene<D> build_chute(const Settings& s, int rank) {
       for (int d = 0; d < D; ++d) p[d] = (k[d] + 0.5) * dx;
       if (p[up] > 0.0) {
         ps.push_back(id++, Kind::Material, p, mass, rho0, p[up]);
-        if (s.geostatic) set_geostatic_stress(ps, ps.size() - 1, rho0, s.gravity_normal(), s.chute.depth, k0);
+        if (s.geostatic) set_geostatic_stress(ps, ps.size() - 1, rho0, s.gravity_normal(), depth, k0);
         ++scene.n_material;
       } else {
         ps.push_back(id++, Kind::Wall, p, mass, rho0, 0.0);
@@ -66,8 +90,8 @@ Scene<D> build_chute(const Settings& s, int rank) {
   // cells), the floor below, and room above the layer for its surface to rise.
   for (int d = 0; d < up; ++d) scene.lo[d] = 0.0, scene.hi[d] = period.length[d];
   scene.lo[up] = -(layers + 2) * dx;
-  scene.hi[up] = 2.0 * s.chute.depth + 4.0 * layers * dx;
-  scene.fill_height = s.chute.depth;
+  scene.hi[up] = 2.0 * depth + 4.0 * layers * dx;
+  scene.fill_height = depth;
   return scene;
 }
 

@@ -96,7 +96,7 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   refine_particles();
   ps_.shrink_to_fit();
   if (periodic_.active())
-    for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.keep_reference_inside(grid_, ps_, i);
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.keep_reference_inside(ps_, i);
   check_state();
   LogScope ls(log_events().rebalance);
   decomp_.partition(grid_, ps_, false);

@@ -58,7 +58,7 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
       for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.wrap(ps_, i);
     for (int d = 0; d < D; ++d) ps_.x_ref[d] = ps_.x[d];
     if (periodic_.active())
-      for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.keep_reference_inside(grid_, ps_, i);
+      for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.keep_reference_inside(ps_, i);
     remove_outflow();
     // Within a multi-rate cycle the splits wait for the next cycle (its particles keep their bins).
     if (!in_cycle_) {
@@ -92,8 +92,7 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
       }
       MPI_Allreduce(MPI_IN_PLACE, &min_scale_, 1, MPI_DOUBLE, MPI_MIN, comm_);
     }
-    build_neighbour_list(ps_, cells_, Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin),
-                         neighbours_, scales());
+    build_neighbour_list(ps_, cells_, list_radius, neighbours_, scales());
   }
   lists_valid_ = true;
   keep_reference_ = false;

@@ -113,7 +113,7 @@ struct RingsSettings {
 /// slope, z normal to the floor; gravity is g (sin angle, 0, -cos angle).
 struct ChuteSettings {
   double angle = 25.0;   // degrees: the floor's inclination
-  double depth = 0.05;   // m: the layer's thickness normal to the floor
+  double depth = 0.05;   // m: the layer's thickness normal to the floor (rounded to whole spacings)
   double length = 0.1;   // m: the period along x (rounded to whole spacings)
   double width = 0.05;   // m, 3D only: the period along y (rounded to whole spacings)
 };
@@ -224,7 +224,8 @@ struct Settings {
   int effective_wall_layers() const;
 };
 
-/// A chute's period along one axis: `length` rounded to a whole number of spacings (at least one).
+/// A chute's period along one axis, or its depth: `length` rounded to a whole number of spacings
+/// (at least one).
 inline double chute_period(double length, double spacing) {
   return std::max(1.0, std::round(length / spacing)) * spacing;
 }

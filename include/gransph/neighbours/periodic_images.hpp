@@ -8,7 +8,7 @@
 //
 // The cell list needs each cell's particles in one contiguous range: the grid has one margin
 // cell beyond each periodic end, cell boundaries at 0 and L_a (the cell edge along a is L_a / n), and
-// reference positions are kept clear of those boundaries by a hair (1e-12 of a cell), so a real
+// reference positions are kept clear of those boundaries by a hair (1e-12 of the period), so a real
 // particle is always in an interior cell and an image always in a margin cell. Reference
 // positions only decide the lists, which carry a skin: the hair never changes a result.
 #include <algorithm>
@@ -62,12 +62,33 @@ class PeriodicImages {
   }
 
   /// Keep owned particle i's reference position inside the interior cells (see above).
-  void keep_reference_inside(const CellGrid<D>& grid, ParticleSet<D>& ps, std::size_t i) const {
+  void keep_reference_inside(ParticleSet<D>& ps, std::size_t i) const {
     for (int a = 0; a < D; ++a) {
       if (!period_.periodic(a)) continue;
-      const double hair = 1e-12 * grid.edge[a], L = period_.length[a];
+      const double L = period_.length[a];
       double& r = ps.x_ref[a][i];
-      r = std::clamp(r, hair, L - hair);
+      r = std::clamp(r, hair(a), L - hair(a));
+    }
+  }
+
+  /// Call f(s) for each shift s (per axis -1, 0 or +1 periods, not all 0) under which a particle
+  /// at reference position r is within `radius` of the domain seen across the periodic ends:
+  /// +1 near 0, -1 near L, along one or (near a corner) more axes.
+  template <class F>
+  void for_each_shift(const std::array<double, D>& r, double radius, F&& f) const {
+    std::array<int, D> choice{};
+    int options = 1;
+    for (int a = 0; a < D; ++a) {
+      if (!period_.periodic(a)) continue;
+      choice[a] = r[a] < radius ? 1 : r[a] >= period_.length[a] - radius ? -1 : 0;
+      if (choice[a] != 0) options *= 2;
+    }
+    // Every non-empty subset of the axes with a shift: one image each.
+    for (int m = 1; m < options; ++m) {
+      std::array<int, D> s{};
+      for (int a = 0, bit = 0; a < D; ++a)
+        if (choice[a] != 0) s[a] = ((m >> bit++) & 1) ? choice[a] : 0;
+      f(s);
     }
   }
 
@@ -78,28 +99,16 @@ class PeriodicImages {
     first_ = ps.size();
     if (!active()) return;
     const std::size_t n = ps.size();
-    std::array<int, D> choice{};
     for (std::size_t k = 0; k < n; ++k) {
-      // Per axis the one shift this particle may need: +1 near 0, -1 near L, 0 otherwise.
-      int options = 1;
-      for (int a = 0; a < D; ++a) {
-        choice[a] = 0;
-        if (!period_.periodic(a)) continue;
-        const double r = ps.x_ref[a][k];
-        choice[a] = r < radius ? 1 : r >= period_.length[a] - radius ? -1 : 0;
-        if (choice[a] != 0) options *= 2;
-      }
-      // Every non-empty subset of the axes with a shift: one image each.
-      for (int m = 1; m < options; ++m) {
-        std::array<int, D> s{};
-        for (int a = 0, bit = 0; a < D; ++a)
-          if (choice[a] != 0) s[a] = ((m >> bit++) & 1) ? choice[a] : 0;
+      std::array<double, D> r;
+      for (int a = 0; a < D; ++a) r[a] = ps.x_ref[a][k];
+      for_each_shift(r, radius, [&](const std::array<int, D>& s) {
         source_.push_back(k);
         shift_.push_back(s);
-      }
+      });
     }
     ps.resize(first_ + source_.size());
-    for (std::size_t q = 0; q < source_.size(); ++q) copy_shifted(grid, ps, source_[q], first_ + q, shift_[q]);
+    for (std::size_t q = 0; q < source_.size(); ++q) copy_shifted(ps, source_[q], first_ + q, shift_[q]);
     const auto order = sort_by_cell(grid, ps, first_, ps.size());
     std::vector<std::size_t> src(order.size());
     std::vector<std::array<int, D>> sh(order.size());
@@ -134,33 +143,28 @@ class PeriodicImages {
   void for_each_seen_position(const std::array<double, D>& r, double radius, F&& f) const {
     f(r);
     if (!active()) return;
-    std::array<int, D> choice{};
-    int options = 1;
-    for (int a = 0; a < D; ++a) {
-      if (!period_.periodic(a)) continue;
-      choice[a] = r[a] < radius ? 1 : r[a] >= period_.length[a] - radius ? -1 : 0;
-      if (choice[a] != 0) options *= 2;
-    }
-    for (int m = 1; m < options; ++m) {
+    for_each_shift(r, radius, [&](const std::array<int, D>& s) {
       std::array<double, D> p = r;
-      for (int a = 0, bit = 0; a < D; ++a)
-        if (choice[a] != 0 && ((m >> bit++) & 1)) p[a] += choice[a] * period_.length[a];
+      for (int a = 0; a < D; ++a) p[a] += s[a] * period_.length[a];
       f(p);
-    }
+    });
   }
 
  private:
-  void copy_shifted(const CellGrid<D>& grid, ParticleSet<D>& ps, std::size_t from, std::size_t to,
-                    const std::array<int, D>& s) const {
+  // The margin a reference position keeps from a periodic end: 1e-12 of the period, far above
+  // the rounding of a cell coordinate (a few ulp times the cells in the period).
+  double hair(int a) const { return 1e-12 * period_.length[a]; }
+
+  void copy_shifted(ParticleSet<D>& ps, std::size_t from, std::size_t to, const std::array<int, D>& s) const {
     ps.for_each_field([&](auto& field) { field[to] = field[from]; });
     int code = 0;
     for (int a = 0; a < D; ++a) {
       code = code * 3 + (s[a] + 1);
       if (s[a] == 0) continue;
-      const double L = period_.length[a], hair = 1e-12 * grid.edge[a];
+      const double L = period_.length[a];
       ps.x[a][to] += s[a] * L;
       // In a margin cell whatever the rounding: beyond L, or below 0.
-      ps.x_ref[a][to] = s[a] > 0 ? std::max(ps.x_ref[a][to] + L, L + hair) : std::min(ps.x_ref[a][to] - L, -hair);
+      ps.x_ref[a][to] = s[a] > 0 ? std::max(ps.x_ref[a][to] + L, L + hair(a)) : std::min(ps.x_ref[a][to] - L, -hair(a));
     }
     // A distinct negative id per (shift, particle), apart from the mirrors' (codes below 16):
     // deterministic order within a cell.

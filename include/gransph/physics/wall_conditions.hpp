@@ -18,7 +18,7 @@ struct WallConditionInfo {
   bool friction;        // takes a Coulomb coefficient (-wall_friction, -wall_floor_friction)
 };
 
-/// Every condition, in the order of the WallCondition enum.
+/// Every condition, in the order of the WallCondition enum (-wall_condition's values by index).
 const std::vector<WallConditionInfo>& wall_conditions();
 
 /// -wall_condition, -wall_friction, -wall_floor_condition, -wall_floor_friction,
