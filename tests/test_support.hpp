@@ -119,7 +119,7 @@ inline Settings bagnold_chute(int dim, double spacing) {
   s.chute.angle = 25.0;
   s.chute.depth = 0.05;
   s.chute.length = 0.05;
-  s.chute.width = 0.02;
+  s.chute.width = 0.04;  // 3D: a period must hold two list radii (about 6 dx)
   s.material.model = "mu_i";
   s.material.density = 1470.0;
   s.material.shear_modulus = 2e5;
