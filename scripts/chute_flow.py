@@ -11,14 +11,20 @@ last second. The closed forms are evaluated here, independently of the code's. W
 into doc/chute.md between <!-- chute_flow:begin --> and <!-- chute_flow:end --> and the profiles
 into doc/figures/chute-flow.png.
 
-  python3 scripts/chute_flow.py            # about 4 minutes on 2 cores
+The stability cases (stab-*) run the mu(I) chute for 10 s without hourglass control, and with the
+other remedies tried, and report how long each ran and its mean velocity: the table between
+<!-- chute_stability:begin --> and <!-- chute_stability:end -->.
+
+  python3 scripts/chute_flow.py            # about 7 minutes on 2 cores
 """
+import argparse
 import math
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, compare_arguments, done_figures, finish_table, run  # noqa: E402
+from compare_laws import ROOT, RunFailed, compare_arguments, done_figures, finish_table, run  # noqa: E402
 from plot_chute import profile  # noqa: E402
 import run_output  # noqa: E402
 
@@ -55,6 +61,18 @@ CASES = {
     "perzyna-h20": ("Perzyna", 0.0025, []),
     "perzyna-h40": ("Perzyna", 0.00125, []),
 }
+# Stability, mu(I) for 10 s: name: spacing (m), what the variant is, its options
+NO_HOURGLASS = ["-viscosity_hourglass", "0", "-time_end", "10"]
+STABILITY = {
+    "stab-h20": (0.0025, "α = 0.1", NO_HOURGLASS),
+    "stab-h20-alpha0": (0.0025, "α = 0", NO_HOURGLASS + ["-viscosity_alpha", "0"]),
+    "stab-h40": (0.00125, "α = 0.1", NO_HOURGLASS),
+    "stab-h20-soft": (0.0025, "α = 0.1, G = 50 kPa", NO_HOURGLASS + ["-material_shear_modulus", "5e4"]),
+    "stab-h20-filter": (0.0025, "α = 0.1, `-stress_filter_every 20`", NO_HOURGLASS + ["-stress_filter_every", "20"]),
+    "stab-h20-summation": (0.0025, "α = 0.1, `-density_method summation`",
+                           NO_HOURGLASS + ["-density_method", "summation"]),
+    "stab-h20-hourglass": (0.0025, "α = 0.1, `-viscosity_hourglass 0.2` (the input's)", ["-time_end", "10"]),
+}
 
 
 def mean_of(law):
@@ -71,7 +89,16 @@ def mean_velocity_series(out):
 
 
 def main():
-    a, env, _ = compare_arguments(__doc__, list(CASES), "chute-flow", doc_name="chute.md")
+    a, env, _ = compare_arguments(__doc__, list(CASES) + list(STABILITY), "chute-flow", doc_name="chute.md")
+    flow_cases = [c for c in a.cases if c in CASES]
+    if flow_cases:
+        flow_table(argparse.Namespace(cases=flow_cases, doc=a.doc, binary=a.binary, work=a.work), env)
+    stability_cases = [c for c in a.cases if c in STABILITY]
+    if stability_cases:
+        stability_table(argparse.Namespace(cases=stability_cases, doc=a.doc, binary=a.binary, work=a.work), env)
+
+
+def flow_table(a, env):
     rows = ["| law | spacing | h/dx | α | mean velocity | closed form | error | top row (closed form) | "
             "bottom row: u / closed form | √J2/p, interior (tan θ = %.4f) | change over the last second | steps | "
             "wall time |" % math.tan(THETA), "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
@@ -84,7 +111,7 @@ def main():
                                 "-output_dir", out, "-output_progress_every", "100000000"] + extra, env)
         _, steps, wall = done_figures(stdout)
         u = float(run_output.summary(out)["mean_velocity_m_s"])
-        at4 = min(mean_velocity_series(out), key=lambda r: abs(r[0] - 4.0))[1]
+        at4 = velocity_at(mean_velocity_series(out), 4.0)
         prof = profile(out, dx)
         interior = [m for z, _, m in prof if 0.2 * H < z < 0.8 * H]
         alpha = "0" if "-viscosity_alpha" in extra else "0.1"
@@ -98,6 +125,43 @@ def main():
         curves.append((law, dx, alpha, prof))
     if finish_table(a, CASES, "chute_flow", rows):
         plot(curves)
+
+
+def velocity_at(series, t):
+    """The mean velocity of the series row nearest time t."""
+    return min(series, key=lambda r: abs(r[0] - t))[1]
+
+
+def stability_table(a, env):
+    mean = mean_of("mu(I)")
+    rows = ["| h/dx | variant | ran to | mean velocity at 4 s | at the end | lowest material at the end |",
+            "|---|---|---|---|---|---|"]
+    for name in a.cases:
+        dx, variant, extra = STABILITY[name]
+        out = os.path.join(a.work, name)
+        args = ["-options_file", os.path.join(ROOT, "inputs", "chute-bagnold.opts"), "-particle_spacing", repr(dx),
+                "-output_dir", out, "-output_progress_every", "100000000"] + extra
+        try:
+            run(a.binary, args, env, allow_failure=True)
+            failure = None
+        except RunFailed as e:
+            failure = str(e)
+        series = mean_velocity_series(out) if os.path.exists(os.path.join(out, "series.csv")) else []
+        if failure:
+            t = float(re.search(r"t = ([0-9.]+) s", failure).group(1))
+            depth = re.search(r"at \([-0-9.e]+, ([-0-9.e]+)", failure)
+            what = "stopped: a particle %s" % ("left the domain %.1f cm below the floor" % (-100.0 * float(depth.group(1)))
+                                               if depth and "left the domain" in failure else failure)
+            ran, end = "%.1f s" % t, "%.4f m/s at %.1f s" % (series[-1][1], series[-1][0]) if series else "–"
+        else:
+            material, up = run_output.final_material(out)
+            lowest = min(float(r[up]) for r in material)
+            what = "%.2f mm above the floor (the first row starts at %.2f mm)" % (1000.0 * lowest, 500.0 * dx)
+            ran, end = "10 s", "%.4f m/s (%+.1f%% of Bagnold)" % (series[-1][1], 100.0 * (series[-1][1] / mean - 1.0))
+        at4 = "%.4f m/s" % velocity_at(series, 4.0) if series and series[-1][0] >= 4.0 else "–"
+        rows.append("| %.0f | %s | %s | %s | %s | %s |" % (H / dx, variant, ran, at4, end, what))
+        print(rows[-1], flush=True)
+    finish_table(a, STABILITY, "chute_stability", rows)
 
 
 def plot(curves):

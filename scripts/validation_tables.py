@@ -38,7 +38,7 @@ TABLES = {
     "pareto": (["pareto.py", "--out", "doc/figures/pareto.png", "--doc", "doc/performance.md"], ["pareto"],
                "performance.md", 60),
     "edinburgh-axi": (["edinburgh_axi.py"], ["edinburgh_axi"], "silo.md", 60),
-    "chute-flow": (["chute_flow.py"], ["chute_flow"], "chute.md", 4),
+    "chute-flow": (["chute_flow.py"], ["chute_flow", "chute_stability"], "chute.md", 7),
 }
 
 

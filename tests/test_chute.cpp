@@ -3,6 +3,8 @@
 // steady flow of mu(I) (the Bagnold profile), and the flowing layer against it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -26,6 +28,29 @@ double mean_velocity(const ParticleSet<D>& ps) {
   for (std::size_t i = 0; i < ps.n_owned; ++i)
     if (ps.kind[i] == Kind::Material) m += ps.mass[i], mv += ps.mass[i] * ps.v[0][i];
   return mv / m;
+}
+
+/// The chute of inputs/chute-perzyna.opts: the Bagnold chute with the viscoplastic law.
+Settings perzyna_chute() {
+  Settings s = test::bagnold_chute(2, 0.0025);
+  s.material.model = "viscoplastic_drucker_prager";
+  s.material.law = {};
+  s.material.law.set("vp_c1", 0.6582);
+  s.material.law.set("vp_fluidity", 2e4);
+  return s;
+}
+
+/// The plane-strain chute of s released from rest: its mean velocity at 4 s and at 5 s, and the
+/// height of its lowest material particle at 5 s.
+std::array<double, 3> mean_velocity_at_4_and_5_s(const Settings& s) {
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_chute<2>(s, 0), MPI_COMM_SELF);
+  while (sim.time() < 4.0) sim.step();
+  const double at4 = mean_velocity(sim.particles());
+  while (sim.time() < 5.0) sim.step();
+  double lowest = 1.0;
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i)
+    if (sim.particles().kind[i] == Kind::Material) lowest = std::min(lowest, sim.particles().x[1][i]);
+  return {at4, mean_velocity(sim.particles()), lowest};
 }
 
 /// A level chute (angle 0) at rest under its weight for `steps` steps: the largest spread of the
@@ -96,11 +121,7 @@ TEST(Chute, BagnoldProfileClosedForm) {
 // with C = sqrt(3) gamma A / (2 G); numbers for inputs/chute-perzyna.opts worked by hand. N = 2
 // and a cohesion: the shear rate at three depths, and the plug above the sheared layer.
 TEST(Chute, PerzynaProfileClosedForm) {
-  Settings s = test::bagnold_chute(2, 0.0025);
-  s.material.model = "viscoplastic_drucker_prager";
-  s.material.law = {};
-  s.material.law.set("vp_c1", 0.6582);
-  s.material.law.set("vp_fluidity", 2e4);
+  Settings s = perzyna_chute();
   const SteadyChuteFlow b = steady_chute_flow(s);
   ASSERT_TRUE(b.steady);
   const double th = 25.0 * std::numbers::pi / 180.0;
@@ -148,15 +169,8 @@ TEST(Chute, LevelLayerStaysUniformAlongThePeriodicFloor) {
 // (doc/chute.md, scripts/chute_flow.py).
 TEST(Chute, MuILayerReachesTheBagnoldVelocity) {
   const Settings s = test::bagnold_chute(2, 0.0025);
-  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_chute<2>(s, 0), MPI_COMM_SELF);
-  while (sim.time() < 4.0) sim.step();
-  const double at4 = mean_velocity(sim.particles());
-  while (sim.time() < 5.0) sim.step();
-  const double at5 = mean_velocity(sim.particles());
+  const auto [at4, at5, lowest] = mean_velocity_at_4_and_5_s(s);
   const double bagnold = steady_chute_flow(s).mean_velocity();
-  double lowest = 1.0;
-  for (std::size_t i = 0; i < sim.particles().n_owned; ++i)
-    if (sim.particles().kind[i] == Kind::Material) lowest = std::min(lowest, sim.particles().x[1][i]);
   std::printf("chute at 25 deg, h/dx = 20: mean velocity %.4f m/s at 4 s, %.4f m/s at 5 s; Bagnold %.4f m/s "
               "(%+.1f%%); lowest particle %.3g m above the floor\n", at4, at5, bagnold,
               100.0 * (at5 / bagnold - 1.0), lowest);
@@ -168,16 +182,9 @@ TEST(Chute, MuILayerReachesTheBagnoldVelocity) {
 // The same layer with the viscoplastic law of inputs/chute-perzyna.opts: within 5% of its closed
 // form's 0.2820 m/s and steady. Measured: 0.2754 m/s (-2.3%).
 TEST(Chute, PerzynaLayerReachesItsSteadyFlow) {
-  Settings s = test::bagnold_chute(2, 0.0025);
-  s.material.model = "viscoplastic_drucker_prager";
-  s.material.law = {};
-  s.material.law.set("vp_c1", 0.6582);
-  s.material.law.set("vp_fluidity", 2e4);
-  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_chute<2>(s, 0), MPI_COMM_SELF);
-  while (sim.time() < 4.0) sim.step();
-  const double at4 = mean_velocity(sim.particles());
-  while (sim.time() < 5.0) sim.step();
-  const double at5 = mean_velocity(sim.particles());
+  const Settings s = perzyna_chute();
+  const auto v = mean_velocity_at_4_and_5_s(s);
+  const double at4 = v[0], at5 = v[1];
   const double exact = steady_chute_flow(s).mean_velocity();
   std::printf("viscoplastic chute at 25 deg, h/dx = 20: mean velocity %.4f m/s at 4 s, %.4f m/s at 5 s; closed "
               "form %.4f m/s (%+.1f%%)\n", at4, at5, exact, 100.0 * (at5 / exact - 1.0));

@@ -67,11 +67,8 @@ Scene<D> build_chute(const Settings& s, int rank) {
   nhi[up] = static_cast<int>(std::lround(depth / dx));
   auto& ps = scene.particles;
   std::int64_t id = 0;
-  if (rank == 0) {
-    std::array<int, D> k = nlo;
-    while (true) {
-      std::array<double, D> p{};
-      for (int d = 0; d < D; ++d) p[d] = (k[d] + 0.5) * dx;
+  if (rank == 0)
+    for_each_lattice_point<D>(nlo, nhi, dx, [&](const std::array<double, D>& p) {
       if (p[up] > 0.0) {
         ps.push_back(id++, Kind::Material, p, mass, rho0, p[up]);
         if (s.geostatic) set_geostatic_stress(ps, ps.size() - 1, rho0, s.gravity_normal(), depth, k0);
@@ -81,11 +78,7 @@ Scene<D> build_chute(const Settings& s, int rank) {
         ps.n[up].back() = 1.0;
         ++scene.n_wall;
       }
-      int d = 0;
-      while (d < D && ++k[d] >= nhi[d]) k[d] = nlo[d], ++d;
-      if (d == D) break;
-    }
-  }
+    });
   // The box: one period along the slope (the images beyond its ends live in the grid's margin
   // cells), the floor below, and room above the layer for its surface to rise.
   for (int d = 0; d < up; ++d) scene.lo[d] = 0.0, scene.hi[d] = period.length[d];

@@ -40,11 +40,8 @@ Scene<D> build_cylinder_column(const Settings& s, int rank) {
   const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
   auto& ps = scene.particles;
   std::int64_t id = 0;
-  std::array<int, D> k = nlo;
-  if (rank == 0) {
-    while (true) {
-      std::array<double, D> p{};
-      for (int d = 0; d < D; ++d) p[d] = (k[d] + 0.5) * dx;
+  if (rank == 0)
+    for_each_lattice_point<D>(nlo, nhi, dx, [&](const std::array<double, D>& p) {
       double r = std::abs(p[0]);
       if constexpr (D == 3) r = std::hypot(p[0], p[1]);
       const double m = axisymmetric ? mass * 2.0 * std::numbers::pi * p[0] : mass;
@@ -57,11 +54,7 @@ Scene<D> build_cylinder_column(const Settings& s, int rank) {
         ps.n[up].back() = 1.0;
         ++scene.n_wall;
       }
-      int d = 0;
-      while (d < D && ++k[d] >= nhi[d]) k[d] = nlo[d], ++d;
-      if (d == D) break;
-    }
-  }
+    });
   // The box: the floor with a margin of two wall depths, and room above the column.
   for (int d = 0; d < up; ++d) {
     scene.lo[d] = -c.domain_radius - 2.0 * depth;
@@ -109,15 +102,12 @@ Scene<D> build_box_column(const Settings& s, int rank) {
   const double mass = rho0 * std::pow(dx, D);
   const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
   std::int64_t id = 0;
-  std::array<int, D> k = nlo;
   auto& ps = scene.particles;
-  if (rank == 0) {
-    while (true) {
-      std::array<double, D> p{};
+  if (rank == 0)
+    for_each_lattice_point<D>(nlo, nhi, dx, [&](const std::array<double, D>& p) {
       bool material = true, interior = true, valid = true;
       std::array<double, D> normal{};
       for (int d = 0; d < D; ++d) {
-        p[d] = (k[d] + 0.5) * dx;
         if (p[d] > mat_hi[d] || p[d] < 0.0) material = false;
         if (p[d] < in_lo[d]) {
           interior = false;
@@ -139,11 +129,7 @@ Scene<D> build_box_column(const Settings& s, int rank) {
         for (int d = 0; d < D; ++d) ps.n[d][ps.size() - 1] = normal[d] / std::sqrt(nn);
         ++scene.n_wall;
       }
-      int d = 0;
-      while (d < D && ++k[d] >= nhi[d]) k[d] = nlo[d], ++d;
-      if (d == D) break;
-    }
-  }
+    });
   // The box: the container with its walls plus a margin of one wall depth.
   for (int d = 0; d < D; ++d) {
     scene.lo[d] = in_lo[d] - depth - depth;

@@ -182,10 +182,7 @@ void lay_lattice_silo(Scene<D>& scene, const Settings& s, const SiloLayout<D>& l
   const double probe = 0.25 * dx;  // step for the wall normal (gradient of the distance)
   auto& ps = scene.particles;
   std::int64_t id = static_cast<std::int64_t>(ps.size());
-  std::array<int, D> k = nlo;
-  while (true) {
-    std::array<double, D> p{};
-    for (int d = 0; d < D; ++d) p[d] = (k[d] + 0.5) * dx;
+  for_each_lattice_point<D>(nlo, nhi, dx, [&](const std::array<double, D>& p) {
     const double phi = geo.distance(p);
     bool kept = true;
     for (int a : layout.mirror_axes) kept = kept && p[a] > 0.0;
@@ -204,10 +201,7 @@ void lay_lattice_silo(Scene<D>& scene, const Settings& s, const SiloLayout<D>& l
       for (int d = 0; d < D; ++d) ps.n[d].back() = n[d];
       ++scene.n_wall;
     }
-    int d = 0;
-    while (d < D && ++k[d] >= nhi[d]) k[d] = nlo[d], ++d;
-    if (d == D) break;
-  }
+  });
 }
 
 }  // namespace

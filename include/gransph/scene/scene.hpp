@@ -16,6 +16,21 @@ struct Scene {
   double fill_height = 0.0;  // initial height of the material's free surface (m)
 };
 
+/// Call f(p) for every point p = (k + 1/2) dx of the lattice nlo <= k < nhi, the first axis
+/// fastest: the order in which the lattice builders number their particles.
+template <int D, class F>
+void for_each_lattice_point(const std::array<int, D>& nlo, const std::array<int, D>& nhi, double dx, F&& f) {
+  std::array<int, D> k = nlo;
+  while (true) {
+    std::array<double, D> p{};
+    for (int d = 0; d < D; ++d) p[d] = (k[d] + 0.5) * dx;
+    f(p);
+    int d = 0;
+    while (d < D && ++k[d] >= nhi[d]) k[d] = nlo[d], ++d;
+    if (d == D) break;
+  }
+}
+
 /// Particle i's stress in an elastic bed at rest under its weight in a laterally rigid container
 /// (uniaxial strain): sigma_v = -rho0 g (surface - z), every horizontal (and hoop) component
 /// K0 sigma_v. The -scene_geostatic start of the column and silo builders.
