@@ -15,9 +15,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 add_compile_options(-Wall -Wextra)
 # The pair loops mark their lane blocks with `#pragma omp simd` (core/lanes.hpp); this
-# honours the pragma without OpenMP threads or runtime; sqrt without errno lets them vectorise
-# (results are unchanged).
-add_compile_options(-fopenmp-simd -fno-math-errno)
+# honours the pragma without OpenMP threads or runtime. sqrt without errno, and arithmetic the
+# compiler may evaluate in a lane whose result is then discarded (no floating-point traps:
+# gransph never enables them), are what let the lane loops vectorise; neither changes a result.
+# tests/check_vectorised.sh fails if a pair loop stops vectorising.
+add_compile_options(-fopenmp-simd -fno-math-errno -fno-trapping-math)
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
   add_compile_options(-O3)
   if(GRANSPH_NATIVE)

@@ -8,10 +8,18 @@ resident size over the particles held, the same less the process's size before t
 Run it on an otherwise idle machine; compare figures from one run, not across machines.
 
     scripts/bench.py [--ranks N] [--quick] [--build build]
+    scripts/bench.py --baseline OLD_BUILD [--rounds 2] [--doc doc/performance.md]
+
+With --baseline the two binaries run alternately, --rounds times each, case by case, and a table
+of both throughputs and their ratio is printed; with --doc it is also written into that file
+between <!-- bench:begin --> and <!-- bench:end -->, with the machine it was measured on.
 """
 import argparse
+import datetime
 import os
+import platform
 import re
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -71,26 +79,106 @@ def run_case(exe, ranks, opts, steps, work):
     return summary, times, total
 
 
+def shares_text(times):
+    step_time = sum(times.values()) or 1.0
+    return " ".join(f"{k}={100 * v / step_time:.0f}%" for k, v in sorted(times.items(), key=lambda kv: -kv[1])
+                    if v / step_time >= 0.01)
+
+
+def machine_text(exe):
+    """CPU model, its vector extensions and the compiler the binary was configured with."""
+    cpu, flags = platform.processor() or "unknown CPU", set()
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+            elif line.startswith("flags"):
+                flags = set(line.split(":", 1)[1].split())
+                break
+    except OSError:
+        pass
+    vectors = "AVX-512" if "avx512f" in flags else "AVX2" if "avx2" in flags else "no AVX2"
+    compiler = "unknown compiler"
+    cache = os.path.join(os.path.dirname(exe), "CMakeCache.txt")
+    if os.path.exists(cache):
+        m = re.search(r"^CMAKE_CXX_COMPILER:\w+=(.*)$", open(cache).read(), re.M)
+        if m:
+            out = subprocess.run([m.group(1), "--version"], capture_output=True, text=True).stdout
+            compiler = out.splitlines()[0] if out else m.group(1)
+    return f"{cpu}, {vectors}, {os.cpu_count()} cores; {compiler}"
+
+
+def version(exe):
+    out = subprocess.run([exe, "-version"], capture_output=True, text=True).stdout.split()
+    return out[2].strip("()") if len(out) > 2 else exe
+
+
+def write_doc(doc, table):
+    text = open(doc, encoding="utf-8").read()
+    begin, end = "<!-- bench:begin -->", "<!-- bench:end -->"
+    if begin not in text or end not in text:
+        sys.exit(f"{doc} has no {begin} ... {end} markers")
+    head, rest = text.split(begin, 1)
+    open(doc, "w", encoding="utf-8").write(head + begin + "\n" + table + end + rest.split(end, 1)[1])
+    print("wrote the table into", doc)
+
+
+def compare(a, exe, baseline):
+    """Both binaries, alternately, a.rounds times each, case by case."""
+    rows = ["| case | material particles | mean neighbours | baseline, particle-steps/s/core | this build | "
+            "ratio (medians) | phases, this build |",
+            "|---|---|---|---|---|---|---|"]
+    for name, opts, steps, quick in CASES:
+        runs = {"baseline": [], "new": []}
+        for _ in range(a.rounds):
+            for which, binary in (("baseline", baseline), ("new", exe)):
+                with tempfile.TemporaryDirectory() as work:
+                    s, times, _ = run_case(binary, a.ranks, opts, quick if a.quick else steps, work)
+                runs[which].append((float(s["particle_steps_per_core_second"]), s, times))
+        base = [r[0] for r in runs["baseline"]]
+        new = [r[0] for r in runs["new"]]
+        s, times = runs["new"][-1][1], runs["new"][-1][2]
+        row = (f"| {name} | {int(s['n_material']):,} | {float(s['mean_neighbours']):.1f} | "
+               f"{', '.join(f'{v:.3g}' for v in base)} | {', '.join(f'{v:.3g}' for v in new)} | "
+               f"{statistics.median(new) / statistics.median(base):.2f} | {shares_text(times)} |")
+        rows.append(row)
+        print(row, flush=True)
+    when = datetime.date.today().isoformat()
+    names = [a.baseline_name or version(baseline), version(exe)]
+    table = ("\n".join(rows) + "\n\n" +
+             f"Baseline {names[0]}, this build {names[1]}. Measured {when} on {a.ranks} rank(s) by "
+             f"`scripts/bench.py --baseline DIR --rounds {a.rounds}` ({machine_text(exe)}); the two binaries "
+             f"alternate, case by case.\n")
+    if a.doc:
+        write_doc(a.doc, table)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--ranks", type=int, default=1)
     ap.add_argument("--quick", action="store_true", help="fewer steps (a smoke run, not a measurement)")
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--baseline", help="a second build folder to compare with, run alternately")
+    ap.add_argument("--rounds", type=int, default=2, help="runs of each binary per case with --baseline")
+    ap.add_argument("--doc", help="with --baseline: write the comparison table into this file")
+    ap.add_argument("--baseline-name", help="what to call the baseline (default: the commit its -version prints)")
     a = ap.parse_args()
     exe = os.path.join(a.build, "gransph")
+    if a.doc and not a.baseline:
+        sys.exit("--doc writes the comparison table: give --baseline too")
     print(f"gransph benchmark, {a.ranks} rank(s)")
+    if a.baseline:
+        compare(a, exe, os.path.join(a.baseline, "gransph"))
+        return
     print(f"{'case':58s} {'particles':>9s} {'neigh':>6s} {'p-steps/s/core':>15s} {'B/particle':>10s} "
           f"{'marginal':>8s}  phase shares")
     breakdowns = []
     for name, opts, steps, quick in CASES:
         with tempfile.TemporaryDirectory() as work:
             s, times, total = run_case(exe, a.ranks, opts, quick if a.quick else steps, work)
-        step_time = sum(times.values()) or 1.0
-        shares = " ".join(f"{k}={100 * v / step_time:.0f}%" for k, v in sorted(times.items(), key=lambda kv: -kv[1])
-                          if v / step_time >= 0.01)
         print(f"{name:58s} {int(s['n_material']):9d} {float(s['mean_neighbours']):6.1f} "
               f"{float(s['particle_steps_per_core_second']):15.4g} {float(s['peak_memory_bytes_per_particle']):10.0f} "
-              f"{float(s.get('marginal_memory_bytes_per_particle', 'nan')):8.0f}  {shares}", flush=True)
+              f"{float(s.get('marginal_memory_bytes_per_particle', 'nan')):8.0f}  {shares_text(times)}", flush=True)
         parts = {k: float(s.get("memory_bytes_per_particle_" + k, "nan")) for k in ("state", "neighbour_lists", "cells", "pair_passes")}
         breakdowns.append((name, parts))
     print("\nbytes per particle held in the main structures:")

@@ -150,3 +150,11 @@ endif()
 # The installed CMake package works for another project.
 add_test(NAME test_install_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_package.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(test_install_package PROPERTIES LABELS integration)
+
+# Every lane loop of the pair passes vectorises with the project's compile options (a scalar
+# lane loop gives the same numbers, slower, so no other test would notice).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" GRANSPH_BUILD_TYPE_UPPER)
+add_test(NAME test_pair_loops_vectorise
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_vectorised.sh ${CMAKE_CXX_COMPILER} ${CMAKE_SOURCE_DIR}
+                 "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${GRANSPH_BUILD_TYPE_UPPER}} $<JOIN:$<TARGET_PROPERTY:gransph_lib,COMPILE_OPTIONS>, >")
+set_tests_properties(test_pair_loops_vectorise PROPERTIES SKIP_RETURN_CODE 77 PROCESSORS 2)

@@ -202,9 +202,11 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
               tn += tr[a] * N[a][j];
             }
             for (int a = 0; a < D; ++a) tr[a] -= tn * N[a][j];
+            // A square loop with the test inside, not a triangular one: it unrolls completely,
+            // so the lane loop still vectorises.
             for (int a = 0; a < D; ++a)
-              for (int b = a; b < D; ++b)
-                s_own[tidx(a, b)] = si[tidx(a, b)] - (N[a][j] * tr[b] + tr[a] * N[b][j]);
+              for (int b = 0; b < D; ++b)
+                if (b >= a) s_own[tidx(a, b)] = si[tidx(a, b)] - (N[a][j] * tr[b] + tr[a] * N[b][j]);
           }
           double fn = 0.0;
           if constexpr (kArtificialStress) {

@@ -123,15 +123,22 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
         const bool in = live && (refined ? r2 * inv_s * inv_s : r2) < r2max;
         const double rs = refined ? r * inv_s : r;
         const double F = !in ? 0.0 : refined ? kern.F_inside(rs) * gradient_scale_factor<D>(inv_s) : kern.F_inside(r);
+        // Every neighbour value is loaded in every lane and only the results are selected: a
+        // load under a condition would need a masked gather, which the lane loop cannot use
+        // where gathers are emulated (AMD cores), and the loop would stay scalar.
+        const double m_j = mass[j], rho_j = rho[j], r_j = X[0][j];
         if constexpr (summation || Geo::axisymmetric) {
           const double w = refined ? kern.W_inside(rs) * kernel_scale_factor<D>(inv_s) : kern.W_inside(r);
-          const double mw = in ? geom.pair_mass(mass[j], X[0][j]) * w : 0.0;
+          const double mw_pair = geom.pair_mass(m_j, r_j) * w;
+          const double mw = in ? mw_pair : 0.0;
           rho_l[l] += mw;
-          unity_l[l] += mw / rho[j];
+          unity_l[l] += mw / rho_j;
         }
         const double vf = weight[j] * scale_i * F;
-        if constexpr (Geo::axisymmetric)
-          hoop_l[l] += !in ? 0.0 : mass[j] * (hoop_i + 1.0 / (geom.ring(X[0][j]) * rho[j] * rho[j])) * xij[0] * F;  // V_j F(r): grad_i W = xij F
+        if constexpr (Geo::axisymmetric) {
+          const double hoop_pair = m_j * (hoop_i + 1.0 / (geom.ring(r_j) * rho_j * rho_j)) * xij[0] * F;  // V_j F(r): grad_i W = xij F
+          hoop_l[l] += in ? hoop_pair : 0.0;
+        }
         for (int a = 0; a < D; ++a) {
           const double dva = V[a][j] - vi[a];
           for (int b = 0; b < D; ++b) {
