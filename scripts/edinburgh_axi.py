@@ -86,6 +86,7 @@ def main():
     run = a.run
     if not run:
         run = os.path.join(ROOT, "out", "edinburgh-axi")
+        os.makedirs(os.path.dirname(run), exist_ok=True)
         with open(run + ".log", "w") as log:
             subprocess.run(["mpiexec", "-n", "2", a.binary, "-options_file",
                             os.path.join(ROOT, "inputs", "edinburgh-axi.opts"), "-output_dir", run],
