@@ -168,7 +168,10 @@ def main():
         sys.exit("--doc writes the comparison table: give --baseline too")
     print(f"gransph benchmark, {a.ranks} rank(s)")
     if a.baseline:
-        compare(a, exe, os.path.join(a.baseline, "gransph"))
+        baseline = os.path.join(a.baseline, "gransph")
+        if not os.access(baseline, os.X_OK):
+            sys.exit(f"--baseline {a.baseline}: no gransph binary there (build the commit to compare with into it)")
+        compare(a, exe, baseline)
         return
     print(f"{'case':58s} {'particles':>9s} {'neigh':>6s} {'p-steps/s/core':>15s} {'B/particle':>10s} "
           f"{'marginal':>8s}  phase shares")

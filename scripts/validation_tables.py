@@ -38,6 +38,9 @@ TABLES = {
     "pareto": (["pareto.py", "--out", "doc/figures/pareto.png", "--doc", "doc/performance.md"], ["pareto"],
                "performance.md", 60),
     "edinburgh-axi": (["edinburgh_axi.py"], ["edinburgh_axi"], "silo.md", 60),
+    # Against a baseline binary: build the commit to compare with into build-baseline/ first.
+    "bench": (["bench.py", "--baseline", "build-baseline", "--doc", "doc/performance.md"], ["bench"],
+              "performance.md", 5),
     "chute-flow": (["chute_flow.py"], ["chute_flow", "chute_stability"], "chute.md", 7),
 }
 

@@ -91,6 +91,9 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
         if (j < ps_.n_owned) min_scale_ = std::min(min_scale_, h_scale_[j]);
       }
       MPI_Allreduce(MPI_IN_PLACE, &min_scale_, 1, MPI_DOUBLE, MPI_MIN, comm_);
+      // Sub-cells about the finest particles' range (at most 4 per axis): the lists are the
+      // same, found from fewer candidates (neighbour_list.hpp).
+      cells_.index_sub_cells(grid_, ps_, h_scale_.data(), std::clamp(static_cast<int>(1.0 / min_scale_), 1, 4));
     }
     build_neighbour_list(ps_, cells_, list_radius, neighbours_, scales());
   }

@@ -6,6 +6,7 @@
 // neighbours is therefore the same sequence of additions whichever rank owns a particle.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -20,6 +21,7 @@ class CellList {
  public:
   /// Index particles of `ps` (already sorted by cell) on `grid`.
   void build(const CellGrid<D>& grid, const ParticleSet<D>& ps) {
+    sub_k_ = 1;  // a sub-cell index belongs to one build (index_sub_cells)
     const std::size_t n = ps.size();
     cell_.resize(n * D);
     lo_.fill(0);
@@ -49,6 +51,15 @@ class CellList {
   /// in the fixed order described above. Distances are left to the caller.
   template <class F>
   void for_each_candidate(std::size_t i, F&& f) const {
+    for_each_candidate_cell(i, [&](std::size_t w) {
+      for (std::uint32_t j = begin_[w]; j < end_[w]; ++j) f(j);
+    });
+  }
+
+  /// f(w) for the window index w of each of the 3^D cells around particle i that holds
+  /// particles, in the fixed order.
+  template <class F>
+  void for_each_candidate_cell(std::size_t i, F&& f) const {
     const int* c = &cell_[i * D];
     if constexpr (D == 2) {
       for (int dy = -1; dy <= 1; ++dy) {
@@ -58,7 +69,7 @@ class CellList {
           const int x = c[0] + dx - lo_[0];
           if (x < 0 || x >= ext_[0]) continue;
           const std::size_t w = static_cast<std::size_t>(y) * ext_[0] + x;
-          for (std::uint32_t j = begin_[w]; j < end_[w]; ++j) f(j);
+          if (begin_[w] < end_[w]) f(w);
         }
       }
     } else {
@@ -72,16 +83,91 @@ class CellList {
             const int x = c[0] + dx - lo_[0];
             if (x < 0 || x >= ext_[0]) continue;
             const std::size_t w = (static_cast<std::size_t>(z) * ext_[1] + y) * ext_[0] + x;
-            for (std::uint32_t j = begin_[w]; j < end_[w]; ++j) f(j);
+            if (begin_[w] < end_[w]) f(w);
           }
         }
       }
     }
   }
 
+  /// Refined runs: a fine particle's range is a fraction of a cell, yet it would test all 3^D
+  /// cells around it. This splits each cell into k^D sub-cells (its particles grouped by
+  /// sub-cell, each group in index order) and keeps each cell's largest smoothing-length scale,
+  /// so a search can skip the sub-cells out of its reach. k = 1 drops the index.
+  void index_sub_cells(const CellGrid<D>& grid, const ParticleSet<D>& ps, const double* scale, int k) {
+    sub_k_ = k;
+    if (k <= 1) return;
+    int kd = 1;
+    for (int d = 0; d < D; ++d) kd *= k;
+    const std::size_t cells = begin_.size(), n = cell_.size() / D;
+    grid_origin_ = grid.origin;
+    for (int d = 0; d < D; ++d) grid_edge_[d] = grid.edge[d], inv_sub_edge_[d] = k * grid.inv_edge[d];
+    cell_max_scale_.assign(cells, 0.0);
+    sub_begin_.assign(cells * kd, 0);
+    sub_end_.assign(cells * kd, 0);
+    sub_of_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t w = window_index(&cell_[i * D]);
+      int sub = 0;
+      for (int d = D - 1; d >= 0; --d) sub = sub * k + sub_coord(d, cell_[i * D + d], ps.x_ref[d][i]);
+      sub_of_[i] = static_cast<std::uint32_t>(w * kd + sub);
+      ++sub_end_[sub_of_[i]];  // a count for now
+      cell_max_scale_[w] = std::max(cell_max_scale_[w], scale[i]);
+    }
+    for (std::size_t w = 0; w < cells; ++w) {
+      std::uint32_t at = begin_[w];
+      for (int q = 0; q < kd; ++q) {
+        const std::size_t c = w * kd + q;
+        sub_begin_[c] = at;
+        at += sub_end_[c];
+        sub_end_[c] = sub_begin_[c];  // the fill below moves it to the group's end
+      }
+    }
+    sub_index_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) sub_index_[sub_end_[sub_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  bool has_sub_cells() const { return sub_k_ > 1; }
+
+  /// With sub-cells: for each of the 3^D cells around particle i, in the order of
+  /// for_each_candidate, call f(j) for the particles of the sub-cells that meet the box
+  /// x ± reach(largest scale in the cell) (in no particular order within the cell), then
+  /// cell_done(). Every particle within that distance of x along every axis is visited.
+  template <class Reach, class F, class CellDone>
+  void for_each_candidate_near(std::size_t i, const double* x, Reach&& reach, F&& f, CellDone&& cell_done) const {
+    int kd = 1;
+    for (int d = 0; d < D; ++d) kd *= sub_k_;
+    for_each_candidate_cell(i, [&](std::size_t w) {
+      const double r = reach(cell_max_scale_[w]);
+      int lo[D], hi[D], cw[D];
+      std::size_t rest = w;
+      for (int d = 0; d < D; ++d) {
+        cw[d] = static_cast<int>(rest % ext_[d]) + lo_[d];
+        rest /= ext_[d];
+        lo[d] = sub_coord(d, cw[d], x[d] - r);
+        hi[d] = sub_coord(d, cw[d], x[d] + r);
+      }
+      auto group = [&](int sub) {
+        const std::size_t c = w * kd + sub;
+        for (std::uint32_t q = sub_begin_[c]; q < sub_end_[c]; ++q) f(sub_index_[q]);
+      };
+      if constexpr (D == 2) {
+        for (int b = lo[1]; b <= hi[1]; ++b)
+          for (int a = lo[0]; a <= hi[0]; ++a) group(b * sub_k_ + a);
+      } else {
+        for (int c = lo[2]; c <= hi[2]; ++c)
+          for (int b = lo[1]; b <= hi[1]; ++b)
+            for (int a = lo[0]; a <= hi[0]; ++a) group((c * sub_k_ + b) * sub_k_ + a);
+      }
+      cell_done();
+    });
+  }
+
   /// Bytes held by the index.
   std::size_t bytes() const {
-    return cell_.capacity() * sizeof(int) + (begin_.capacity() + end_.capacity()) * sizeof(std::uint32_t);
+    return cell_.capacity() * sizeof(int) + (begin_.capacity() + end_.capacity()) * sizeof(std::uint32_t) +
+           (sub_begin_.capacity() + sub_end_.capacity() + sub_of_.capacity() + sub_index_.capacity()) *
+               sizeof(std::uint32_t) +
+           cell_max_scale_.capacity() * sizeof(double);
   }
 
  private:
@@ -90,9 +176,24 @@ class CellList {
     for (int d = D - 2; d >= 0; --d) w = w * ext_[d] + (c[d] - lo_[d]);
     return w;
   }
+  /// Sub-cell coordinate of position p along axis d within the cell of coordinate c, clamped
+  /// into the cell: monotone in p, so a box's two ends bound every particle inside it (and a
+  /// particle that grid.coord clamped into an edge cell lands in its edge sub-cell).
+  int sub_coord(int d, int c, double p) const {
+    const double cell_lo = grid_origin_[d] + c * grid_edge_[d];
+    const double q = std::floor((p - cell_lo) * inv_sub_edge_[d]);
+    return q < 0.0 ? 0 : q > sub_k_ - 1 ? sub_k_ - 1 : static_cast<int>(q);
+  }
+
   std::vector<int> cell_;
   std::array<int, D> lo_{}, hi_{}, ext_{};
   std::vector<std::uint32_t> begin_, end_;
+  // Sub-cells (index_sub_cells): the cells' largest scales, each (cell, sub-cell)'s range in
+  // sub_index_, and each particle's (cell, sub-cell).
+  int sub_k_ = 1;
+  std::array<double, D> grid_origin_{}, grid_edge_{}, inv_sub_edge_{};
+  std::vector<double> cell_max_scale_;
+  std::vector<std::uint32_t> sub_begin_, sub_end_, sub_of_, sub_index_;
 };
 
 /// Sort particles [first, last) by (Morton code of the cell of x_ref, global id). Returns the order

@@ -6,6 +6,9 @@
 // cell list's visiting order (cells in a fixed order, global-id order within a cell), material
 // neighbours first and wall neighbours after them, which makes every particle's sum over
 // neighbours independent of the decomposition.
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -29,26 +32,55 @@ struct NeighbourList {
 
 namespace detail {
 // With `scale` (refined runs) the range of a pair is the radius times (s_i + s_j) / 2.
+// The candidates of each cell are collected without a branch on the test (each is written and
+// the count advanced by the outcome): a branch on whether a candidate is in range is one that
+// no predictor learns, and its misses were most of the cost of a rebuild.
 template <int D, class F>
 void for_each_neighbour_in_range(const ParticleSet<D>& ps, const CellList<D>& cells, double r2max, std::size_t i,
                                  const double* scale, F&& f) {
   const bool wall = ps.kind[i] != Kind::Material;
   std::array<double, D> xi;
-  for (int d = 0; d < D; ++d) xi[d] = ps.x_ref[d][i];
-  cells.for_each_candidate(i, [&](std::size_t j) {
-    if (j == i || (wall && ps.kind[j] != Kind::Material)) return;
+  // Raw pointers: through the vectors, every candidate would reload them (the buffer writes
+  // might alias them, as far as the compiler knows).
+  const double* X[D];
+  for (int d = 0; d < D; ++d) xi[d] = ps.x_ref[d][i], X[d] = ps.x_ref[d].data();
+  const Kind* kind = ps.kind.data();
+  const double s_i = scale ? scale[i] : 1.0;
+  auto in_range = [&](std::size_t j) {
     double r2 = 0.0;
     for (int d = 0; d < D; ++d) {
-      const double dx = xi[d] - ps.x_ref[d][j];
+      const double dx = xi[d] - X[d][j];
       r2 += dx * dx;
     }
-    if (scale) {
-      const double s = 0.5 * (scale[i] + scale[j]);
-      if (r2 < r2max * s * s) f(j);
-    } else if (r2 < r2max) {
-      f(j);
-    }
-  });
+    const double s = scale ? 0.5 * (s_i + scale[j]) : 1.0;
+    const bool near = scale ? r2 < r2max * s * s : r2 < r2max;
+    return near & (j != i) & !(wall & (kind[j] != Kind::Material));
+  };
+  // Room for every particle: no candidate can overflow it.
+  thread_local std::vector<std::uint32_t> found_buffer;
+  if (found_buffer.size() < ps.size()) found_buffer.resize(ps.size());
+  std::uint32_t* const found = found_buffer.data();
+  std::size_t count = 0;
+  auto take = [&](std::size_t j) {
+    found[count] = static_cast<std::uint32_t>(j);
+    count += in_range(j);
+  };
+  if (scale && cells.has_sub_cells()) {
+    // Only the sub-cells within reach of a cell's coarsest particle; those found are put back
+    // in index order, which within a cell is the order of the plain scan, so the lists are the
+    // same. The reach has a margin of 1e-9 over the acceptance test's range.
+    const double radius = std::sqrt(r2max);
+    cells.for_each_candidate_near(
+        i, xi.data(), [&](double s_max) { return radius * 0.5 * (s_i + s_max) * (1.0 + 1e-9); }, take,
+        [&] {
+          std::sort(found, found + count);
+          for (std::size_t k = 0; k < count; ++k) f(found[k]);
+          count = 0;
+        });
+    return;
+  }
+  cells.for_each_candidate(i, take);
+  for (std::size_t k = 0; k < count; ++k) f(found[k]);
 }
 }  // namespace detail
 
