@@ -11,23 +11,32 @@
 
 using namespace gransph;
 
+// `count` particles scattered uniformly over [lo, hi)^D (every 7th a wall where `walls`), sorted
+// by cell on the unit cube's grid of edge `radius`; returns that grid.
 template <int D>
-void check_against_brute_force(unsigned seed) {
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  ParticleSet<D> ps;
-  for (int i = 0; i < 1500; ++i) {
+CellGrid<D> scattered_particles(std::mt19937& rng, int count, double lo_coord, double hi_coord, bool walls,
+                                double radius, ParticleSet<D>& ps) {
+  std::uniform_real_distribution<double> u(lo_coord, hi_coord);
+  for (int i = 0; i < count; ++i) {
     std::array<double, D> p;
     for (auto& c : p) c = u(rng);
-    ps.push_back(i, Kind::Material, p, 1.0, 1.0, 0.0);
+    ps.push_back(i, walls && i % 7 == 0 ? Kind::Wall : Kind::Material, p, 1.0, 1.0, 0.0);
   }
   ps.n_owned = ps.size();
-  const double radius = 0.09;
   std::array<double, D> lo, hi;
   lo.fill(0.0);
   hi.fill(1.0);
   CellGrid<D> grid(lo, hi, radius);
   sort_by_cell(grid, ps, 0, ps.size());
+  return grid;
+}
+
+template <int D>
+void check_against_brute_force(unsigned seed) {
+  std::mt19937 rng(seed);
+  ParticleSet<D> ps;
+  const double radius = 0.09;
+  const CellGrid<D> grid = scattered_particles<D>(rng, 1500, 0.0, 1.0, false, radius, ps);
   CellList<D> cells;
   cells.build(grid, ps);
   for (std::size_t i = 0; i < ps.size(); ++i) {
@@ -67,20 +76,9 @@ TEST(Neighbours, CellListEqualsBruteForce3D) { check_against_brute_force<3>(2); 
 template <int D>
 void check_sub_cell_lists(unsigned seed) {
   std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> u(-0.05, 1.05);
   ParticleSet<D> ps;
-  for (int i = 0; i < 3000; ++i) {
-    std::array<double, D> p;
-    for (auto& c : p) c = u(rng);
-    ps.push_back(i, i % 7 == 0 ? Kind::Wall : Kind::Material, p, 1.0, 1.0, 0.0);
-  }
-  ps.n_owned = ps.size();
   const double radius = 0.2;
-  std::array<double, D> lo, hi;
-  lo.fill(0.0);
-  hi.fill(1.0);
-  CellGrid<D> grid(lo, hi, radius);
-  sort_by_cell(grid, ps, 0, ps.size());
+  const CellGrid<D> grid = scattered_particles<D>(rng, 3000, -0.05, 1.05, true, radius, ps);
   std::vector<double> scale(ps.size());
   for (std::size_t i = 0; i < ps.size(); ++i) scale[i] = ps.x[0][i] < 0.3 ? 0.25 : ps.x[0][i] < 0.6 ? 0.5 : 1.0;
   CellList<D> cells;
