@@ -49,7 +49,7 @@ CASES = [
       "-kernel_h_ratio", "2.0", "-scene_geostatic"] + PELLETS, 5, 2),
 ]
 
-EVENTS = ["NeighbourSearch", "HaloExchange", "Migration", "WallExtrapolate", "RatesLoop", "StressPlastic",
+EVENTS = ["NeighbourSearch", "PairsInRange", "HaloExchange", "Migration", "WallExtrapolate", "RatesLoop", "StressPlastic",
           "ForceLoop", "Integrate", "Rebalance"]
 
 

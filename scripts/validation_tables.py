@@ -42,6 +42,7 @@ TABLES = {
     "bench": (["bench.py", "--baseline", "build-baseline", "--doc", "doc/performance.md"], ["bench"],
               "performance.md", 5),
     "chute-flow": (["chute_flow.py"], ["chute_flow", "chute_stability"], "chute.md", 7),
+    "pair-lists": (["pair_lists.py"], ["pair_lists"], "performance.md", 15),
 }
 
 

@@ -20,7 +20,8 @@ if ! grep -qE -- "-O(2|3)" <<<"$options"; then
 fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-files=("$src/include/gransph/physics/forces.hpp" "$src/include/gransph/physics/rates.hpp")
+files=("$src/include/gransph/physics/forces.hpp" "$src/include/gransph/physics/rates.hpp"
+  "$src/include/gransph/neighbours/neighbour_list.hpp")
 variants=("")
 [[ $(uname -m) == x86_64 ]] && variants+=("-march=x86-64-v3 -mtune=znver3")
 # The variants compile side by side (ctest gives this test two processors).

@@ -1,5 +1,6 @@
 // Not a test binary: tests/check_vectorised.sh compiles this file and reads the compiler's
 // vectorisation report. It instantiates every variant of the two pair passes the solver runs
+// and of the compaction of their lists to the pairs in range
 // (each geometry; artificial stress, shear-free walls, hourglass control and refinement on and
 // off; summation or continuity density), so the report covers every lane loop.
 #include "gransph/geometry/dimension.hpp"
@@ -19,6 +20,8 @@ void instantiate_pair_passes(const ParticleSet<Geo::dim>& ps, const NeighbourLis
                  HourglassFields<Geo::dim>{}, forces, scale, active);
   visit_rates(ps, nl, kernel, geo, true, summation, false, weights,
               [](std::size_t, const ParticleRates<Geo::dim>& r) { lanes_sink += r.grad_v[0]; }, scale, active);
+  NeighbourList in_range;
+  compact_in_range(ps, nl, 1.0, scale, in_range);
 }
 
 #define GRANSPH_PAIR_PASSES(Geo, Kernel)                                                                     \

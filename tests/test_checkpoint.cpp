@@ -161,6 +161,25 @@ TEST(Checkpoint, RestartContinuesBitIdentically3D) {
   }
 }
 
+// Pair lists (-neighbour_pair_skin): the restart must recompact from the positions of the last
+// compaction (checkpointed), not from the positions of the restart. Here, in 3D, the round trip
+// of those positions; the collapse is too slow in 15 steps for a recompaction to matter. In the
+// multi-rate test below it does: compacting from the restart's positions fails that test.
+TEST(Checkpoint, RestartWithPairListsContinuesBitIdentically3D) {
+  TempDir dir;
+  Settings s = test::small_column(3);
+  s.wall = WallCondition::Coulomb;
+  s.wall_friction = 0.4;
+  s.neighbour_pair_skin = 0.002;
+  const int n = 15;
+  const auto reference = straight_run<Sim3>(s, MPI_COMM_WORLD, 2 * n);
+  const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
+  const auto state = restart_and_run<Sim3>(s, MPI_COMM_WORLD, path, n);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    EXPECT_TRUE(test::bitwise_equal(state, reference));
+  }
+}
+
 // A flowing chute: the periodic images and the wrapped positions come back from the checkpoint
 // as the uninterrupted run had them (reference positions included), on any rank count.
 TEST(Checkpoint, ChuteRestartContinuesBitIdentically) {
@@ -202,9 +221,10 @@ namespace {
 /// The small column collapsing into refinement zones: `n` steps, a checkpoint, `n` more after a
 /// restart on the world, against 2n straight steps on one rank; particles split before the
 /// checkpoint (and go on splitting after it).
-void check_refined_restart(bool multirate, int n) {
+void check_refined_restart(bool multirate, int n, double pair_skin = 0.0) {
   TempDir dir;
   Settings s = test::small_column(2);
+  s.neighbour_pair_skin = pair_skin;
   s.refine.radii = {0.06, 0.03};
   s.refine.centre = {0.12, 0.0};
   s.time_multirate = multirate;
@@ -230,6 +250,7 @@ TEST(Checkpoint, RestartWithRefinementMatchesOneRankRun) { check_refined_restart
 // Multi-rate steps: a checkpoint falls between cycles; the restart recomputes the time bins and
 // the splits due at the next cycle's start as the uninterrupted run does.
 TEST(Checkpoint, RestartWithMultirateMatchesOneRankRun) { check_refined_restart(true, 25); }
+TEST(Checkpoint, RestartWithMultirateAndPairListsMatchesOneRankRun) { check_refined_restart(true, 25, 0.002); }
 
 TEST(Checkpoint, WrittenOnTwoRanksRestartsOnOtherRankCounts) {
   if (size_of(MPI_COMM_WORLD) < 2) GTEST_SKIP() << "needs 2 or more ranks";

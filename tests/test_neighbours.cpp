@@ -111,6 +111,62 @@ void check_sub_cell_lists(unsigned seed) {
 TEST(Neighbours, SubCellListsEqualThePlainScan2D) { check_sub_cell_lists<2>(4); }
 TEST(Neighbours, SubCellListsEqualThePlainScan3D) { check_sub_cell_lists<3>(5); }
 
+namespace {
+
+/// Pair lists compacted from the neighbour lists after the particles have moved: each must be
+/// exactly the entries of its neighbour list within the pair radius at x_pair (scaled by the
+/// pair's mean scale where `refined`), in the neighbour list's order, material part and wall
+/// part apart.
+template <int D>
+void check_pair_lists(unsigned seed, bool refined) {
+  std::mt19937 rng(seed);
+  ParticleSet<D> ps;
+  const double radius = 0.1;
+  const CellGrid<D> grid = scattered_particles<D>(rng, 2500, -0.05, 1.05, true, radius, ps);
+  std::vector<double> scale(ps.size(), 1.0);
+  if (refined)
+    for (std::size_t i = 0; i < ps.size(); ++i) scale[i] = ps.x[0][i] < 0.5 ? 0.5 : 1.0;
+  CellList<D> cells;
+  cells.build(grid, ps);
+  NeighbourList lists, pairs;
+  build_neighbour_list(ps, cells, radius, lists, refined ? scale.data() : nullptr);
+  // Moved by up to a few percent of the radius since the lists were built, as between rebuilds.
+  std::uniform_real_distribution<double> jiggle(-0.02, 0.02);
+  for (int d = 0; d < D; ++d)
+    for (std::size_t i = 0; i < ps.size(); ++i) ps.x_pair[d][i] = ps.x[d][i] + jiggle(rng);
+  const double pair_radius = 0.8 * radius;
+  compact_in_range(ps, lists, pair_radius, refined ? scale.data() : nullptr, pairs);
+  ASSERT_EQ(pairs.start.size(), lists.start.size());
+  std::size_t kept = 0;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    std::vector<std::uint32_t> expect[2], got[2];
+    for (std::uint32_t q = lists.start[i]; q < lists.start[i + 1]; ++q) {
+      const std::size_t j = lists.index[q];
+      double r2 = 0.0;
+      for (int d = 0; d < D; ++d) r2 += std::pow(ps.x_pair[d][i] - ps.x_pair[d][j], 2);
+      const double s = 0.5 * (scale[i] + scale[j]);
+      if (r2 < pair_radius * pair_radius * s * s) expect[q >= lists.first_wall[i]].push_back(lists.index[q]);
+    }
+    got[0].assign(pairs.index.begin() + pairs.start[i], pairs.index.begin() + pairs.first_wall[i]);
+    got[1].assign(pairs.index.begin() + pairs.first_wall[i], pairs.index.begin() + pairs.start[i + 1]);
+    ASSERT_EQ(got[0], expect[0]) << "material part of particle " << ps.gid[i];
+    ASSERT_EQ(got[1], expect[1]) << "wall part of particle " << ps.gid[i];
+    kept += got[0].size() + got[1].size();
+  }
+  // Some entries left out, most kept: the check saw both outcomes.
+  EXPECT_GT(kept, lists.start.back() / 4);
+  EXPECT_LT(kept, lists.start.back());
+  // The pair loops may read a block of lanes past the last list: valid indices there.
+  ASSERT_GE(pairs.index.size(), pairs.start.back() + kLanes);
+  for (int l = 0; l < kLanes; ++l) EXPECT_LT(pairs.index[pairs.start.back() + l], ps.size());
+}
+
+}  // namespace
+
+TEST(Neighbours, PairListsAreTheListsEntriesInRange2D) { check_pair_lists<2>(6, false); }
+TEST(Neighbours, PairListsAreTheListsEntriesInRange3D) { check_pair_lists<3>(7, false); }
+TEST(Neighbours, PairListsAreTheListsEntriesInRangeRefined2D) { check_pair_lists<2>(8, true); }
+
 TEST(Neighbours, SortKeepsEveryParticleOnce) {
   ParticleSet<3> ps;
   std::mt19937 rng(3);

@@ -1,6 +1,9 @@
 // Decomposition tests, run under mpiexec with 2 (and 4, oversubscribed) ranks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -91,6 +94,57 @@ TEST(Parallel, MultirateRefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
   s.refine.centre = {0.12, 0.0};
   s.time_multirate = true;
   check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 50);
+}
+
+// Pair lists (-neighbour_pair_skin) leave out only pairs that add exactly zero: against the
+// passes over the neighbour lists the collapse differs by the round-off of the lanes' order.
+// A dropped pair that counts would move particles by far more (a pair radius cut to 0.9 of the
+// support: 1.9e-6 m, velocities off by 80%; the pairs at the support's very edge, which a start
+// on the lattice does not have, are Neighbours.PairListsAreTheListsEntriesInRange*'s to check).
+// The default is without pair lists; the bitwise tests below run with them.
+TEST(Parallel, PairListsChangeACollapseByRoundOffOnly3D) {
+  Settings s = test::small_column(3);
+  const auto without = run_on<ThreeD, WendlandC2<3>>(MPI_COMM_SELF, s, 60);
+  s.neighbour_pair_skin = 0.05;
+  const auto with = run_on<ThreeD, WendlandC2<3>>(MPI_COMM_SELF, s, 60);
+  ASSERT_EQ(with.size(), without.size());
+  constexpr int D = 3, cols = 1 + 2 * D + 1 + 6 + 1 + 2;
+  double dx = 0.0, dv = 0.0, vmax = 0.0;
+  const std::size_t rows = (with.size() - 5) / cols;  // the diagnostics' 5 totals follow the rows
+  for (std::size_t r = 0; r < rows; ++r)
+    for (int d = 0; d < D; ++d) {
+      dx = std::max(dx, std::abs(with[r * cols + 1 + d] - without[r * cols + 1 + d]));
+      dv = std::max(dv, std::abs(with[r * cols + 1 + D + d] - without[r * cols + 1 + D + d]));
+      vmax = std::max(vmax, std::abs(without[r * cols + 1 + D + d]));
+    }
+  EXPECT_GT(vmax, 1e-3) << "the column flows";
+  EXPECT_LT(dx, 1e-9 * s.spacing) << "positions (m)";
+  if (world_rank() == 0)
+    std::printf("pair lists against none, 60 steps: positions differ by %.3g m at most (spacing %.3g m), "
+                "velocities by %.3g m/s (max %.3g)\n", dx, s.spacing, dv, vmax);
+  EXPECT_LT(dv, 1e-9 * vmax) << "velocities";
+}
+
+// Pair lists recompacted almost every step (a pair skin of 0.002), on any number of ranks: the
+// Coulomb-walled 3D collapse, the multi-rate refined collapse and the periodic 3D chute.
+TEST(Parallel, PairListsBitIdenticalAcrossRankCounts) {
+  Settings column = test::small_column(3);
+  column.wall = WallCondition::Coulomb;
+  column.wall_friction = 0.4;
+  column.neighbour_pair_skin = 0.002;
+  check_rank_invariance<ThreeD, WendlandC2<3>>(column, 60);
+  Settings refined = test::small_column(2);
+  refined.refine.radii = {0.06, 0.03};
+  refined.refine.centre = {0.12, 0.0};
+  refined.time_multirate = true;
+  refined.neighbour_pair_skin = 0.002;
+  check_rank_invariance<PlaneStrain, WendlandC2<2>>(refined, 50);
+  Settings chute = test::bagnold_chute(3, 0.005);
+  chute.chute.length = 0.08;
+  chute.chute.width = 0.04;
+  chute.chute.depth = 0.03;
+  chute.neighbour_pair_skin = 0.002;
+  check_rank_invariance<ThreeD, WendlandC2<3>>(chute, 60);
 }
 
 // A chute, periodic along its slope (and across it in 3D), flowing: the periodic images come from

@@ -455,14 +455,15 @@ class RunDriver {
                    "mean_neighbours: %.4g\npeak_memory_bytes_per_particle: %.4g\n"
                    "marginal_memory_bytes_per_particle: %.4g\nmemory_bytes_per_particle_state: %.4g\n"
                    "memory_bytes_per_particle_neighbour_lists: %.4g\nmemory_bytes_per_particle_cells: %.4g\n"
-                   "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\nparticles_split: %lld\n",
+                   "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\npair_list_compactions: %ld\n"
+                   "particles_split: %lld\n",
                    Geo::name, s_.scene.c_str(), size_, sim_.step_count(), sim_.time(), out.stop_reason.c_str(),
                    out.wall_seconds, out.particle_steps_per_core_second,
                    static_cast<long long>(out.final_state.n_material), out.final_state.kinetic_energy,
                    static_cast<long long>(out.rebalances), out.mean_neighbours,
                    out.peak_memory_per_particle, out.marginal_memory_per_particle, out.memory_per_particle.particles,
                    out.memory_per_particle.neighbour_lists, out.memory_per_particle.cells,
-                   out.memory_per_particle.pair_passes, sim_.rebuild_count(),
+                   out.memory_per_particle.pair_passes, sim_.rebuild_count(), sim_.compaction_count(),
                    static_cast<long long>(sim_.split_count()));
       if (sim_.refinement().active())
         std::fprintf(f, "refined_material_outside_zones: %lld\n", static_cast<long long>(out.finer_than_zone));

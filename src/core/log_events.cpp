@@ -8,6 +8,7 @@ const LogEvents& log_events() {
     PetscClassId cls = 0;
     PetscClassIdRegister("gransph", &cls);
     PetscLogEventRegister("NeighbourSearch", cls, &e.neighbours);
+    PetscLogEventRegister("PairsInRange", cls, &e.compact);
     PetscLogEventRegister("HaloExchange", cls, &e.halo);
     PetscLogEventRegister("Migration", cls, &e.migrate);
     PetscLogEventRegister("Rebalance", cls, &e.rebalance);

@@ -165,6 +165,11 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   r.flag("-kernel_gradient_correction", "Correct the velocity gradient so linear fields are exact",
          s.gradient_correction);
   r.real("-neighbour_skin", "Neighbour-list skin as a fraction of the kernel support (-)", s.neighbour_skin);
+  r.real("-neighbour_pair_skin",
+         "Skin of the pair lists the pair passes read, compacted from the neighbour lists whenever a particle has "
+         "moved half of it; a fraction of the kernel support (0, or not below -neighbour_skin: the passes read "
+         "the neighbour lists)",
+         s.neighbour_pair_skin);
   r.choice("-density_method", "Density: continuity|summation|normalised_summation (Shepard-corrected)",
            {"continuity", "summation", "normalised_summation"},
            s.density);
@@ -500,6 +505,8 @@ void validate(const Settings& s) {
   if (!(s.h_ratio >= 0.8 && s.h_ratio <= 3.0)) bad("-kernel_h_ratio", fmt(s.h_ratio) + " is outside [0.8, 3]");
   if (!(s.neighbour_skin >= 0.0 && s.neighbour_skin <= 1.0))
     bad("-neighbour_skin", fmt(s.neighbour_skin) + " is outside [0, 1]");
+  if (!(s.neighbour_pair_skin >= 0.0 && s.neighbour_pair_skin <= 1.0))
+    bad("-neighbour_pair_skin", fmt(s.neighbour_pair_skin) + " is outside [0, 1]");
   if (!(s.viscosity_alpha >= 0.0)) bad("-viscosity_alpha", fmt(s.viscosity_alpha) + " must be >= 0");
   if (!(s.viscosity_beta >= 0.0)) bad("-viscosity_beta", fmt(s.viscosity_beta) + " must be >= 0");
   if (!(s.viscosity_hourglass >= 0.0 && s.viscosity_hourglass <= 10.0))

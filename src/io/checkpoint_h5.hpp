@@ -134,6 +134,7 @@ std::vector<std::string> field_names() {
   for (int d = 0; d < D; ++d) {
     known.emplace_back(&ps.x[d], std::string("x_") + axes[d]);
     known.emplace_back(&ps.x_ref[d], std::string("xref_") + axes[d]);
+    known.emplace_back(&ps.x_pair[d], std::string("xpair_") + axes[d]);
     known.emplace_back(&ps.v[d], std::string("v_") + axes[d]);
     known.emplace_back(&ps.n[d], std::string("n_") + axes[d]);
   }

@@ -169,9 +169,10 @@ void Simulation<Geo, Kernel>::step() {
 template <class Geo, class Kernel>
 double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
   const auto& ev = log_events();
+  const NeighbourList& pairs = pair_lists();
   {
     LogScope ls(ev.walls);
-    walls_.extrapolate(ps_, neighbours_, kernel_, scales());
+    walls_.extrapolate(ps_, pairs, kernel_, scales());
   }
   {
     LogScope ls(ev.halo);
@@ -179,7 +180,7 @@ double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
   }
   {
     LogScope ls(ev.rates);
-    material_steps_ += static_cast<double>(stress_update_.run(ps_, neighbours_, kernel_, geo_, steps, scales()));
+    material_steps_ += static_cast<double>(stress_update_.run(ps_, pairs, kernel_, geo_, steps, scales()));
   }
   {
     LogScope ls(ev.halo);
@@ -189,7 +190,7 @@ double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
   if (first) filter_and_measure_stress();
   {
     LogScope ls(ev.forces);
-    pair_forces_.run(ps_, neighbours_, kernel_, geo_, walls_.pair_params(),
+    pair_forces_.run(ps_, pairs, kernel_, geo_, walls_.pair_params(),
                      stress_update_.keeps_strain_rate() ? &stress_update_.strain_rate() : nullptr,
                      stress_update_.hourglass_weight().data(), scales(), steps.bin != nullptr ? &steps : nullptr);
   }

@@ -13,37 +13,56 @@ namespace gransph {
 
 template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::update_neighbours() {
-  const bool moved = moved_beyond_skin();
-  if (!lists_valid_ || moved) {
+  const Moved moved = moved_beyond_skins();
+  if (!lists_valid_ || moved.lists) {
     // A forced rebuild (after a restart, a removal or a repartition) keeps the reference
     // positions unless they are stale anyway: the lists come out as an uninterrupted run's.
-    rebuild_neighbours(moved || !keep_reference_);
+    rebuild_neighbours(moved.lists || !keep_reference_);
   } else {
-    LogScope ls(log_events().halo);
-    // Ghosts move with their owners: positions and velocities (stress and density were
-    // refreshed after last step's stress update and have not changed since).
-    refresh_ghosts(moving_fields_);
+    {
+      LogScope ls(log_events().halo);
+      // Ghosts move with their owners: positions and velocities (stress and density were
+      // refreshed after last step's stress update and have not changed since).
+      refresh_ghosts(moving_fields_);
+    }
+    if (moved.pairs) compact_pair_lists(true);
   }
 }
 
 template <class Geo, class Kernel>
-bool Simulation<Geo, Kernel>::moved_beyond_skin() const {
-  const double half_skin = 0.5 * settings_.neighbour_skin * Kernel::support * kernel_.h;
-  int moved = 0;
-  for (std::size_t i = 0; i < ps_.n_owned && !moved; ++i) {
+typename Simulation<Geo, Kernel>::Moved Simulation<Geo, Kernel>::moved_beyond_skins() const {
+  const double support = Kernel::support * kernel_.h;
+  const double half_skin = 0.5 * settings_.neighbour_skin * support;
+  const double half_pair_skin = 0.5 * settings_.pair_skin() * support;
+  const bool pairs = half_pair_skin > 0.0;
+  int moved[2] = {0, 0};  // beyond half the skin, beyond half the pair skin
+  for (std::size_t i = 0; i < ps_.n_owned && !moved[0]; ++i) {
     if (ps_.kind[i] != Kind::Material) continue;
-    double r2 = 0.0;
+    double r2 = 0.0, p2 = 0.0;
     for (int d = 0; d < D; ++d) {
-      const double dx = ps_.x[d][i] - ps_.x_ref[d][i];
+      const double dx = ps_.x[d][i] - ps_.x_ref[d][i], dp = ps_.x[d][i] - ps_.x_pair[d][i];
       r2 += dx * dx;
+      p2 += dp * dp;
     }
     // Refined: each particle's own half skin, so a pair's two together stay within the skin
     // of its list radius (scaled by the mean of the two scales).
-    const double limit = zones_.active() ? half_skin * list_scale(i) : half_skin;
-    moved = r2 > limit * limit;
+    const double scale = zones_.active() ? list_scale(i) : 1.0;
+    moved[0] = r2 > half_skin * scale * half_skin * scale;
+    moved[1] |= pairs && p2 > half_pair_skin * scale * half_pair_skin * scale;
   }
-  MPI_Allreduce(MPI_IN_PLACE, &moved, 1, MPI_INT, MPI_MAX, comm_);
-  return moved != 0;
+  MPI_Allreduce(MPI_IN_PLACE, moved, 2, MPI_INT, MPI_MAX, comm_);
+  return Moved{moved[0] != 0, moved[1] != 0};
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::compact_pair_lists(bool fresh) {
+  if (settings_.pair_skin() <= 0.0) return;
+  LogScope ls(log_events().compact);
+  if (fresh)
+    for (int d = 0; d < D; ++d) ps_.x_pair[d] = ps_.x[d];
+  compact_in_range(ps_, neighbours_, Kernel::support * kernel_.h * (1.0 + settings_.pair_skin()), scales(),
+                   in_range_);
+  ++compactions_;
 }
 
 template <class Geo, class Kernel>
@@ -97,6 +116,9 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
     }
     build_neighbour_list(ps_, cells_, list_radius, neighbours_, scales());
   }
+  // A forced rebuild compacts from the positions of the last compaction (carried with the
+  // particles, and checkpointed): the pair lists too come out as an uninterrupted run's.
+  compact_pair_lists(reset_reference);
   lists_valid_ = true;
   keep_reference_ = false;
   ++rebuilds_;

@@ -5,7 +5,7 @@
 namespace gransph {
 
 struct LogEvents {
-  PetscLogEvent neighbours, halo, migrate, rebalance, walls, rates, stress, forces, integrate, io;
+  PetscLogEvent neighbours, compact, halo, migrate, rebalance, walls, rates, stress, forces, integrate, io;
 };
 
 /// Registered once; later calls return the same events.

@@ -157,6 +157,7 @@ struct Settings {
   double h_ratio = 1.3;                   // smoothing length h = h_ratio * dx
   bool gradient_correction = true;        // corrected velocity gradient (exact for linear fields)
   double neighbour_skin = 0.15;           // Verlet-list skin as a fraction of the kernel support
+  double neighbour_pair_skin = 0.0;       // skin of the pair lists compacted from them (pair_skin())
   DensityMethod density = DensityMethod::Continuity;
   double density_floor = 0.5;             // density never below this fraction of rho0 (0: off)
   double ring_split_area = 1.6;           // axisymmetric: split a ring whose cross-section exceeds
@@ -221,6 +222,9 @@ struct Settings {
   double gravity_normal() const;
   /// Gravity's component along +x, down a chute's slope: g sin(angle) (0 for other scenes).
   double gravity_along_slope() const;
+  /// The pair lists' skin: 0 (no pair lists, the pair passes read the neighbour lists) unless
+  /// below the neighbour lists' own.
+  double pair_skin() const { return neighbour_pair_skin < neighbour_skin ? neighbour_pair_skin : 0.0; }
   int effective_wall_layers() const;
 };
 

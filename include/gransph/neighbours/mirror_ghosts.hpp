@@ -101,7 +101,7 @@ class MirrorGhosts {
   static double field_sign(const ParticleSet<D>& ps, const std::vector<double>* f, int mask) {
     for (int a = 0; a < D; ++a) {
       if ((mask >> a) & 1) {
-        if (f == &ps.x[a] || f == &ps.x_ref[a] || f == &ps.v[a] || f == &ps.n[a]) return -1.0;
+        if (f == &ps.x[a] || f == &ps.x_ref[a] || f == &ps.x_pair[a] || f == &ps.v[a] || f == &ps.n[a]) return -1.0;
       }
     }
     for (int c = 3; c < 6; ++c)
@@ -114,6 +114,7 @@ class MirrorGhosts {
       if ((mask >> a) & 1) {
         ps.x[a][to] = -ps.x[a][to];
         ps.x_ref[a][to] = -ps.x_ref[a][to];
+        ps.x_pair[a][to] = -ps.x_pair[a][to];
         ps.v[a][to] = -ps.v[a][to];
         ps.n[a][to] = -ps.n[a][to];
       }

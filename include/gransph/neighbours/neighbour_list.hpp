@@ -9,7 +9,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "gransph/neighbours/cell_list.hpp"
@@ -125,6 +127,70 @@ void build_neighbour_list(const ParticleSet<D>& ps, const CellList<D>& cells, do
   }
   nl.start[n] = static_cast<std::uint32_t>(nl.index.size());
   nl.index.insert(nl.index.end(), kLanes, 0u);
+}
+
+/// Pair lists: the entries of the neighbour lists `lists` closer than `radius` (times the
+/// pair's mean scale with `scale`, in a refined run) at the positions x_pair, in the lists'
+/// order and with their material/wall split. With radius = support (1 + pair skin) and a pair
+/// skin well below the lists' own, the pair passes visit ~((1 + pair skin) / (1 + skin))^D of
+/// the entries, and the compaction, which reads only positions, is redone whenever a particle
+/// has moved half the pair skin since x_pair (time/simulation_neighbours.cpp). The pairs left
+/// out add exactly zero in the pair loops; only the order of the lanes' sums changes.
+template <int D>
+void compact_in_range(const ParticleSet<D>& ps, const NeighbourList& lists, double radius, const double* scale,
+                      NeighbourList& out) {
+  const std::size_t n = ps.n_owned;
+  const double limit = radius * radius;
+  out.start.resize(n + 1);
+  out.first_wall.resize(n);
+  // Room for the last compaction's pairs and a quarter more; it grows only if a list needs it.
+  if (out.index.empty()) out.index.resize(lists.index.size() / 2 + kLanes);
+  const double* X[D];
+  for (int d = 0; d < D; ++d) X[d] = ps.x_pair[d].data();
+  std::size_t m = 0;
+  // Each part's in-range entries: the distances for a block of lanes at once, then the indices
+  // written without a branch (each written, the count advanced by the outcome).
+  auto part = [&](auto refined_tag, std::size_t i, std::uint32_t begin, std::uint32_t end) {
+    constexpr bool refined = decltype(refined_tag)::value;
+    const int count = static_cast<int>(end - begin);
+    if (out.index.size() < m + count + 2 * kLanes)
+      out.index.resize(std::max(m + count + 2 * kLanes, out.index.size() + out.index.size() / 4));
+    const std::uint32_t* list = lists.index.data() + begin;
+    std::uint32_t* dst = out.index.data();
+    double xi[D];
+    for (int d = 0; d < D; ++d) xi[d] = X[d][i];
+    const double s_i = refined ? scale[i] : 1.0;
+    for (int k0 = 0; k0 < count; k0 += kLanes) {
+      int keep[kLanes];
+#pragma omp simd
+      for (int l = 0; l < kLanes; ++l) {
+        const std::size_t j = list[k0 + l];  // past the part's end: a valid index (the lists are padded)
+        double r2 = 0.0;
+        for (int d = 0; d < D; ++d) {
+          const double dx = xi[d] - X[d][j];
+          r2 += dx * dx;
+        }
+        const double s = refined ? 0.5 * (s_i + scale[j]) : 1.0;
+        keep[l] = (k0 + l < count) & (r2 < limit * s * s);
+      }
+      for (int l = 0; l < kLanes; ++l) {
+        dst[m] = list[k0 + l];
+        m += static_cast<std::size_t>(keep[l]);
+      }
+    }
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    out.start[i] = static_cast<std::uint32_t>(m);
+    auto both = [&](auto refined_tag) {
+      part(refined_tag, i, lists.start[i], lists.first_wall[i]);
+      out.first_wall[i] = static_cast<std::uint32_t>(m);
+      part(refined_tag, i, lists.first_wall[i], lists.start[i + 1]);
+    };
+    scale ? both(std::true_type{}) : both(std::false_type{});
+  }
+  out.start[n] = static_cast<std::uint32_t>(m);
+  // The pair loops read whole blocks of lanes past the last list: valid indices there.
+  std::fill(out.index.begin() + static_cast<std::ptrdiff_t>(m), out.index.begin() + static_cast<std::ptrdiff_t>(m + kLanes), 0u);
 }
 
 }  // namespace gransph

@@ -22,6 +22,7 @@ struct ParticleSet {
   std::vector<Kind> kind;
   std::array<std::vector<double>, D> x;  // position (m)
   std::array<std::vector<double>, D> x_ref;  // position at the last neighbour-list rebuild (m)
+  std::array<std::vector<double>, D> x_pair;  // position at the last pair-list compaction (m)
   std::array<std::vector<double>, D> v;  // velocity (m/s); for walls: the extrapolated ghost velocity
   std::array<std::vector<double>, D> n;  // wall normal into the material (walls only)
   std::vector<double> mass;              // kg (per unit depth in plane strain)
@@ -76,6 +77,7 @@ struct ParticleSet {
     f(&ParticleSet::kind);
     f(&ParticleSet::x);
     f(&ParticleSet::x_ref);
+    f(&ParticleSet::x_pair);
     f(&ParticleSet::v);
     f(&ParticleSet::n);
     f(&ParticleSet::mass);
@@ -120,7 +122,7 @@ struct ParticleSet {
     resize(i + 1);
     gid[i] = id;
     kind[i] = k;
-    for (int d = 0; d < D; ++d) x[d][i] = x_ref[d][i] = pos[d];
+    for (int d = 0; d < D; ++d) x[d][i] = x_ref[d][i] = x_pair[d][i] = pos[d];
     mass[i] = m;
     rho[i] = density;
     marker[i] = mark;

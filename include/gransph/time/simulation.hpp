@@ -123,6 +123,8 @@ class Simulation {
   MemoryUse memory_use() const;
   /// Number of neighbour-list rebuilds so far.
   long rebuild_count() const { return rebuilds_; }
+  /// Number of pair-list compactions so far (each rebuild's included; 0 without a pair skin).
+  long compaction_count() const { return compactions_; }
   /// Mean number of particles within the kernel support of a material particle (collective).
   double mean_neighbours() const;
   /// Material particles finer than the zone they are in now: refined particles that have left
@@ -249,8 +251,12 @@ class Simulation {
   /// Kinetic energy minus the gravitational energy released since the particles' initial
   /// heights (markers), and the elastic energy stored in the stress (collective).
   void energy_terms(double& ke_minus_released, double& elastic) const;
-  /// Has any material particle moved more than half the skin since the last rebuild? (collective)
-  bool moved_beyond_skin() const;
+  /// Has any material particle moved more than half the skin since the last rebuild, and more
+  /// than half the pair skin since the last compaction? (collective, one reduction)
+  struct Moved {
+    bool lists = false, pairs = false;
+  };
+  Moved moved_beyond_skins() const;
   /// Migrate, sort, rebuild ghosts and the neighbour lists from x_ref.
   void rebuild_neighbours(bool reset_reference);
   void remove_outflow();
@@ -274,6 +280,12 @@ class Simulation {
   const double* scales() const { return zones_.active() ? h_scale_.data() : nullptr; }
   /// Stage: neighbour lists rebuilt if stale, else ghosts moved with their owners.
   void update_neighbours();
+  /// The lists the pair passes read: with a pair skin (-neighbour_pair_skin) the neighbour
+  /// lists' pairs within the support and that skin (neighbour_list.hpp), else the lists themselves.
+  const NeighbourList& pair_lists() const { return settings_.pair_skin() > 0.0 ? in_range_ : neighbours_; }
+  /// The pair lists compacted from the neighbour lists at x_pair; `fresh`: x_pair = x first
+  /// (for every particle, ghosts and images included: their positions are current).
+  void compact_pair_lists(bool fresh);
   /// Refresh ghost fields from their owners (MPI), mirror and periodic images from their sources.
   void refresh_ghosts(const std::vector<std::vector<double>*>& fields);
   /// After the stress update: stress and density, and the strain rate and weight where hourglass
@@ -295,6 +307,7 @@ class Simulation {
   MirrorGhosts<D> mirrors_;
   PeriodicImages<D> periodic_;  // a chute's periodic ends (inactive otherwise)
   NeighbourList neighbours_;
+  NeighbourList in_range_;  // -neighbour_pair_skin: the pairs of neighbours_ within the pair skin
   // Ghost refreshes: positions and velocities between rebuilds; wall state after the walls'
   // extrapolation; stress and density after the stress update.
   std::vector<std::vector<double>*> moving_fields_, wall_fields_, stress_fields_;
@@ -303,6 +316,7 @@ class Simulation {
   std::vector<std::vector<double>*> stress_and_hourglass_fields_, stress_and_weight_fields_;
   bool lists_valid_ = false, keep_reference_ = false;
   long rebuilds_ = 0;
+  long compactions_ = 0;
   double outflow_level_ = -1e300;
   double outlet_level_ = -1e300;
   std::function<bool(const std::array<double, D>&)> outside_container_;
