@@ -190,7 +190,7 @@ void compact_in_range(const ParticleSet<D>& ps, const NeighbourList& lists, doub
   }
   out.start[n] = static_cast<std::uint32_t>(m);
   // The pair loops read whole blocks of lanes past the last list: valid indices there.
-  std::fill(out.index.begin() + static_cast<std::ptrdiff_t>(m), out.index.begin() + static_cast<std::ptrdiff_t>(m + kLanes), 0u);
+  std::fill_n(out.index.begin() + static_cast<std::ptrdiff_t>(m), kLanes, 0u);
 }
 
 }  // namespace gransph
