@@ -17,7 +17,11 @@ void Simulation<Geo, Kernel>::update_neighbours() {
   if (!lists_valid_ || moved.lists) {
     // A forced rebuild (after a restart, a removal or a repartition) keeps the reference
     // positions unless they are stale anyway: the lists come out as an uninterrupted run's.
-    rebuild_neighbours(moved.lists || !keep_reference_);
+    const bool reset = moved.lists || !keep_reference_;
+    rebuild_neighbours(reset);
+    // Its pair lists, compacted from the last compaction's positions, are stale if a particle
+    // has moved half the pair skin since: compacted afresh, as without the forced rebuild.
+    if (!reset && moved.pairs) compact_pair_lists(true);
   } else {
     {
       LogScope ls(log_events().halo);
