@@ -25,21 +25,13 @@ import tempfile
 sys.path.insert(0, os.path.dirname(__file__))
 from bench import CASES, machine_text, run_case  # noqa: E402
 from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
+import run_output  # noqa: E402
 
 PAIR_SKIN = "0.05"
 SILO = [("skin 0.15, no pair lists", ["-neighbour_skin", "0.15", "-neighbour_pair_skin", "0"]),
         ("skin 0.15, pair skin 0.05", ["-neighbour_skin", "0.15", "-neighbour_pair_skin", PAIR_SKIN]),
         ("skin 0.3, pair skin 0.05", ["-neighbour_skin", "0.3", "-neighbour_pair_skin", PAIR_SKIN])]
 SILO_END = "6"
-
-
-def summary_of(path):
-    out = {}
-    with open(path) as f:
-        for line in f:
-            k, _, v = line.partition(":")
-            out[k.strip()] = v.strip()
-    return out
 
 
 def events(stdout):
@@ -91,7 +83,7 @@ def silo_rows(exe, rounds, work):
             out = subprocess.run(cmd, env=env, capture_output=True, text=True)
             if out.returncode != 0:
                 sys.exit("run failed: " + " ".join(cmd) + "\n" + out.stdout[-2000:] + out.stderr[-2000:])
-            runs[label].append((summary_of(os.path.join(out_dir, "summary.txt")), events(out.stdout)))
+            runs[label].append((run_output.summary(out_dir), events(out.stdout)))
     rows = ["| Edinburgh axisymmetric with zones, 0 to %s s, 2 ranks | wall time (s) | ratio to the first row "
             "(medians) | neighbour search (s) | pair passes (s) | rebuilds | compactions |" % SILO_END,
             "|---|---|---|---|---|---|---|"]

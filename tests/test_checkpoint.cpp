@@ -147,11 +147,16 @@ TEST(Checkpoint, RestartContinuesBitIdentically2D) {
   }
 }
 
-TEST(Checkpoint, RestartContinuesBitIdentically3D) {
+namespace {
+
+/// The Coulomb-walled 3D column: 15 steps, a checkpoint, 15 more after a restart, against 30
+/// straight steps, all on the world.
+void check_restart_3d(double pair_skin) {
   TempDir dir;
   Settings s = test::small_column(3);
   s.wall = WallCondition::Coulomb;
   s.wall_friction = 0.4;
+  s.neighbour_pair_skin = pair_skin;
   const int n = 15;
   const auto reference = straight_run<Sim3>(s, MPI_COMM_WORLD, 2 * n);
   const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
@@ -161,24 +166,15 @@ TEST(Checkpoint, RestartContinuesBitIdentically3D) {
   }
 }
 
+}  // namespace
+
+TEST(Checkpoint, RestartContinuesBitIdentically3D) { check_restart_3d(0.0); }
+
 // Pair lists (-neighbour_pair_skin): the restart must recompact from the positions of the last
 // compaction (checkpointed), not from the positions of the restart. Here, in 3D, the round trip
 // of those positions; the collapse is too slow in 15 steps for a recompaction to matter. In the
 // multi-rate test below it does: compacting from the restart's positions fails that test.
-TEST(Checkpoint, RestartWithPairListsContinuesBitIdentically3D) {
-  TempDir dir;
-  Settings s = test::small_column(3);
-  s.wall = WallCondition::Coulomb;
-  s.wall_friction = 0.4;
-  s.neighbour_pair_skin = 0.002;
-  const int n = 15;
-  const auto reference = straight_run<Sim3>(s, MPI_COMM_WORLD, 2 * n);
-  const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
-  const auto state = restart_and_run<Sim3>(s, MPI_COMM_WORLD, path, n);
-  if (rank_of(MPI_COMM_WORLD) == 0) {
-    EXPECT_TRUE(test::bitwise_equal(state, reference));
-  }
-}
+TEST(Checkpoint, RestartWithPairListsContinuesBitIdentically3D) { check_restart_3d(0.002); }
 
 // A flowing chute: the periodic images and the wrapped positions come back from the checkpoint
 // as the uninterrupted run had them (reference positions included), on any rank count.
