@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -164,55 +165,99 @@ TEST(Parallel, ChuteFlowBitIdenticalAcrossRankCounts3D) {
   check_rank_invariance<ThreeD, WendlandC2<3>>(s, 60);
 }
 
-TEST(Parallel, HaloHoldsEveryParticleNearABoundaryExactlyOnce) {
-  const Settings s = test::small_column(2);
-  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, world_rank()), MPI_COMM_WORLD);
+// The halo holds, once each, every particle of another rank that can be in a neighbour list of
+// one of this rank's particles (closer than the list radius times the pair's mean scale, by the
+// positions x_ref of the last rebuild), checked against all particles of all ranks gathered.
+// Returns, summed over the ranks, the ghosts held and the particles of other ranks in the cells
+// next to a rank's cells (the halo of whole cells).
+template <class Geo, class Kernel>
+std::array<std::int64_t, 2> check_halo(const Settings& s) {
+  constexpr int D = Geo::dim;
+  Simulation<Geo, Kernel> sim(s, build_column<D>(s, world_rank()), MPI_COMM_WORLD);
   sim.step();  // builds ghosts
   const auto& ps = sim.particles();
   const auto& grid = sim.grid();
   const auto& dec = sim.decomposition();
-  // Expected ghosts: every particle of another rank in a cell adjacent to one of my cells.
-  // Neighbour structure follows the reference positions x_ref (positions at the last rebuild).
-  auto cell_of = [&](double x, double y) { return grid.key({grid.coord(0, x), grid.coord(1, y)}); };
-  auto near_mine = [&](double x, double y) {
-    const auto c = grid.coords(cell_of(x, y));
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int cx = c[0] + dx, cy = c[1] + dy;
-        if (cx < 0 || cy < 0 || cx >= grid.dims[0] || cy >= grid.dims[1]) continue;
-        if (dec.owner(grid.key({cx, cy})) == world_rank()) return true;
-      }
-    return false;
-  };
-  // All particles everywhere (positions as of the ghost exchange are the ghosts' own).
+  const auto& scales = sim.particle_scales();
+  const double radius = sim.list_radius();
+  auto scale = [&](std::size_t i) { return scales.empty() ? 1.0 : scales[i]; };
+  // Every rank's owned particles: x_ref, scale and id.
   std::vector<double> mine;
-  for (std::size_t i = ps.n_owned; i < ps.size(); ++i) mine.push_back(static_cast<double>(ps.gid[i]));
-  std::multiset<std::int64_t> ghosts;
-  for (double g : mine) ghosts.insert(static_cast<std::int64_t>(g));
-  for (auto g : ghosts) EXPECT_EQ(ghosts.count(g), 1u) << "ghost " << g << " duplicated";
-  for (std::size_t i = ps.n_owned; i < ps.size(); ++i) {
-    EXPECT_NE(dec.owner(cell_of(ps.x_ref[0][i], ps.x_ref[1][i])), world_rank()) << "ghost of an owned cell";
-    EXPECT_TRUE(near_mine(ps.x_ref[0][i], ps.x_ref[1][i])) << "ghost " << ps.gid[i] << " not near my cells";
-  }
-  // Completeness: count, over all ranks, the particles that should be my ghosts.
-  std::int64_t expected = 0;
-  std::vector<double> all_x, all_y;
-  std::vector<int> all_owner;
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
-    all_x.push_back(ps.x_ref[0][i]);
-    all_y.push_back(ps.x_ref[1][i]);
+    for (int d = 0; d < D; ++d) mine.push_back(ps.x_ref[d][i]);
+    mine.push_back(scale(i));
+    mine.push_back(static_cast<double>(ps.gid[i]));
   }
-  int n = static_cast<int>(all_x.size()), size = world_size();
+  const int rec = D + 2, n = static_cast<int>(mine.size()), size = world_size();
   std::vector<int> counts(size), displs(size);
   MPI_Allgather(&n, 1, MPI_INT, counts.data(), 1, MPI_INT, MPI_COMM_WORLD);
   int total = 0;
   for (int r = 0; r < size; ++r) displs[r] = total, total += counts[r];
-  std::vector<double> gx(total), gy(total);
-  MPI_Allgatherv(all_x.data(), n, MPI_DOUBLE, gx.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
-  MPI_Allgatherv(all_y.data(), n, MPI_DOUBLE, gy.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
-  for (int k = 0; k < total; ++k)
-    if (dec.owner(cell_of(gx[k], gy[k])) != world_rank() && near_mine(gx[k], gy[k])) ++expected;
-  EXPECT_EQ(static_cast<std::int64_t>(ps.n_ghost()), expected);
+  std::vector<double> all(total);
+  MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
+  auto cell_of = [&](const double* x) {
+    std::array<int, D> c;
+    for (int d = 0; d < D; ++d) c[d] = grid.coord(d, x[d]);
+    return c;
+  };
+  auto next_to_mine = [&](const std::array<int, D>& c) {
+    for (int k = 0; k < (D == 2 ? 9 : 27); ++k) {
+      int rem = k;
+      std::array<int, D> nc;
+      bool inside = true;
+      for (int d = 0; d < D; ++d) {
+        nc[d] = c[d] + rem % 3 - 1;
+        rem /= 3;
+        inside = inside && nc[d] >= 0 && nc[d] < grid.dims[d];
+      }
+      if (inside && dec.owner(grid.key(nc)) == world_rank()) return true;
+    }
+    return false;
+  };
+  std::multiset<std::int64_t> ghosts;
+  for (std::size_t i = ps.n_owned; i < ps.size(); ++i) ghosts.insert(ps.gid[i]);
+  std::int64_t needed = 0, whole_cells = 0;
+  for (int k = 0; k < total / rec; ++k) {
+    const double* x = &all[static_cast<std::size_t>(k) * rec];
+    const double s_j = x[D];
+    const auto gid = static_cast<std::int64_t>(x[D + 1]);
+    if (dec.owner(grid.key(cell_of(x))) == world_rank()) {
+      EXPECT_EQ(ghosts.count(gid), 0u) << "ghost " << gid << " of an owned cell";
+      continue;
+    }
+    whole_cells += next_to_mine(cell_of(x));
+    bool pairs = false;
+    for (std::size_t i = 0; i < ps.n_owned && !pairs; ++i) {
+      double r2 = 0.0;
+      for (int d = 0; d < D; ++d) r2 += (ps.x_ref[d][i] - x[d]) * (ps.x_ref[d][i] - x[d]);
+      const double range = radius * 0.5 * (scale(i) + s_j);
+      pairs = r2 < range * range;
+    }
+    if (!pairs) continue;
+    ++needed;
+    EXPECT_EQ(ghosts.count(gid), 1u) << "particle " << gid << " pairs with one of rank " << world_rank() << "'s";
+  }
+  for (auto g : ghosts) EXPECT_EQ(ghosts.count(g), 1u) << "ghost " << g << " duplicated";
+  std::array<std::int64_t, 2> held{static_cast<std::int64_t>(ps.n_ghost()), whole_cells};
+  EXPECT_GT(needed, 0) << "no particle near the boundary: the test shows nothing";
+  MPI_Allreduce(MPI_IN_PLACE, held.data(), 2, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
+  return held;
+}
+
+TEST(Parallel, HaloHoldsEveryParticleThatCanPairExactlyOnce) {
+  const auto held = check_halo<PlaneStrain, WendlandC2<2>>(test::small_column(2));
+  // Uniform: a particle reaches one list radius, about a cell; only far corners drop out.
+  EXPECT_LE(held[0], held[1]);
+}
+
+// Refined: a fine particle reaches only as far as its pairs' mean scale takes it, so the halo of
+// the refined zone is thinner than whole cells.
+TEST(Parallel, HaloOfARefinedZoneReachesOnlyItsPairs) {
+  Settings s = test::small_column(2);
+  s.refine.radii = {0.1, 0.05};
+  s.refine.centre = {0.05, 0.0};
+  const auto held = check_halo<PlaneStrain, WendlandC2<2>>(s);
+  EXPECT_LT(static_cast<double>(held[0]), 0.8 * static_cast<double>(held[1]));
 }
 
 TEST(Parallel, MigrationKeepsCountAndMass) {

@@ -359,7 +359,8 @@ class RunDriver {
         }
       }
       const long n = sim_.step_count();
-      if (n % s.rebalance_check_every == 0) rebalance(n);
+      // Also after the first step: the first partition could not yet see the lists' lengths.
+      if (n % s.rebalance_check_every == 0 || n == 1) rebalance(n);
       if (n % s.series_every == 0 || n % s.progress_every == 0) {
         const std::string why = monitor(n);
         if (!why.empty()) {
@@ -393,6 +394,9 @@ class RunDriver {
     const double work = sim_.material_particle_steps();
     out.particle_steps_per_core_second = out.wall_seconds > 0.0 ? work / (out.wall_seconds * size_) : 0.0;
     out.mean_neighbours = sim_.mean_neighbours();
+    double ghosts[2] = {sim_.ghosts_held_at_rebuilds(), static_cast<double>(sim_.rebuild_count())};
+    MPI_Allreduce(MPI_IN_PLACE, ghosts, 1, MPI_DOUBLE, MPI_SUM, comm_);
+    out.ghosts_per_rebuild = ghosts[1] > 0.0 ? ghosts[0] / ghosts[1] : 0.0;
     out.finer_than_zone = sim_.material_finer_than_zone();
     measure_memory(out);
     if (silo_) out.silo = silo_->report(sim_);
@@ -456,7 +460,7 @@ class RunDriver {
                    "marginal_memory_bytes_per_particle: %.4g\nmemory_bytes_per_particle_state: %.4g\n"
                    "memory_bytes_per_particle_neighbour_lists: %.4g\nmemory_bytes_per_particle_cells: %.4g\n"
                    "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\npair_list_compactions: %ld\n"
-                   "particles_split: %lld\n",
+                   "particles_split: %lld\nghosts_per_rebuild: %.4g\n",
                    Geo::name, s_.scene.c_str(), size_, sim_.step_count(), sim_.time(), out.stop_reason.c_str(),
                    out.wall_seconds, out.particle_steps_per_core_second,
                    static_cast<long long>(out.final_state.n_material), out.final_state.kinetic_energy,
@@ -464,7 +468,7 @@ class RunDriver {
                    out.peak_memory_per_particle, out.marginal_memory_per_particle, out.memory_per_particle.particles,
                    out.memory_per_particle.neighbour_lists, out.memory_per_particle.cells,
                    out.memory_per_particle.pair_passes, sim_.rebuild_count(), sim_.compaction_count(),
-                   static_cast<long long>(sim_.split_count()));
+                   static_cast<long long>(sim_.split_count()), out.ghosts_per_rebuild);
       if (sim_.refinement().active())
         std::fprintf(f, "refined_material_outside_zones: %lld\n", static_cast<long long>(out.finer_than_zone));
       // Only the figures that belong to the scene: the column's deposit, or the silo's discharge.

@@ -220,6 +220,10 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
          s.rebalance_threshold);
   r.integer("-decomp_rebalance_every", "Steps between load-imbalance checks",
             s.rebalance_check_every);
+  r.choice("-decomp_halo", "Ghosts: reach (only as far as each particle's pairs reach) | cells (whole cells next to a rank's, for comparison)",
+           {"reach", "cells"}, s.halo);
+  r.choice("-decomp_load_model", "Work per particle: lists (its neighbour-list length) | kinds (12 per material, 1 per wall particle, for comparison)",
+           {"lists", "kinds"}, s.load_model);
   r.choice("-column_shape", "Column footprint: box (against a back wall) | cylinder (free-standing, released at once)",
            {"box", "cylinder"}, s.column.shape);
   r.real("-column_length", "Column base length (m)", s.column.length);

@@ -41,7 +41,7 @@ void for_each_neighbour_cell(const CellGrid<D>& grid, std::int64_t cell, auto&& 
 
 template <int D>
 std::int64_t Decomposition::partition(const CellGrid<D>& grid, const ParticleSet<D>& ps,
-                                      bool keep_close) {
+                                      bool keep_close, const std::vector<int>* work) {
   const std::int64_t ncell = grid.num_cells();
   if (ncell > (std::int64_t{1} << 31)) throw InputError("background grid too large for the partitioner");
   // Per cell, the weight of each balance constraint (one in a single-rate run).
@@ -52,7 +52,8 @@ std::int64_t Decomposition::partition(const CellGrid<D>& grid, const ParticleSet
     std::array<int, D> c{};
     for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][i]);
     const std::size_t cell = static_cast<std::size_t>(grid.key(c));
-    for (int l = 0; l <= ps.time_bin[i]; ++l) weight[cell * ncon + l] += particle_work(ps.kind[i]);
+    const int w = work ? (*work)[i] : particle_work(ps.kind[i]);
+    for (int l = 0; l <= ps.time_bin[i]; ++l) weight[cell * ncon + l] += w;
   }
   if (rank_ == 0) totals.resize(weight.size());
   MPI_Reduce(weight.data(), totals.data(), static_cast<int>(ncell * ncon), MPI_INT, MPI_SUM, 0, comm_);
@@ -144,7 +145,7 @@ std::int64_t Decomposition::partition(const CellGrid<D>& grid, const ParticleSet
   return moved;
 }
 
-template std::int64_t Decomposition::partition<2>(const CellGrid<2>&, const ParticleSet<2>&, bool);
-template std::int64_t Decomposition::partition<3>(const CellGrid<3>&, const ParticleSet<3>&, bool);
+template std::int64_t Decomposition::partition<2>(const CellGrid<2>&, const ParticleSet<2>&, bool, const std::vector<int>*);
+template std::int64_t Decomposition::partition<3>(const CellGrid<3>&, const ParticleSet<3>&, bool, const std::vector<int>*);
 
 }  // namespace gransph

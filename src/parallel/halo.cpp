@@ -1,5 +1,6 @@
 #include "gransph/parallel/halo.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <numeric>
 
@@ -69,7 +70,52 @@ std::int64_t cell_key(const CellGrid<D>& grid, const ParticleSet<D>& ps, std::si
   return grid.key(c);
 }
 
+
+/// Squared distance from p to the box of cell c; a cell on the grid's edge reaches on beyond it
+/// (the grid clamps positions outside it into its edge cells).
+template <int D>
+double distance_squared_to_cell(const CellGrid<D>& grid, const std::array<int, D>& c, const std::array<double, D>& p) {
+  double d2 = 0.0;
+  for (int d = 0; d < D; ++d) {
+    const double lo = grid.origin[d] + c[d] * grid.edge[d], hi = lo + grid.edge[d];
+    if (p[d] < lo && c[d] > 0) d2 += (lo - p[d]) * (lo - p[d]);
+    else if (p[d] > hi && c[d] < grid.dims[d] - 1) d2 += (p[d] - hi) * (p[d] - hi);
+  }
+  return d2;
+}
+
 }  // namespace
+
+template <int D>
+void Halo<D>::exchange_cell_scales(const CellGrid<D>& grid, const Decomposition& decomp, const CellScales<D>& owned) {
+  // Each occupied cell's largest scale to every other rank that owns a cell next to it.
+  const int size = decomp.size(), me = decomp.rank();
+  using Entry = typename CellScales<D>::Entry;
+  std::vector<std::vector<Entry>> out(size);
+  std::vector<int> dest;
+  for (const Entry& e : owned.entries()) {
+    dest.clear();
+    for_each_cell_around<D>(grid, grid.coords(e.key), [&](const std::array<int, D>& nc) {
+      const int o = decomp.owner(grid.key(nc));
+      if (o != me && std::find(dest.begin(), dest.end(), o) == dest.end()) dest.push_back(o);
+    });
+    for (int o : dest) out[o].push_back(e);
+  }
+  std::vector<int> counts(size, 0);
+  std::vector<char> buf;
+  for (int r = 0; r < size; ++r) {
+    counts[r] = static_cast<int>(out[r].size());
+    const std::size_t at = buf.size();
+    buf.resize(at + out[r].size() * sizeof(Entry));
+    if (!out[r].empty()) std::memcpy(buf.data() + at, out[r].data(), out[r].size() * sizeof(Entry));
+  }
+  std::vector<int> rcounts;
+  std::vector<char> rbuf;
+  exchange(decomp.comm(), counts, sizeof(Entry), buf, rcounts, rbuf);
+  std::vector<Entry> received(rbuf.size() / sizeof(Entry));
+  if (!rbuf.empty()) std::memcpy(received.data(), rbuf.data(), rbuf.size());
+  neighbour_scales_.assign(std::move(received));
+}
 
 template <int D>
 std::size_t Halo<D>::migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp) {
@@ -106,7 +152,8 @@ std::size_t Halo<D>::migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const 
 
 template <int D>
 void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp,
-                              const PeriodicImages<D>* periodic, double radius) {
+                              const PeriodicImages<D>* periodic, double radius, bool reach,
+                              const double* scale, const CellScales<D>* owned) {
   ps.resize(ps.n_owned);
   if (decomp.size() == 1) {
     send_index_.clear();
@@ -114,38 +161,33 @@ void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const
     return;
   }
   const int size = decomp.size(), me = decomp.rank();
+  if (scale) exchange_cell_scales(grid, decomp, *owned);
   std::vector<std::vector<std::size_t>> out(size);
   std::vector<int> dest;
-  // The ranks owning a cell next to the cell of c, other than this one, into dest.
-  auto add_owners_around = [&](const std::array<int, D>& c) {
-    const int total = D == 2 ? 9 : 27;
-    for (int k = 0; k < total; ++k) {
-      int rem = k;
-      bool inside = true;
-      std::array<int, D> nc{};
-      for (int d = 0; d < D; ++d) {
-        nc[d] = c[d] + rem % 3 - 1;
-        rem /= 3;
-        if (nc[d] < 0 || nc[d] >= grid.dims[d]) inside = false;
-      }
-      if (!inside) continue;
-      const int o = decomp.owner(grid.key(nc));
-      if (o != me && std::find(dest.begin(), dest.end(), o) == dest.end()) dest.push_back(o);
-    }
+  // The ranks owning a cell next to position p's cell (other than this one) whose box lies
+  // within reach of p: a particle there may pair with this one (halo.hpp), into dest.
+  auto add_owners_within_reach = [&](const std::array<double, D>& p, double s_i) {
+    std::array<int, D> c;
+    for (int d = 0; d < D; ++d) c[d] = grid.coord(d, p[d]);
+    for_each_cell_around<D>(grid, c, [&](const std::array<int, D>& nc) {
+      const std::int64_t key = grid.key(nc);
+      const int o = decomp.owner(key);
+      if (o == me || std::find(dest.begin(), dest.end(), o) != dest.end()) return;
+      // A cell no rank has reported (empty, or next to this rank only across a periodic end):
+      // the largest scale there is, 1.
+      const double r = radius * (scale ? 0.5 * (s_i + neighbour_scales_.at(key, 1.0)) : 1.0) * (1.0 + 1e-9);
+      if (!reach || distance_squared_to_cell<D>(grid, nc, p) < r * r) dest.push_back(o);
+    });
   };
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     dest.clear();
-    if (periodic && periodic->active()) {
-      std::array<double, D> r;
-      for (int d = 0; d < D; ++d) r[d] = ps.x_ref[d][i];
-      periodic->for_each_seen_position(r, radius, [&](const std::array<double, D>& p) {
-        std::array<int, D> c;
-        for (int d = 0; d < D; ++d) c[d] = grid.coord(d, p[d]);
-        add_owners_around(c);
-      });
-    } else {
-      add_owners_around(grid.coords(cell_key(grid, ps, i)));
-    }
+    const double s_i = scale ? scale[i] : 1.0;
+    std::array<double, D> r;
+    for (int d = 0; d < D; ++d) r[d] = ps.x_ref[d][i];
+    if (periodic && periodic->active())
+      periodic->for_each_seen_position(r, radius, [&](const std::array<double, D>& p) { add_owners_within_reach(p, s_i); });
+    else
+      add_owners_within_reach(r, s_i);
     for (int o : dest) out[o].push_back(i);
   }
   send_count_.assign(size, 0);

@@ -175,7 +175,7 @@ double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
     walls_.extrapolate(ps_, pairs, kernel_, scales());
   }
   {
-    LogScope ls(ev.halo);
+    LogScope ls(ev.halo, comm_);
     refresh_ghosts(wall_fields_);
   }
   {
@@ -183,7 +183,7 @@ double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
     material_steps_ += static_cast<double>(stress_update_.run(ps_, pairs, kernel_, geo_, steps, scales()));
   }
   {
-    LogScope ls(ev.halo);
+    LogScope ls(ev.halo, comm_);
     refresh_stress_ghosts();
   }
   // The filter averages every particle's stress: only where all are in step (a cycle's start).

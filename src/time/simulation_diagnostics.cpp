@@ -41,7 +41,7 @@ void Simulation<Geo, Kernel>::filter_and_measure_stress() {
     for (std::size_t i = 0; i < ps_.n_owned; ++i)
       if (ps_.kind[i] == Kind::Material)
         for (int c = 0; c < 6; ++c) ps_.s[c][i] = shepard_.s[c][i];
-    LogScope lh(log_events().halo);
+    LogScope lh(log_events().halo, comm_);
     refresh_ghosts(stress_fields_);
   }
 }
@@ -125,9 +125,10 @@ template <class Geo, class Kernel>
 double Simulation<Geo, Kernel>::imbalance() const {
   // The worst of the balance constraints (one in a single-rate run; decomposition.hpp).
   const int ncon = balance_constraints(ps_, comm_);
+  const std::vector<int> works = particle_works();
   std::vector<double> work(static_cast<std::size_t>(ncon), 0.0), mx, sum;
   for (std::size_t i = 0; i < ps_.n_owned; ++i)
-    for (int l = 0; l <= ps_.time_bin[i]; ++l) work[l] += particle_work(ps_.kind[i]);
+    for (int l = 0; l <= ps_.time_bin[i]; ++l) work[l] += works[i];
   mx = sum = work;
   MPI_Allreduce(MPI_IN_PLACE, mx.data(), ncon, MPI_DOUBLE, MPI_MAX, comm_);
   MPI_Allreduce(MPI_IN_PLACE, sum.data(), ncon, MPI_DOUBLE, MPI_SUM, comm_);
@@ -140,11 +141,26 @@ double Simulation<Geo, Kernel>::imbalance() const {
 }
 
 template <class Geo, class Kernel>
+std::vector<int> Simulation<Geo, Kernel>::particle_works() const {
+  std::vector<int> works(ps_.n_owned);
+  const NeighbourList& lists = pair_lists();
+  const bool listed = settings_.load_model == Settings::LoadModel::lists && lists_match_particles();
+  for (std::size_t i = 0; i < ps_.n_owned; ++i)
+    works[i] = listed ? particle_work(ps_.kind[i], lists.start[i + 1] - lists.start[i]) : particle_work(ps_.kind[i]);
+  return works;
+}
+
+template <class Geo, class Kernel>
 std::int64_t Simulation<Geo, Kernel>::rebalance_if_needed() {
-  if (decomp_.size() == 1 || imbalance() <= settings_.rebalance_threshold) return 0;
+  // Lists made stale by a removal since the last rebuild: the check waits for valid ones, so
+  // that one load model decides throughout the run.
+  if (decomp_.size() == 1 || (settings_.load_model == Settings::LoadModel::lists && rebuilds_ > 0 && !lists_match_particles()) ||
+      imbalance() <= settings_.rebalance_threshold)
+    return 0;
   LogScope ls(log_events().rebalance);
+  const std::vector<int> works = particle_works();
   ps_.resize(ps_.n_owned);
-  const std::int64_t moved = decomp_.partition(grid_, ps_, true);
+  const std::int64_t moved = decomp_.partition(grid_, ps_, true, &works);
   // Particles move to their new owners at a rebuild from the same reference positions.
   lists_valid_ = false;
   keep_reference_ = true;

@@ -24,7 +24,7 @@ void Simulation<Geo, Kernel>::update_neighbours() {
     if (!reset && moved.pairs) compact_pair_lists(true);
   } else {
     {
-      LogScope ls(log_events().halo);
+      LogScope ls(log_events().halo, comm_);
       // Ghosts move with their owners: positions and velocities (stress and density were
       // refreshed after last step's stress update and have not changed since).
       refresh_ghosts(moving_fields_);
@@ -72,7 +72,7 @@ void Simulation<Geo, Kernel>::compact_pair_lists(bool fresh) {
 template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   const auto& ev = log_events();
-  const double list_radius = Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin);
+  const double list_radius = this->list_radius();
   ps_.resize(ps_.n_owned);
   // Outflow leaves only at rebuilds due to motion: their steps are the same on any rank count
   // and across restarts, unlike forced rebuilds (after a restart, removal or repartition).
@@ -97,13 +97,26 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
     LogScope ls(ev.neighbours);
     sort_by_cell(grid_, ps_, 0, ps_.n_owned);
   }
+  const bool refined = zones_.active(), reach = refined && settings_.halo == Settings::Halo::reach;
+  if (refined) {
+    // The owned particles' scales first: how far each one's ghost and mirror image must reach
+    // (halo.hpp, mirror_ghosts.hpp).
+    h_scale_.resize(ps_.n_owned);
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) h_scale_[i] = list_scale(i);
+    owned_scales_.build(grid_, ps_, ps_.n_owned, h_scale_.data());
+  }
   {
     LogScope ls(ev.halo);
-    halo_.exchange_ghosts(ps_, grid_, decomp_, &periodic_, list_radius);
+    halo_.exchange_ghosts(ps_, grid_, decomp_, &periodic_, list_radius, settings_.halo == Settings::Halo::reach,
+                          reach ? h_scale_.data() : nullptr, reach ? &owned_scales_ : nullptr);
   }
   {
     LogScope ls(ev.neighbours);
-    mirrors_.build(ps_, grid_, list_radius);
+    if (refined) {
+      h_scale_.resize(ps_.size());
+      for (std::size_t j = ps_.n_owned; j < ps_.size(); ++j) h_scale_[j] = list_scale(j);
+    }
+    mirrors_.build(ps_, grid_, list_radius, reach ? h_scale_.data() : nullptr, reach ? &owned_scales_ : nullptr);
     periodic_.build(ps_, grid_, list_radius);
     cells_.build(grid_, ps_);
     if (zones_.active()) {
@@ -126,6 +139,7 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   lists_valid_ = true;
   keep_reference_ = false;
   ++rebuilds_;
+  ghosts_held_ += static_cast<double>(ps_.n_ghost());
 }
 
 template <class Geo, class Kernel>

@@ -22,6 +22,7 @@ struct RunSummary {
   double chute_mean_velocity = 0.0;  // chute: the layer's mass-weighted mean velocity down the slope (m/s)
   std::int64_t rebalances = 0;
   double mean_neighbours = 0.0;        // material particles within the kernel support
+  double ghosts_per_rebuild = 0.0;     // ghosts and images held after a rebuild, all ranks, mean over rebuilds
   std::int64_t finer_than_zone = 0;    // refined material that has left its zone (stays fine)
   double peak_memory_per_particle = 0.0;  // bytes: max over ranks of peak RSS / particles held
   double marginal_memory_per_particle = 0.0;  // the same less the process's size before the scene

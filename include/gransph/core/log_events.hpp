@@ -15,6 +15,12 @@ const LogEvents& log_events();
 class LogScope {
  public:
   explicit LogScope(PetscLogEvent e) : e_(e) { PetscLogEventBegin(e_, 0, 0, 0, 0); }
+  /// An event that synchronises the ranks (a halo exchange): with -log_sync the time spent
+  /// waiting for the slowest rank is timed apart, by a barrier before the event begins.
+  LogScope(PetscLogEvent e, MPI_Comm comm) : e_(e) {
+    PetscLogEventSync(e_, comm);
+    PetscLogEventBegin(e_, 0, 0, 0, 0);
+  }
   ~LogScope() { PetscLogEventEnd(e_, 0, 0, 0, 0); }
   LogScope(const LogScope&) = delete;
   LogScope& operator=(const LogScope&) = delete;

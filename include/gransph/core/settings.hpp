@@ -202,6 +202,10 @@ struct Settings {
   bool write_output = true;
   double rebalance_threshold = 1.2;       // repartition when max/mean rank work exceeds this
   long rebalance_check_every = 50;        // steps
+  enum class Halo { reach, cells };       // ghosts as far as pairs reach | whole cells (for comparison)
+  Halo halo = Halo::reach;
+  enum class LoadModel { lists, kinds };  // work from list lengths | 12 per material, 1 per wall particle
+  LoadModel load_model = LoadModel::lists;
   std::string restart;                    // checkpoint file to continue from, "latest", or empty
   long checkpoint_every_steps = 0;        // 0: off
   double checkpoint_every_time = 0.0;     // s simulated; 0: off

@@ -67,6 +67,23 @@ struct CellGrid {
   }
 };
 
+/// Call f(nc) for each cell nc of the 3^D block around cell c (c itself included) that lies in
+/// the grid.
+template <int D, class F>
+void for_each_cell_around(const CellGrid<D>& grid, const std::array<int, D>& c, F&& f) {
+  for (int k = 0; k < (D == 2 ? 9 : 27); ++k) {
+    int rem = k;
+    bool inside = true;
+    std::array<int, D> nc{};
+    for (int d = 0; d < D; ++d) {
+      nc[d] = c[d] + rem % 3 - 1;
+      rem /= 3;
+      if (nc[d] < 0 || nc[d] >= grid.dims[d]) inside = false;
+    }
+    if (inside) f(nc);
+  }
+}
+
 /// Morton (Z-order) code of cell coordinates: sorting particles by it keeps spatial
 /// neighbours close in memory.
 template <int D>

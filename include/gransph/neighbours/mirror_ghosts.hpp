@@ -1,7 +1,7 @@
 #pragma once
 // Mirror ghosts across symmetry planes x_a = 0 (the axis of an axisymmetric model, the mirror
 // planes of a half or quarter 3D model). Every particle (owned or MPI ghost) within one list
-// radius of a plane gets a mirror image: position and vector components along the plane's
+// radius of a plane (in a refined run: within its reach, build below) gets a mirror image: position and vector components along the plane's
 // normal reflected, the shear stress components with one index along the normal negated. A
 // particle near two planes (a quarter model's corner) also gets its double mirror. Mirrors sit
 // after the MPI ghosts, sorted by cell and (encoded) id like them, and are refreshed from their
@@ -14,6 +14,7 @@
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/neighbours/cell_list.hpp"
+#include "gransph/neighbours/cell_scales.hpp"
 #include "gransph/particles/particle_set.hpp"
 
 namespace gransph {
@@ -26,22 +27,37 @@ class MirrorGhosts {
   const std::vector<int>& axes() const { return axes_; }
 
   /// Append mirrors of particles [0, size) within `radius` of a plane (by x_ref), then sort them.
-  void build(ParticleSet<D>& ps, const CellGrid<D>& grid, double radius) {
+  /// Refined runs (`scale` of every particle, `owned` the owned particles' largest per cell):
+  /// within radius × (s_k + S) / 2 of it, S the largest scale among the owned particles in
+  /// the cells around particle k's; no owned particle can pair with an image farther off (a
+  /// plane is a cell boundary, and only owned particles have lists).
+  void build(ParticleSet<D>& ps, const CellGrid<D>& grid, double radius, const double* scale = nullptr,
+             const CellScales<D>* owned = nullptr) {
     source_.clear();
     mask_.clear();
     first_ = ps.size();
     if (!active()) return;
     const std::size_t n = ps.size();
     const int combos = 1 << axes_.size();
-    for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t k = 0; k < n; ++k) {
+      bool near_any = false;
+      for (int a : axes_) near_any = near_any || (ps.x_ref[a][k] > 0.0 && ps.x_ref[a][k] < radius);
+      if (!near_any) continue;
+      double reach = radius;
+      if (scale) {
+        std::array<int, D> c;
+        for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][k]);
+        reach = radius * 0.5 * (scale[k] + owned->max_around(grid, c)) * (1.0 + 1e-9);
+      }
       for (int m = 1; m < combos; ++m) {
         bool near = true;
         for (std::size_t b = 0; b < axes_.size(); ++b)
-          if ((m >> b) & 1) near = near && ps.x_ref[axes_[b]][k] > 0.0 && ps.x_ref[axes_[b]][k] < radius;
+          if ((m >> b) & 1) near = near && ps.x_ref[axes_[b]][k] > 0.0 && ps.x_ref[axes_[b]][k] < reach;
         if (!near) continue;
         source_.push_back(k);
         mask_.push_back(axis_mask(m));
       }
+    }
     ps.resize(first_ + source_.size());
     for (std::size_t q = 0; q < source_.size(); ++q) copy_reflected(ps, source_[q], first_ + q, mask_[q]);
     const auto order = sort_by_cell(grid, ps, first_, ps.size());

@@ -1,16 +1,19 @@
 #pragma once
 // Assignment of background cells to ranks. Cells (not particles) are partitioned so that a
-// particle's owner follows from its position alone, and the halo is whole cells: a rank needs
-// the particles of every cell adjacent to a cell it owns.
+// particle's owner follows from its position alone, and a rank's ghosts come from the cells
+// adjacent to the cells it owns (only those particles that can pair with its own: halo.hpp).
 //
-// The graph given to METIS has one vertex per occupied cell, weighted by the work in it
-// (a material particle counts 12, a wall particle 1: the measured cost per particle and step of
-// the two material pair passes plus the stress update, against the one wall extrapolation
-// pass, from -log_view of inputs/column-pellets-3d.opts), and an edge to each of the 3^D - 1 face/edge/corner neighbours,
-// because those are exactly the cells whose particles interact. Unoccupied cells then take the
-// owner of an occupied neighbour by a breadth-first flood, so particles that move into empty
-// space always land in an owned cell. With multi-rate steps each sub-step's active set is
-// balanced on its own (balance_constraints below).
+// The graph given to METIS has one vertex per occupied cell, weighted by the work in it, and an
+// edge to each of the 3^D - 1 face/edge/corner neighbours, because those are exactly the cells
+// whose particles interact. A particle's work is its neighbour-list length (the pair passes' cost
+// is about the same per list entry for material and wall particles: 21 and 24 ns in the 3D
+// pellet column, from -log_view), plus a little for the per-particle updates, in units of 8
+// entries (particle_work below); before any lists exist a material particle counts 12 and a wall
+// particle 1 (those units in that column). Refined runs need the lists' lengths: a coarse
+// particle next to a finer zone lists many times the pairs of one in the bulk. Unoccupied cells
+// then take the owner of an occupied neighbour by a breadth-first flood, so particles that move
+// into empty space always land in an owned cell. With multi-rate steps each sub-step's active set
+// is balanced on its own (balance_constraints below).
 #include <mpi.h>
 
 #include <algorithm>
@@ -29,8 +32,10 @@ class Decomposition {
   /// (Re)partition from the current particles. With `keep_close`, new parts are renumbered to
   /// overlap the previous assignment as much as possible, so few particles move.
   /// Returns the number of particles (global) whose owner changes.
+  /// `work`: each owned particle's work (particle_work), or null before any lists exist.
   template <int D>
-  std::int64_t partition(const CellGrid<D>& grid, const ParticleSet<D>& ps, bool keep_close);
+  std::int64_t partition(const CellGrid<D>& grid, const ParticleSet<D>& ps, bool keep_close,
+                         const std::vector<int>* work = nullptr);
 
   int owner(std::int64_t cell) const { return owner_[static_cast<std::size_t>(cell)]; }
   const std::vector<int>& owners() const { return owner_; }
@@ -44,8 +49,13 @@ class Decomposition {
   std::vector<int> owner_;
 };
 
-/// Work of a particle in the load model above.
+/// Work of a particle in the load model above, before any neighbour lists exist.
 inline int particle_work(Kind k) { return k == Kind::Material ? 12 : 1; }
+/// Work of a particle whose list (the one the pair passes read) has `entries` entries.
+inline int particle_work(Kind k, std::uint32_t entries) {
+  const std::uint32_t own = k == Kind::Material ? 4 : 1;  // its own updates, in list entries
+  return static_cast<int>(std::max<std::uint32_t>(1, (entries + own + 4) / 8));
+}
 
 /// Multi-rate steps (time_bins.hpp): the sub-steps of a cycle synchronise the ranks, and the one
 /// whose lowest active bin is l updates the particles of bins >= l only. Each such set is a

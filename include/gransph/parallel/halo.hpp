@@ -1,14 +1,15 @@
 #pragma once
 // Moving particles between ranks: migration of owned particles to the owner of their cell, and
-// ghost copies of every particle within one cell of another rank's cells. Ghosts are rebuilt
-// each step (positions change); update_ghosts refreshes chosen fields of the current ghosts
-// between the phases of a step without rebuilding them.
+// ghost copies of every particle that can pair with one of another rank's (exchange_ghosts).
+// Ghosts are rebuilt at each neighbour-list rebuild; update_ghosts refreshes chosen fields of
+// the current ghosts between the phases of a step without rebuilding them.
 #include <mpi.h>
 
 #include <cstdint>
 #include <vector>
 
 #include "gransph/neighbours/cell_grid.hpp"
+#include "gransph/neighbours/cell_scales.hpp"
 #include "gransph/neighbours/periodic_images.hpp"
 #include "gransph/parallel/decomposition.hpp"
 #include "gransph/particles/particle_set.hpp"
@@ -23,11 +24,20 @@ class Halo {
   std::size_t migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp);
 
   /// Build ghosts: owned particles must be sorted (the send lists index them). Received
-  /// ghosts are appended and sorted by cell and global id. With periodic ends (`periodic`,
-  /// images within `radius` of an end) a particle near one end also goes to the ranks that own
-  /// the cells around its image at the other: they make the image themselves.
+  /// ghosts are appended and sorted by cell and global id. A particle goes to the owner of a
+  /// cell next to its own (`whole_cells`: always) when it lies within reach of that cell's box:
+  /// `radius` (the list radius) in a uniform run; with `scale` (each owned particle's scale, refined runs) and
+  /// `owned` (their largest per cell) radius × (s_i + S) / 2, S the largest scale among the
+  /// owner's particles in that cell (sent first, one record per occupied cell next to another
+  /// rank). Every particle that can be in
+  /// a neighbour list of one of the owner's particles (range radius × the pair's mean scale)
+  /// is then a ghost there, and the lists are those that whole cells of ghosts would give.
+  /// With periodic ends (`periodic`, images within `radius` of an end) a particle near one end
+  /// also goes to the ranks that own the cells around its image at the other: they make the
+  /// image themselves.
   void exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp,
-                       const PeriodicImages<D>* periodic = nullptr, double radius = 0.0);
+                       const PeriodicImages<D>* periodic, double radius, bool reach = true,
+                       const double* scale = nullptr, const CellScales<D>* owned = nullptr);
 
   /// Refresh the given per-particle fields of the ghosts from their owners.
   void update_ghosts(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields,
@@ -36,6 +46,9 @@ class Halo {
   std::size_t ghosts_sent() const { return send_index_.size(); }
 
  private:
+  void exchange_cell_scales(const CellGrid<D>& grid, const Decomposition& decomp, const CellScales<D>& owned);
+
+  CellScales<D> neighbour_scales_;          // largest scale in other ranks' cells next to mine
   std::vector<int> send_count_;             // particles to each rank
   std::vector<std::size_t> send_index_;     // owned indices, grouped by destination rank
   std::vector<int> recv_count_;             // ghosts from each rank

@@ -13,6 +13,7 @@
 #include "gransph/core/settings.hpp"
 #include "gransph/neighbours/cell_grid.hpp"
 #include "gransph/neighbours/cell_list.hpp"
+#include "gransph/neighbours/cell_scales.hpp"
 #include "gransph/neighbours/mirror_ghosts.hpp"
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/neighbours/periodic_images.hpp"
@@ -60,6 +61,11 @@ class Simulation {
   ParticleSet<D>& particles() { return ps_; }
   const Decomposition& decomposition() const { return decomp_; }
   const CellGrid<D>& grid() const { return grid_; }
+  /// The neighbour lists' radius at scale 1 (a pair's: times the mean of its two scales).
+  double list_radius() const { return Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin); }
+  /// Refined runs: every particle's scale (owned, ghosts, mirrors) as of the last rebuild;
+  /// empty in a uniform run.
+  const std::vector<double>& particle_scales() const { return h_scale_; }
   double time() const { return time_; }
   long step_count() const { return step_; }
   double last_dt() const { return dt_; }
@@ -125,6 +131,8 @@ class Simulation {
   long rebuild_count() const { return rebuilds_; }
   /// Number of pair-list compactions so far (each rebuild's included; 0 without a pair skin).
   long compaction_count() const { return compactions_; }
+  /// Ghosts (MPI ghosts, mirror and periodic images) this rank held after each rebuild, summed.
+  double ghosts_held_at_rebuilds() const { return ghosts_held_; }
   /// Mean number of particles within the kernel support of a material particle (collective).
   double mean_neighbours() const;
   /// Material particles finer than the zone they are in now: refined particles that have left
@@ -175,10 +183,15 @@ class Simulation {
     lists_valid_ = false;
     keep_reference_ = true;
   }
-  /// Measured load imbalance: max over ranks of work / mean work.
+  /// Measured load imbalance: max over ranks of work / mean work (the load model of
+  /// decomposition.hpp, from the pair lists' lengths once they exist).
   double imbalance() const;
   /// Repartition if the imbalance exceeds the threshold; returns particles moved (0: none).
   std::int64_t rebalance_if_needed();
+  /// Each owned particle's work in the load model (decomposition.hpp): from its pair list's
+  /// length while the lists are valid, else from its kind alone.
+  std::vector<int> particle_works() const;
+  bool lists_match_particles() const { return lists_valid_ && pair_lists().start.size() == ps_.n_owned + 1; }
   std::int64_t rebalance_count() const { return rebalances_; }
   /// Particles created by splits so far (rings split in two, refinement's daughters; all ranks).
   std::int64_t split_count() const { return split_count_; }
@@ -317,6 +330,7 @@ class Simulation {
   bool lists_valid_ = false, keep_reference_ = false;
   long rebuilds_ = 0;
   long compactions_ = 0;
+  double ghosts_held_ = 0.0;
   double outflow_level_ = -1e300;
   double outlet_level_ = -1e300;
   std::function<bool(const std::array<double, D>&)> outside_container_;
@@ -324,6 +338,7 @@ class Simulation {
   Geo geo_;
   RefinementZones<D> zones_;
   std::vector<double> h_scale_;  // refined runs: 2^-level of every particle (owned, ghosts, mirrors)
+  CellScales<D> owned_scales_;   // refined runs: the owned particles' largest scale in each cell
   double min_scale_ = 1.0;       // refined runs: the finest scale of any particle (all ranks)
   bool refinement_frozen_ = false;
   bool in_cycle_ = false;        // within a multi-rate cycle: rebuilds leave the splits for later
