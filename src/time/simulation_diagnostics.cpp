@@ -154,9 +154,8 @@ template <class Geo, class Kernel>
 std::int64_t Simulation<Geo, Kernel>::rebalance_if_needed() {
   // Lists made stale by a removal since the last rebuild: the check waits for valid ones, so
   // that one load model decides throughout the run.
-  if (decomp_.size() == 1 || (settings_.load_model == Settings::LoadModel::lists && rebuilds_ > 0 && !lists_match_particles()) ||
-      imbalance() <= settings_.rebalance_threshold)
-    return 0;
+  const bool stale = settings_.load_model == Settings::LoadModel::lists && rebuilds_ > 0 && !lists_match_particles();
+  if (decomp_.size() == 1 || stale || imbalance() <= settings_.rebalance_threshold) return 0;
   LogScope ls(log_events().rebalance);
   const std::vector<int> works = particle_works();
   ps_.resize(ps_.n_owned);

@@ -1,8 +1,9 @@
 #pragma once
 // Mirror ghosts across symmetry planes x_a = 0 (the axis of an axisymmetric model, the mirror
 // planes of a half or quarter 3D model). Every particle (owned or MPI ghost) within one list
-// radius of a plane (in a refined run: within its reach, build below) gets a mirror image: position and vector components along the plane's
-// normal reflected, the shear stress components with one index along the normal negated. A
+// radius of a plane (in a refined run: within its reach, build below) gets a mirror image:
+// position and vector components along the plane's normal reflected, the shear stress
+// components with one index along the normal negated. A
 // particle near two planes (a quarter model's corner) also gets its double mirror. Mirrors sit
 // after the MPI ghosts, sorted by cell and (encoded) id like them, and are refreshed from their
 // sources whenever the ghosts are.

@@ -25,16 +25,15 @@ class Halo {
 
   /// Build ghosts: owned particles must be sorted (the send lists index them). Received
   /// ghosts are appended and sorted by cell and global id. A particle goes to the owner of a
-  /// cell next to its own (`whole_cells`: always) when it lies within reach of that cell's box:
-  /// `radius` (the list radius) in a uniform run; with `scale` (each owned particle's scale, refined runs) and
-  /// `owned` (their largest per cell) radius × (s_i + S) / 2, S the largest scale among the
-  /// owner's particles in that cell (sent first, one record per occupied cell next to another
-  /// rank). Every particle that can be in
-  /// a neighbour list of one of the owner's particles (range radius × the pair's mean scale)
-  /// is then a ghost there, and the lists are those that whole cells of ghosts would give.
-  /// With periodic ends (`periodic`, images within `radius` of an end) a particle near one end
-  /// also goes to the ranks that own the cells around its image at the other: they make the
-  /// image themselves.
+  /// cell next to its own (with `reach` false: always, whole cells) when it lies within reach
+  /// of that cell's box: `radius` (the list radius) in a uniform run; with `scale` (each owned
+  /// particle's scale, refined runs) and `owned` (their largest per cell) radius × (s_i + S) / 2,
+  /// S the largest scale among the owner's particles in that cell (sent first, one record per
+  /// occupied cell next to another rank). Every particle that can be in a neighbour list of one
+  /// of the owner's particles (range radius × the pair's mean scale) is then a ghost there, and
+  /// the lists are those that whole cells of ghosts would give. With periodic ends (`periodic`,
+  /// images within `radius` of an end) a particle near one end also goes to the ranks that own
+  /// the cells around its image at the other: they make the image themselves.
   void exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp,
                        const PeriodicImages<D>* periodic, double radius, bool reach = true,
                        const double* scale = nullptr, const CellScales<D>* owned = nullptr);
