@@ -394,9 +394,10 @@ class RunDriver {
     const double work = sim_.material_particle_steps();
     out.particle_steps_per_core_second = out.wall_seconds > 0.0 ? work / (out.wall_seconds * size_) : 0.0;
     out.mean_neighbours = sim_.mean_neighbours();
-    double ghosts[2] = {sim_.ghosts_held_at_rebuilds(), static_cast<double>(sim_.rebuild_count())};
-    MPI_Allreduce(MPI_IN_PLACE, ghosts, 1, MPI_DOUBLE, MPI_SUM, comm_);
-    out.ghosts_per_rebuild = ghosts[1] > 0.0 ? ghosts[0] / ghosts[1] : 0.0;
+    // Every rank rebuilds at the same steps: the count is the same everywhere.
+    double ghosts = sim_.ghosts_held_at_rebuilds();
+    MPI_Allreduce(MPI_IN_PLACE, &ghosts, 1, MPI_DOUBLE, MPI_SUM, comm_);
+    out.ghosts_per_rebuild = sim_.rebuild_count() > 0 ? ghosts / static_cast<double>(sim_.rebuild_count()) : 0.0;
     out.finer_than_zone = sim_.material_finer_than_zone();
     measure_memory(out);
     if (silo_) out.silo = silo_->report(sim_);

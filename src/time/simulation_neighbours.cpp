@@ -116,16 +116,15 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
       h_scale_.resize(ps_.size());
       for (std::size_t j = ps_.n_owned; j < ps_.size(); ++j) h_scale_[j] = list_scale(j);
     }
+    const std::size_t scaled = ps_.size();  // the images are appended (and sorted) after these
     mirrors_.build(ps_, grid_, list_radius, reach ? h_scale_.data() : nullptr, reach ? &owned_scales_ : nullptr);
     periodic_.build(ps_, grid_, list_radius);
     cells_.build(grid_, ps_);
-    if (zones_.active()) {
+    if (refined) {
       h_scale_.resize(ps_.size());
+      for (std::size_t j = scaled; j < ps_.size(); ++j) h_scale_[j] = list_scale(j);
       min_scale_ = 1.0;
-      for (std::size_t j = 0; j < ps_.size(); ++j) {
-        h_scale_[j] = list_scale(j);
-        if (j < ps_.n_owned) min_scale_ = std::min(min_scale_, h_scale_[j]);
-      }
+      for (std::size_t i = 0; i < ps_.n_owned; ++i) min_scale_ = std::min(min_scale_, h_scale_[i]);
       MPI_Allreduce(MPI_IN_PLACE, &min_scale_, 1, MPI_DOUBLE, MPI_MIN, comm_);
       // Sub-cells about the finest particles' range (at most 4 per axis): the lists are the
       // same, found from fewer candidates (neighbour_list.hpp).
