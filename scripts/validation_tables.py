@@ -37,7 +37,8 @@ TABLES = {
     "modulus": (["compare_modulus.py"], ["compare_modulus"], "adaptive.md", 2),
     "pareto": (["pareto.py", "--out", "doc/figures/pareto.png", "--doc", "doc/performance.md"], ["pareto"],
                "performance.md", 60),
-    "edinburgh-axi": (["edinburgh_axi.py"], ["edinburgh_axi"], "silo.md", 60),
+    "edinburgh-axi": (["edinburgh_axi.py"], ["edinburgh_axi"], "silo.md", 30),
+    "edinburgh-axi-zones": (["edinburgh_axi_zones.py"], ["edinburgh_axi_zones"], "silo.md", 10),
     # Against a baseline binary: build the commit to compare with into build-baseline/ first.
     "bench": (["bench.py", "--baseline", "build-baseline", "--doc", "doc/performance.md"], ["bench"],
               "performance.md", 5),
