@@ -1,0 +1,88 @@
+#!/usr/bin/env python3
+"""The Edinburgh silo in 3D (inputs/edinburgh-3d.opts, the quarter with refinement zones): what
+a simulated second of its discharge costs. Runs the input on 2 ranks to --settle s (the outlet
+opens at 0.3 s) with a checkpoint, then from that checkpoint --flow s of the discharge in each
+configuration, alternately and --rounds times:
+  - neighbour lists with a skin of 0.15 of the support and no pair lists (the defaults);
+  - a skin of 0.3 with pair lists of skin 0.05 (the input's, as inputs/edinburgh-axi.opts').
+Reports the particles per level, the wall time of the flowing segment, its cost per simulated
+second, the whole discharge projected from it (the axisymmetric run's 325 s, doc/silo.md), the
+rebuilds and the discharged mass (which the two must share to within the rounding's spread).
+Prints the table and writes it into doc/silo.md between <!-- edinburgh_3d_cost:begin --> and
+<!-- edinburgh_3d_cost:end -->. Run it on an idle machine (about 15 minutes with the defaults).
+
+  python3 scripts/edinburgh_3d_cost.py [--binary build/gransph] [--rounds 1] [--settle 0.35] [--flow 0.5]
+"""
+import argparse
+import glob
+import os
+import re
+import statistics
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, os.path.dirname(__file__))
+from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
+import run_output  # noqa: E402
+
+DISCHARGE_S = 325.0  # simulated seconds the axisymmetric input took to empty (doc/silo.md)
+CONFIGS = [("neighbour skin 0.15, no pair lists (the defaults)",
+            ["-neighbour_skin", "0.15", "-neighbour_pair_skin", "0"]),
+           ("neighbour skin 0.3, pair skin 0.05 (the input)", [])]
+
+
+def run(binary, opts):
+    cmd = ["mpiexec", "-n", "2", binary, "-options_file", os.path.join(ROOT, "inputs", "edinburgh-3d.opts"),
+           "-checkpoint_every_wall_minutes", "0", "-silo_particles_interval", "0"] + opts
+    out = subprocess.run(cmd, env=mpi_env(), capture_output=True, text=True)
+    if out.returncode != 0:
+        sys.exit("run failed: " + " ".join(cmd) + "\n" + out.stdout[-2000:] + out.stderr[-2000:])
+    return out.stdout
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
+    ap.add_argument("--rounds", type=int, default=1)
+    ap.add_argument("--settle", type=float, default=0.35, help="simulated s before the measured segment")
+    ap.add_argument("--flow", type=float, default=0.5, help="simulated s of the measured segment")
+    ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "silo.md"))
+    a = ap.parse_args()
+    with tempfile.TemporaryDirectory() as work:
+        start = os.path.join(work, "settle")
+        log = run(a.binary, ["-time_end", str(a.settle), "-output_dir", start])
+        levels = re.search(r"material particles per level ([0-9 /]+), walls ([0-9 /]+)", log)
+        checkpoint = sorted(glob.glob(os.path.join(start, "checkpoint_*.h5")))[-1]
+        s0 = run_output.summary(start)
+        print("settled to t = %s s in %s s" % (s0["simulated_time_s"], s0["wall_seconds"]), flush=True)
+        results = {label: [] for label, _ in CONFIGS}
+        for k in range(a.rounds):
+            for n, (label, opts) in enumerate(CONFIGS):
+                out_dir = os.path.join(work, "c%d-r%d" % (n, k))
+                run(a.binary, opts + ["-restart", checkpoint, "-time_end", str(a.settle + a.flow),
+                                      "-checkpoint_at_end", "0", "-output_dir", out_dir])
+                s = run_output.summary(out_dir)
+                results[label].append(s)
+                print("%s, round %d: %s s" % (label, k + 1, s["wall_seconds"]), flush=True)
+    first = statistics.median(float(s["wall_seconds"]) for s in results[CONFIGS[0][0]])
+    rows = ["| configuration | wall time of t = %g to %g s, %d round(s) (s) | wall per simulated second | "
+            "speed against the first row | the discharge (%g s) projected on 2 cores | neighbour rebuilds | "
+            "discharged by t = %g s (kg) |" % (a.settle, a.settle + a.flow, a.rounds, DISCHARGE_S, a.settle + a.flow),
+            "|---|---|---|---|---|---|---|"]
+    for label, _ in CONFIGS:
+        walls = [float(s["wall_seconds"]) for s in results[label]]
+        per_second = statistics.median(walls) / a.flow
+        rows.append("| %s | %s | %.0f s | %.2f | %.0f h (%.0f core-hours) | %s | %s |" % (
+            label, ", ".join("%.0f" % w for w in walls), per_second, first / statistics.median(walls),
+            per_second * DISCHARGE_S / 3600, 2 * per_second * DISCHARGE_S / 3600,
+            results[label][0]["neighbour_rebuilds"], results[label][0]["discharged_mass_kg"]))
+    head = ("Quarter model, 2 ranks; material particles per level at the start %s, walls %s.\n\n" % (
+        levels.group(1).strip(), levels.group(2).strip()) if levels else "")
+    table = head + "\n".join(rows) + "\n"
+    print(table)
+    write_tables(a.doc, "edinburgh_3d_cost", table)
+
+
+if __name__ == "__main__":
+    main()
