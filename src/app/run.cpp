@@ -307,9 +307,9 @@ class RunDriver {
     });
   }
   void rebalance(long n) {
-    const double imb = sim_.imbalance();
+    double imb = 0.0;  // measured by the check itself: the lists are walked once
     const auto before = sim_.rebalance_count();
-    const std::int64_t moved = sim_.rebalance_if_needed();
+    const std::int64_t moved = sim_.rebalance_if_needed(&imb);
     if (sim_.rebalance_count() != before)
       PetscPrintf(comm_, "  rebalance at step %ld: imbalance %.3f > %.3f, %lld particles moved\n", n, imb,
                   s_.rebalance_threshold, static_cast<long long>(moved));

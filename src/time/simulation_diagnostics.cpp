@@ -151,11 +151,14 @@ std::vector<int> Simulation<Geo, Kernel>::particle_works() const {
 }
 
 template <class Geo, class Kernel>
-std::int64_t Simulation<Geo, Kernel>::rebalance_if_needed() {
+std::int64_t Simulation<Geo, Kernel>::rebalance_if_needed(double* measured) {
   // Lists made stale by a removal since the last rebuild: the check waits for valid ones, so
   // that one load model decides throughout the run.
   const bool stale = settings_.load_model == Settings::LoadModel::lists && rebuilds_ > 0 && !lists_match_particles();
-  if (decomp_.size() == 1 || stale || imbalance() <= settings_.rebalance_threshold) return 0;
+  if (decomp_.size() == 1 || stale) return 0;
+  const double found = imbalance();
+  if (measured != nullptr) *measured = found;
+  if (found <= settings_.rebalance_threshold) return 0;
   LogScope ls(log_events().rebalance);
   const std::vector<int> works = particle_works();
   ps_.resize(ps_.n_owned);

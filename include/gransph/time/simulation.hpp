@@ -187,7 +187,9 @@ class Simulation {
   /// decomposition.hpp, from the pair lists' lengths once they exist).
   double imbalance() const;
   /// Repartition if the imbalance exceeds the threshold; returns particles moved (0: none).
-  std::int64_t rebalance_if_needed();
+  /// `measured`, if given, receives the imbalance the check found (left as it is when the check
+  /// did not measure: one rank, or lists made stale by a removal).
+  std::int64_t rebalance_if_needed(double* measured = nullptr);
   /// Each owned particle's work in the load model (decomposition.hpp): from its pair list's
   /// length while the lists are valid, else from its kind alone.
   std::vector<int> particle_works() const;
