@@ -18,12 +18,11 @@ import glob
 import os
 import re
 import statistics
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
+from compare_laws import ROOT, mpi_env, write_tables, run as run_two_ranks  # noqa: E402
 import run_output  # noqa: E402
 
 DISCHARGE_S = 325.0  # simulated seconds the axisymmetric input took to empty (doc/silo.md)
@@ -33,12 +32,9 @@ CONFIGS = [("neighbour skin 0.15, no pair lists (the defaults)",
 
 
 def run(binary, opts):
-    cmd = ["mpiexec", "-n", "2", binary, "-options_file", os.path.join(ROOT, "inputs", "edinburgh-3d.opts"),
-           "-checkpoint_every_wall_minutes", "0", "-silo_particles_interval", "0"] + opts
-    out = subprocess.run(cmd, env=mpi_env(), capture_output=True, text=True)
-    if out.returncode != 0:
-        sys.exit("run failed: " + " ".join(cmd) + "\n" + out.stdout[-2000:] + out.stderr[-2000:])
-    return out.stdout
+    return run_two_ranks(binary, ["-options_file", os.path.join(ROOT, "inputs", "edinburgh-3d.opts"),
+                                  "-checkpoint_every_wall_minutes", "0", "-silo_particles_interval", "0"] + opts,
+                         mpi_env())
 
 
 def main():

@@ -18,12 +18,11 @@ import argparse
 import os
 import re
 import statistics
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
+from compare_laws import ROOT, mpi_env, write_tables, run as run_two_ranks  # noqa: E402
 import run_output  # noqa: E402
 
 CONFIGS = [("finest zone within 1.5 outlet widths, default removal depth (0.86 m)",
@@ -34,13 +33,11 @@ CONFIGS = [("finest zone within 1.5 outlet widths, default removal depth (0.86 m
 
 
 def run(binary, opts, out_dir, end):
-    cmd = ["mpiexec", "-n", "2", binary, "-options_file", os.path.join(ROOT, "inputs", "edinburgh-axi.opts"),
-           "-time_end", str(end), "-checkpoint_every_wall_minutes", "0", "-checkpoint_at_end", "0",
-           "-silo_particles_interval", "0", "-output_dir", out_dir] + opts
-    out = subprocess.run(cmd, env=mpi_env(), capture_output=True, text=True)
-    if out.returncode != 0:
-        sys.exit("run failed: " + " ".join(cmd) + "\n" + out.stdout[-2000:] + out.stderr[-2000:])
-    levels = re.search(r"material particles per level ([0-9 /]+), walls", out.stdout)
+    stdout = run_two_ranks(binary, ["-options_file", os.path.join(ROOT, "inputs", "edinburgh-axi.opts"),
+                                    "-time_end", str(end), "-checkpoint_every_wall_minutes", "0",
+                                    "-checkpoint_at_end", "0", "-silo_particles_interval", "0",
+                                    "-output_dir", out_dir] + opts, mpi_env())
+    levels = re.search(r"material particles per level ([0-9 /]+), walls", stdout)
     return run_output.summary(out_dir), levels.group(1).strip() if levels else "?"
 
 
