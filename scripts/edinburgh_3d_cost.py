@@ -5,13 +5,16 @@ opens at 0.3 s) with a checkpoint, then from that checkpoint --flow s of the dis
 configuration, alternately and --rounds times:
   - neighbour lists with a skin of 0.15 of the support and no pair lists (the defaults);
   - a skin of 0.3 with pair lists of skin 0.05 (the input's, as inputs/edinburgh-axi.opts').
+With --baseline BINARY the input's configuration also runs on that binary (an earlier build),
+alternating with the others, as a third row.
 Reports the particles per level, the wall time of the flowing segment, its cost per simulated
 second, the whole discharge projected from it (the axisymmetric run's 325 s, doc/silo.md), the
 rebuilds and the discharged mass (which the two must share to within the rounding's spread).
 Prints the table and writes it into doc/silo.md between <!-- edinburgh_3d_cost:begin --> and
 <!-- edinburgh_3d_cost:end -->. Run it on an idle machine (about 15 minutes with the defaults).
 
-  python3 scripts/edinburgh_3d_cost.py [--binary build/gransph] [--rounds 1] [--settle 0.35] [--flow 0.5]
+  python3 scripts/edinburgh_3d_cost.py [--binary build/gransph] [--baseline BINARY [--baseline-name N]] [--rounds 1] [--settle 0.35]
+                                       [--flow 0.5]
 """
 import argparse
 import glob
@@ -40,6 +43,8 @@ def run(binary, opts):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
+    ap.add_argument("--baseline", help="an earlier build's gransph, run on the input's configuration too")
+    ap.add_argument("--baseline-name", help="what the table calls the baseline (a commit); default its path")
     ap.add_argument("--rounds", type=int, default=1)
     ap.add_argument("--settle", type=float, default=0.35, help="simulated s before the measured segment")
     ap.add_argument("--flow", type=float, default=0.5, help="simulated s of the measured segment")
@@ -52,12 +57,16 @@ def main():
         checkpoint = sorted(glob.glob(os.path.join(start, "checkpoint_*.h5")))[-1]
         s0 = run_output.summary(start)
         print("settled to t = %s s in %s s" % (s0["simulated_time_s"], s0["wall_seconds"]), flush=True)
-        results = {label: [] for label, _ in CONFIGS}
+        configs = [(label, opts, a.binary) for label, opts in CONFIGS]
+        if a.baseline:
+            configs.append(("%s, baseline binary (%s)" % (CONFIGS[-1][0], a.baseline_name or a.baseline),
+                            CONFIGS[-1][1], a.baseline))
+        results = {label: [] for label, _, _ in configs}
         for k in range(a.rounds):
-            for n, (label, opts) in enumerate(CONFIGS):
+            for n, (label, opts, binary) in enumerate(configs):
                 out_dir = os.path.join(work, "c%d-r%d" % (n, k))
-                run(a.binary, opts + ["-restart", checkpoint, "-time_end", str(a.settle + a.flow),
-                                      "-checkpoint_at_end", "0", "-output_dir", out_dir])
+                run(binary, opts + ["-restart", checkpoint, "-time_end", str(a.settle + a.flow),
+                                    "-checkpoint_at_end", "0", "-output_dir", out_dir])
                 s = run_output.summary(out_dir)
                 results[label].append(s)
                 print("%s, round %d: %s s" % (label, k + 1, s["wall_seconds"]), flush=True)
@@ -66,7 +75,7 @@ def main():
             "speed against the first row | the discharge (%g s) projected on 2 cores | neighbour rebuilds | "
             "discharged by t = %g s (kg) |" % (a.settle, a.settle + a.flow, a.rounds, DISCHARGE_S, a.settle + a.flow),
             "|---|---|---|---|---|---|---|"]
-    for label, _ in CONFIGS:
+    for label, _, _ in configs:
         walls = [float(s["wall_seconds"]) for s in results[label]]
         per_second = statistics.median(walls) / a.flow
         rows.append("| %s | %s | %.0f s | %.2f | %.0f h (%.0f core-hours) | %s | %s |" % (

@@ -72,13 +72,18 @@ TEST(Neighbours, CellListEqualsBruteForce3D) { check_against_brute_force<3>(2); 
 // Refined runs search sub-cells (CellList::index_sub_cells) and must find the very lists of the
 // plain scan, in the same order (the sums over neighbours depend on it), and exactly the pairs
 // within the mean of their scales times the radius. Scales 1, 1/2 and 1/4 in bands, walls
-// among the material, and particles beyond the grid (clamped into its edge cells).
+// among the material, and particles beyond the grid (clamped into its edge cells). With
+// `sorted_by_sub_cell` the particles are ordered by sub-cell within their cell, as a refined
+// run orders them (each cell's groups then come in index order); without, by global id within
+// the cell, and the search puts each cell's finds back in order itself.
 template <int D>
-void check_sub_cell_lists(unsigned seed) {
+void check_sub_cell_lists(unsigned seed, bool sorted_by_sub_cell) {
   std::mt19937 rng(seed);
   ParticleSet<D> ps;
   const double radius = 0.2;
-  const CellGrid<D> grid = scattered_particles<D>(rng, 3000, -0.05, 1.05, true, radius, ps);
+  CellGrid<D> grid = scattered_particles<D>(rng, 3000, -0.05, 1.05, true, radius, ps);
+  grid.sub_divisions = 4;
+  if (sorted_by_sub_cell) sort_by_cell(grid, ps, 0, ps.size());
   std::vector<double> scale(ps.size());
   for (std::size_t i = 0; i < ps.size(); ++i) scale[i] = ps.x[0][i] < 0.3 ? 0.25 : ps.x[0][i] < 0.6 ? 0.5 : 1.0;
   CellList<D> cells;
@@ -86,7 +91,7 @@ void check_sub_cell_lists(unsigned seed) {
   NeighbourList plain, sub;
   build_neighbour_list(ps, cells, radius, plain, scale.data());
   ASSERT_FALSE(cells.has_sub_cells());
-  cells.index_sub_cells(grid, ps, scale.data(), 4);
+  cells.index_sub_cells(grid, ps, scale.data());
   ASSERT_TRUE(cells.has_sub_cells());
   build_neighbour_list(ps, cells, radius, sub, scale.data());
   ASSERT_EQ(sub.start, plain.start);
@@ -108,8 +113,43 @@ void check_sub_cell_lists(unsigned seed) {
   EXPECT_GT(pairs, ps.size());  // the check saw pairs, not empty lists
 }
 
-TEST(Neighbours, SubCellListsEqualThePlainScan2D) { check_sub_cell_lists<2>(4); }
-TEST(Neighbours, SubCellListsEqualThePlainScan3D) { check_sub_cell_lists<3>(5); }
+TEST(Neighbours, SubCellListsEqualThePlainScan2D) {
+  check_sub_cell_lists<2>(4, true);
+  check_sub_cell_lists<2>(4, false);
+}
+TEST(Neighbours, SubCellListsEqualThePlainScan3D) {
+  check_sub_cell_lists<3>(5, true);
+  check_sub_cell_lists<3>(5, false);
+}
+
+// Sorted on a grid with sub-cells, each cell's particles are grouped by sub-cell, each group in
+// global-id order; the cells themselves stay contiguous, in Morton order.
+TEST(Neighbours, SortByCellGroupsSubCells3D) {
+  std::mt19937 rng(6);
+  ParticleSet<3> ps;
+  CellGrid<3> grid = scattered_particles<3>(rng, 2000, 0.0, 1.0, false, 0.2, ps);
+  grid.sub_divisions = 4;
+  sort_by_cell(grid, ps, 0, ps.size());
+  std::set<std::int64_t> cells_seen;
+  std::int64_t last_cell = -1, last_gid = -1;
+  int last_sub = -1;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    std::array<int, 3> c;
+    std::array<double, 3> p;
+    for (int d = 0; d < 3; ++d) p[d] = ps.x_ref[d][i], c[d] = grid.coord(d, p[d]);
+    const std::int64_t cell = grid.key(c);
+    const int sub = grid.sub_cell(c, p);
+    if (cell != last_cell) {
+      ASSERT_TRUE(cells_seen.insert(cell).second) << "cell " << cell << " is split";
+    } else {
+      ASSERT_GE(sub, last_sub) << "particle " << ps.gid[i];
+      if (sub == last_sub) {
+        ASSERT_GT(ps.gid[i], last_gid);
+      }
+    }
+    last_cell = cell, last_sub = sub, last_gid = ps.gid[i];
+  }
+}
 
 namespace {
 

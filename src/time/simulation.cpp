@@ -58,6 +58,9 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
       stress_update_(settings),
       pair_forces_(settings),
       integrator_(settings.gravity_normal(), settings.gravity_along_slope()) {
+  // Refined runs: each cell split into sub-cells about the finest level's list range (at most 4
+  // per axis), and the particles ordered by sub-cell within a cell (cell_list.hpp).
+  if (zones_.active()) grid_.sub_divisions = std::clamp(1 << zones_.levels(), 1, 4);
   mirrors_ = MirrorGhosts<D>(mirror_axes(settings));
   periodic_ = PeriodicImages<D>(scene_periodicity<D>(settings));
   // Images of images are not made: a period must hold two list radii (validate() says so first).

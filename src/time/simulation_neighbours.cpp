@@ -126,9 +126,9 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
       min_scale_ = 1.0;
       for (std::size_t i = 0; i < ps_.n_owned; ++i) min_scale_ = std::min(min_scale_, h_scale_[i]);
       MPI_Allreduce(MPI_IN_PLACE, &min_scale_, 1, MPI_DOUBLE, MPI_MIN, comm_);
-      // Sub-cells about the finest particles' range (at most 4 per axis): the lists are the
-      // same, found from fewer candidates (neighbour_list.hpp).
-      cells_.index_sub_cells(grid_, ps_, h_scale_.data(), std::clamp(static_cast<int>(1.0 / min_scale_), 1, 4));
+      // Sub-cells about the finest level's range (grid_.sub_divisions): the lists are the same,
+      // found from fewer candidates (neighbour_list.hpp).
+      cells_.index_sub_cells(grid_, ps_, h_scale_.data());
     }
     build_neighbour_list(ps_, cells_, list_radius, neighbours_, scales());
   }

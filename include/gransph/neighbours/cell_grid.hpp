@@ -16,6 +16,9 @@ struct CellGrid {
   std::array<double, D> edge{};  // cell edge along each axis (all equal but along a periodic axis)
   std::array<double, D> inv_edge{};
   double cell_size = 0.0;        // the shortest edge: at least the list radius
+  // Refined runs: sub-cells per axis of each cell (CellList::index_sub_cells). Particles are
+  // ordered by sub-cell within their cell (sort_by_cell), so a sub-cell's particles are one run.
+  int sub_divisions = 1;
 
   CellGrid() = default;
   CellGrid(const std::array<double, D>& lo, const std::array<double, D>& hi, double min_cell) {
@@ -51,6 +54,20 @@ struct CellGrid {
   int coord(int d, double p) const {
     const int c = static_cast<int>(std::floor((p - origin[d]) * inv_edge[d]));
     return std::clamp(c, 0, dims[d] - 1);
+  }
+  /// Sub-cell coordinate (of sub_divisions) of position p along axis d within the cell of
+  /// coordinate c, clamped into the cell: monotone in p, so a box's two ends bound every particle
+  /// inside it (and a particle that coord() clamped into an edge cell lands in its edge sub-cell).
+  int sub_coord(int d, int c, double p) const {
+    const double cell_lo = origin[d] + c * edge[d];
+    const double q = std::floor((p - cell_lo) * (sub_divisions * inv_edge[d]));
+    return q < 0.0 ? 0 : q > sub_divisions - 1 ? sub_divisions - 1 : static_cast<int>(q);
+  }
+  /// The sub-cell of position p within its cell c (c = coord() along each axis).
+  int sub_cell(const std::array<int, D>& c, const std::array<double, D>& p) const {
+    int sub = 0;
+    for (int d = D - 1; d >= 0; --d) sub = sub * sub_divisions + sub_coord(d, c[d], p[d]);
+    return sub;
   }
   std::int64_t key(const std::array<int, D>& c) const {
     std::int64_t k = c[D - 1];

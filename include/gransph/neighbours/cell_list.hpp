@@ -1,13 +1,16 @@
 #pragma once
 // Cell list over a rank's particles (owned and ghosts), by their reference positions x_ref
 // (all neighbour structure follows x_ref; see neighbour_list.hpp). Particles must be sorted so that each
-// cell's particles are contiguous and in global-id order; a neighbour loop then visits
-// candidate cells in a fixed order and, within a cell, particles by global id. The sum over
-// neighbours is therefore the same sequence of additions whichever rank owns a particle.
+// cell's particles are contiguous and in global-id order (in refined runs: by sub-cell, then
+// global id); a neighbour loop then visits candidate cells in a fixed order and, within a cell,
+// particles in that order. The sum over neighbours is therefore the same sequence of additions
+// whichever rank owns a particle.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -91,28 +94,44 @@ class CellList {
   }
 
   /// Refined runs: a fine particle's range is a fraction of a cell, yet it would test all 3^D
-  /// cells around it. This splits each cell into k^D sub-cells (its particles grouped by
-  /// sub-cell, each group in index order) and keeps each cell's largest smoothing-length scale,
-  /// so a search can skip the sub-cells out of its reach. k = 1 drops the index.
-  void index_sub_cells(const CellGrid<D>& grid, const ParticleSet<D>& ps, const double* scale, int k) {
+  /// cells around it. This splits each cell into k^D sub-cells, k = grid.sub_divisions (its
+  /// particles grouped by sub-cell, each group in index order), and keeps each cell's and
+  /// sub-cell's extreme smoothing-length scales and each sub-cell's bounding box, so a search
+  /// can skip the sub-cells out of its reach. k = 1 drops the index. `grid` must outlive it.
+  void index_sub_cells(const CellGrid<D>& grid, const ParticleSet<D>& ps, const double* scale) {
+    const int k = grid.sub_divisions;
     sub_k_ = k;
     if (k <= 1) return;
+    grid_ = &grid;
     int kd = 1;
     for (int d = 0; d < D; ++d) kd *= k;
     const std::size_t cells = begin_.size(), n = cell_.size() / D;
-    grid_origin_ = grid.origin;
-    for (int d = 0; d < D; ++d) grid_edge_[d] = grid.edge[d], inv_sub_edge_[d] = k * grid.inv_edge[d];
     cell_max_scale_.assign(cells, 0.0);
+    cell_min_scale_.assign(cells, std::numeric_limits<double>::infinity());
     sub_begin_.assign(cells * kd, 0);
     sub_end_.assign(cells * kd, 0);
     sub_of_.resize(n);
+    sub_max_scale_.assign(cells * kd, 0.0);
+    sub_lo_.assign(cells * kd * D, std::numeric_limits<double>::infinity());
+    sub_hi_.assign(cells * kd * D, -std::numeric_limits<double>::infinity());
+    groups_in_order_ = true;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t w = window_index(&cell_[i * D]);
-      int sub = 0;
-      for (int d = D - 1; d >= 0; --d) sub = sub * k + sub_coord(d, cell_[i * D + d], ps.x_ref[d][i]);
-      sub_of_[i] = static_cast<std::uint32_t>(w * kd + sub);
-      ++sub_end_[sub_of_[i]];  // a count for now
+      std::array<int, D> cc;
+      std::array<double, D> p;
+      for (int d = 0; d < D; ++d) cc[d] = cell_[i * D + d], p[d] = ps.x_ref[d][i];
+      const std::size_t c = w * kd + grid.sub_cell(cc, p);
+      // Sorted by sub-cell within each cell (sort_by_cell): the groups follow in index order.
+      if (i > 0 && c < sub_of_[i - 1] && window_index(&cell_[(i - 1) * D]) == w) groups_in_order_ = false;
+      sub_of_[i] = static_cast<std::uint32_t>(c);
+      ++sub_end_[c];  // a count for now
       cell_max_scale_[w] = std::max(cell_max_scale_[w], scale[i]);
+      cell_min_scale_[w] = std::min(cell_min_scale_[w], scale[i]);
+      sub_max_scale_[c] = std::max(sub_max_scale_[c], scale[i]);
+      for (int d = 0; d < D; ++d) {
+        sub_lo_[c * D + d] = std::min(sub_lo_[c * D + d], ps.x_ref[d][i]);
+        sub_hi_[c * D + d] = std::max(sub_hi_[c * D + d], ps.x_ref[d][i]);
+      }
     }
     for (std::size_t w = 0; w < cells; ++w) {
       std::uint32_t at = begin_[w];
@@ -130,8 +149,13 @@ class CellList {
 
   /// With sub-cells: for each of the 3^D cells around particle i, in the order of
   /// for_each_candidate, call f(j) for the particles of the sub-cells that meet the box
-  /// x ± reach(largest scale in the cell) (in no particular order within the cell), then
-  /// cell_done(). Every particle within that distance of x along every axis is visited.
+  /// x ± reach(largest scale in the cell) and whose particles' bounding box comes within
+  /// reach(largest scale in the sub-cell) of x, then cell_done(in_order). Every particle j
+  /// within reach(scale of j) of x is visited: next to a level's edge a fine particle skips the
+  /// sub-cells of fine particles beyond its reach, though a coarse one shares their cell. The
+  /// particles come in index order (in_order true) where the particles are sorted by sub-cell
+  /// within their cell (sort_by_cell on a grid with these sub-cells), or where the box holds the
+  /// whole cell even at the cell's smallest scale (the cell is then visited as one run).
   template <class Reach, class F, class CellDone>
   void for_each_candidate_near(std::size_t i, const double* x, Reach&& reach, F&& f, CellDone&& cell_done) const {
     int kd = 1;
@@ -143,11 +167,40 @@ class CellList {
       for (int d = 0; d < D; ++d) {
         cw[d] = static_cast<int>(rest % ext_[d]) + lo_[d];
         rest /= ext_[d];
-        lo[d] = sub_coord(d, cw[d], x[d] - r);
-        hi[d] = sub_coord(d, cw[d], x[d] + r);
+        lo[d] = grid_->sub_coord(d, cw[d], x[d] - r);
+        hi[d] = grid_->sub_coord(d, cw[d], x[d] + r);
       }
+      // The box holds the whole cell even at the cell's finest scale: no sub-cell could be
+      // skipped, so the cell's particles are taken as one run, in index order.
+      bool whole = true;
+      for (int d = 0; d < D; ++d) whole = whole && lo[d] == 0 && hi[d] == sub_k_ - 1;
+      if (whole) {
+        const double r_min = reach(cell_min_scale_[w]);
+        for (int d = 0; d < D; ++d)
+          whole = whole && grid_->sub_coord(d, cw[d], x[d] - r_min) == 0 &&
+                  grid_->sub_coord(d, cw[d], x[d] + r_min) == sub_k_ - 1;
+      }
+      if (whole) {
+        for (std::uint32_t j = begin_[w]; j < end_[w]; ++j) f(j);
+        cell_done(true);
+        return;
+      }
+      const bool mixed = cell_min_scale_[w] < cell_max_scale_[w];
       auto group = [&](int sub) {
         const std::size_t c = w * kd + sub;
+        if (!mixed) {
+          for (std::uint32_t q = sub_begin_[c]; q < sub_end_[c]; ++q) f(sub_index_[q]);
+          return;
+        }
+        if (sub_begin_[c] == sub_end_[c]) return;
+        double gap2 = 0.0;
+        for (int d = 0; d < D; ++d) {
+          const double below = sub_lo_[c * D + d] - x[d], above = x[d] - sub_hi_[c * D + d];
+          const double gap = below > 0.0 ? below : above > 0.0 ? above : 0.0;
+          gap2 += gap * gap;
+        }
+        const double r_sub = reach(sub_max_scale_[c]);
+        if (gap2 > r_sub * r_sub) return;
         for (std::uint32_t q = sub_begin_[c]; q < sub_end_[c]; ++q) f(sub_index_[q]);
       };
       if constexpr (D == 2) {
@@ -158,7 +211,7 @@ class CellList {
           for (int b = lo[1]; b <= hi[1]; ++b)
             for (int a = lo[0]; a <= hi[0]; ++a) group((c * sub_k_ + b) * sub_k_ + a);
       }
-      cell_done();
+      cell_done(groups_in_order_);
     });
   }
 
@@ -167,7 +220,8 @@ class CellList {
     return cell_.capacity() * sizeof(int) + (begin_.capacity() + end_.capacity()) * sizeof(std::uint32_t) +
            (sub_begin_.capacity() + sub_end_.capacity() + sub_of_.capacity() + sub_index_.capacity()) *
                sizeof(std::uint32_t) +
-           cell_max_scale_.capacity() * sizeof(double);
+           (cell_max_scale_.capacity() + cell_min_scale_.capacity() + sub_max_scale_.capacity() + sub_lo_.capacity() + sub_hi_.capacity()) *
+               sizeof(double);
   }
 
  private:
@@ -176,36 +230,31 @@ class CellList {
     for (int d = D - 2; d >= 0; --d) w = w * ext_[d] + (c[d] - lo_[d]);
     return w;
   }
-  /// Sub-cell coordinate of position p along axis d within the cell of coordinate c, clamped
-  /// into the cell: monotone in p, so a box's two ends bound every particle inside it (and a
-  /// particle that grid.coord clamped into an edge cell lands in its edge sub-cell).
-  int sub_coord(int d, int c, double p) const {
-    const double cell_lo = grid_origin_[d] + c * grid_edge_[d];
-    const double q = std::floor((p - cell_lo) * inv_sub_edge_[d]);
-    return q < 0.0 ? 0 : q > sub_k_ - 1 ? sub_k_ - 1 : static_cast<int>(q);
-  }
-
   std::vector<int> cell_;
   std::array<int, D> lo_{}, hi_{}, ext_{};
   std::vector<std::uint32_t> begin_, end_;
-  // Sub-cells (index_sub_cells): the cells' largest scales, each (cell, sub-cell)'s range in
-  // sub_index_, and each particle's (cell, sub-cell).
+  // Sub-cells (index_sub_cells): the cells' and sub-cells' largest scales, each sub-cell's
+  // bounding box of reference positions (lo, hi: D per sub-cell), each (cell, sub-cell)'s range
+  // in sub_index_, and each particle's (cell, sub-cell).
   int sub_k_ = 1;
-  std::array<double, D> grid_origin_{}, grid_edge_{}, inv_sub_edge_{};
-  std::vector<double> cell_max_scale_;
+  bool groups_in_order_ = false;  // the groups of a cell follow in index order (see index_sub_cells)
+  const CellGrid<D>* grid_ = nullptr;
+  std::vector<double> cell_max_scale_, cell_min_scale_, sub_max_scale_, sub_lo_, sub_hi_;
   std::vector<std::uint32_t> sub_begin_, sub_end_, sub_of_, sub_index_;
 };
 
-/// Sort particles [first, last) by (Morton code of the cell of x_ref, global id). Returns the order
+/// Sort particles [first, last) by (Morton code of the cell of x_ref, sub-cell within it where the
+/// grid has sub-cells, global id). Returns the order
 /// applied: new slot k holds the particle that was at first + order[k].
 template <int D>
 std::vector<std::size_t> sort_by_cell(const CellGrid<D>& grid, ParticleSet<D>& ps, std::size_t first, std::size_t last) {
   const std::size_t n = last - first;
-  std::vector<std::pair<std::uint64_t, std::int64_t>> key(n);
+  std::vector<std::tuple<std::uint64_t, int, std::int64_t>> key(n);
   for (std::size_t k = 0; k < n; ++k) {
     std::array<int, D> c{};
-    for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][first + k]);
-    key[k] = {morton<D>(c), ps.gid[first + k]};
+    std::array<double, D> p{};
+    for (int d = 0; d < D; ++d) p[d] = ps.x_ref[d][first + k], c[d] = grid.coord(d, p[d]);
+    key[k] = {morton<D>(c), grid.sub_divisions > 1 ? grid.sub_cell(c, p) : 0, ps.gid[first + k]};
   }
   std::vector<std::size_t> order(n);
   for (std::size_t k = 0; k < n; ++k) order[k] = k;

@@ -68,14 +68,14 @@ void for_each_neighbour_in_range(const ParticleSet<D>& ps, const CellList<D>& ce
     count += in_range(j);
   };
   if (scale && cells.has_sub_cells()) {
-    // Only the sub-cells within reach of a cell's coarsest particle; those found are put back
-    // in index order, which within a cell is the order of the plain scan, so the lists are the
+    // Only the sub-cells within reach of their coarsest particle; those found are put back in
+    // index order, which within a cell is the order of the plain scan, so the lists are the
     // same. The reach has a margin of 1e-9 over the acceptance test's range.
     const double radius = std::sqrt(r2max);
     cells.for_each_candidate_near(
         i, xi.data(), [&](double s_max) { return radius * 0.5 * (s_i + s_max) * (1.0 + 1e-9); }, take,
-        [&] {
-          std::sort(found, found + count);
+        [&](bool in_order) {
+          if (!in_order) std::sort(found, found + count);
           for (std::size_t k = 0; k < count; ++k) f(found[k]);
           count = 0;
         });
