@@ -214,6 +214,11 @@ void Simulation<Geo, Kernel>::assign_time_bins(int levels) {
   // Each material particle's step may be as many times the finest as its finest pair's smoothing
   // length (the list's pairs, the skin included) is the finest anywhere: so next to a finer
   // level a coarse particle steps at the finer rate, and no pair steps beyond its own limit.
+  // The bins follow from the lists and the scales alone, which change only at a rebuild (the
+  // particles' order and number too): between rebuilds they stand.
+  if (bins_at_rebuild_ == rebuilds_ && bins_levels_ == levels) return;
+  bins_at_rebuild_ = rebuilds_;
+  bins_levels_ = levels;
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {
     if (ps_.kind[i] != Kind::Material) {
       ps_.time_bin[i] = static_cast<std::uint8_t>(levels);  // walls take the material's state every sub-step

@@ -149,8 +149,9 @@ class CellList {
 
   /// With sub-cells: for each of the 3^D cells around particle i, in the order of
   /// for_each_candidate, call f(j) for the particles of the sub-cells that meet the box
-  /// x ± reach(largest scale in the cell) and whose particles' bounding box comes within
-  /// reach(largest scale in the sub-cell) of x, then cell_done(in_order). Every particle j
+  /// x ± reach(largest scale in the cell) and, in a cell of more than one scale, whose
+  /// particles' bounding box comes within reach(largest scale in the sub-cell) of x, then
+  /// cell_done(in_order). Every particle j
   /// within reach(scale of j) of x is visited: next to a level's edge a fine particle skips the
   /// sub-cells of fine particles beyond its reach, though a coarse one shares their cell. The
   /// particles come in index order (in_order true) where the particles are sorted by sub-cell

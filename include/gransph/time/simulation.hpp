@@ -331,6 +331,8 @@ class Simulation {
   std::vector<std::vector<double>*> stress_and_hourglass_fields_, stress_and_weight_fields_;
   bool lists_valid_ = false, keep_reference_ = false;
   long rebuilds_ = 0;
+  long bins_at_rebuild_ = -1;  // the rebuild (and levels) the time bins were assigned for (assign_time_bins)
+  int bins_levels_ = -1;
   long compactions_ = 0;
   double ghosts_held_ = 0.0;
   double outflow_level_ = -1e300;
