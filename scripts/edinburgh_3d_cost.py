@@ -4,7 +4,9 @@ a simulated second of its discharge costs. Runs the input on 2 ranks to --settle
 opens at 0.3 s) with a checkpoint, then from that checkpoint --flow s of the discharge in each
 configuration, alternately and --rounds times:
   - neighbour lists with a skin of 0.15 of the support and no pair lists (the defaults);
-  - a skin of 0.3 with pair lists of skin 0.05 (the input's, as inputs/edinburgh-axi.opts').
+  - a skin of 0.3 with pair lists of skin 0.05 (as inputs/edinburgh-axi.opts), the zones' skins
+    the bulk's;
+  - the same with the zones' own skins of the input (-refine_neighbour_skin 0.6,1.5).
 With --baseline BINARY the input's configuration also runs on that binary (an earlier build),
 alternating with the others, as a third row.
 Reports the particles per level, the wall time of the flowing segment, its cost per simulated
@@ -30,8 +32,10 @@ import run_output  # noqa: E402
 
 DISCHARGE_S = 325.0  # simulated seconds the axisymmetric input took to empty (doc/silo.md)
 CONFIGS = [("neighbour skin 0.15, no pair lists (the defaults)",
-            ["-neighbour_skin", "0.15", "-neighbour_pair_skin", "0"]),
-           ("neighbour skin 0.3, pair skin 0.05 (the input)", [])]
+            ["-neighbour_skin", "0.15", "-neighbour_pair_skin", "0", "-refine_neighbour_skin", "0.15,0.15"]),
+           ("neighbour skin 0.3, pair skin 0.05, the zones' skins the bulk's",
+            ["-refine_neighbour_skin", "0.3,0.3"]),
+           ("neighbour skin 0.3, pair skin 0.05, zones' skins 0.6 and 1.5 (the input)", [])]
 
 
 def run(binary, opts):

@@ -45,6 +45,7 @@ TABLES = {
               "performance.md", 5),
     "chute-flow": (["chute_flow.py"], ["chute_flow", "chute_stability"], "chute.md", 7),
     "pair-lists": (["pair_lists.py"], ["pair_lists"], "performance.md", 15),
+    "zone-skins": (["zone_skins.py"], ["zone_skins"], "performance.md", 8),
     "halo-balance": (["halo_balance.py"], ["halo_balance"], "parallel.md", 10),
 }
 

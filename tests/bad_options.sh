@@ -38,6 +38,11 @@ check -refine_radii -refine_radii 0.05,0.1 -refine_centre 0.1,0.05
 check -refine_radii -refine_radii 0.1,abc -refine_centre 0.1,0.05
 check -refine_centre -refine_radii 0.05
 check -refine_centre -refine_radii 0.05 -refine_centre 0.1,0.05,0.2
+check -refine_neighbour_skin -refine_neighbour_skin 0.3
+check -refine_neighbour_skin -refine_radii 0.1,0.05 -refine_centre 0.1,0.05 -refine_neighbour_skin 0.15
+check -refine_neighbour_skin -refine_radii 0.1,0.05 -refine_centre 0.1,0.05 -refine_neighbour_skin 0.15,9
+check -refine_neighbour_skin -refine_radii 0.1,0.05 -refine_centre 0.1,0.05 -refine_neighbour_skin 0.9,0.5
+check -refine_neighbour_skin -refine_radii 0.1,0.05 -refine_centre 0.1,0.05 -neighbour_pair_skin 0.05 -refine_neighbour_skin 0.15,0.04
 # The chute: a period shorter than two list radii, a slope past 60 degrees, relaxation (vertical
 # gravity only), a mirror model of a periodic layer.
 check -chute_length -scene_type chute -chute_length 0.01

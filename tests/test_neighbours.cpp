@@ -7,6 +7,7 @@
 #include <set>
 
 #include "gransph/neighbours/cell_list.hpp"
+#include "gransph/core/settings.hpp"
 #include "gransph/neighbours/neighbour_list.hpp"
 
 using namespace gransph;
@@ -218,4 +219,73 @@ TEST(Neighbours, SortKeepsEveryParticleOnce) {
   std::vector<std::int64_t> ids = ps.gid;
   std::sort(ids.begin(), ids.end());
   for (int i = 0; i < 500; ++i) ASSERT_EQ(ids[i], i);
+}
+
+namespace {
+
+/// Lists built with each particle's reach widened by its own skin over the bulk's
+/// (-refine_neighbour_skin: reach s (1 + k(s)) / (1 + k_bulk), Simulation::fill_scales): after
+/// every particle has moved just under its own half skin, k(s) s support / 2, in a random
+/// direction, the pairs within the support (times the mean scale) that the lists miss. Scales 1,
+/// 1/2 and 1/4 in bands; the finest zone's skin 1.0 against the bulk's 0.15.
+template <int D>
+long pairs_missed_after_moving(unsigned seed, bool widened) {
+  std::mt19937 rng(seed);
+  ParticleSet<D> ps;
+  Settings s;
+  s.neighbour_skin = 0.15;
+  s.refine.radii = {0.6, 0.3};
+  s.refine.neighbour_skin = {0.15, 1.0};
+  const double support = 0.1, radius = support * (1.0 + s.neighbour_skin);
+  CellGrid<D> grid = scattered_particles<D>(rng, 3000, 0.0, 1.0, true, radius, ps);
+  grid.sub_divisions = 4;
+  sort_by_cell(grid, ps, 0, ps.size());
+  std::vector<double> scale(ps.size()), reach(ps.size());
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    scale[i] = ps.x[0][i] < 0.3 ? 0.25 : ps.x[0][i] < 0.6 ? 0.5 : 1.0;
+    reach[i] = widened ? scale[i] * (1.0 + s.skin_at_scale(scale[i])) / (1.0 + s.neighbour_skin) : scale[i];
+  }
+  CellList<D> cells;
+  cells.build(grid, ps);
+  cells.index_sub_cells(grid, ps, reach.data());
+  NeighbourList lists;
+  build_neighbour_list(ps, cells, radius, lists, reach.data());
+  std::normal_distribution<double> n01;
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    if (ps.kind[i] != Kind::Material) continue;  // walls stand still
+    std::array<double, D> dir;
+    double norm = 0.0;
+    for (auto& c : dir) c = n01(rng), norm += c * c;
+    const double step = 0.999 * 0.5 * s.skin_at_scale(scale[i]) * support * scale[i] / std::sqrt(norm);
+    for (int d = 0; d < D; ++d) ps.x[d][i] += step * dir[d];
+  }
+  long missed = 0, in_range = 0;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    if (ps.kind[i] != Kind::Material) continue;
+    std::vector<std::uint32_t> listed(lists.index.begin() + lists.start[i], lists.index.begin() + lists.start[i + 1]);
+    std::sort(listed.begin(), listed.end());
+    for (std::size_t j = 0; j < ps.size(); ++j) {
+      double r2 = 0.0;
+      for (int d = 0; d < D; ++d) r2 += std::pow(ps.x[d][i] - ps.x[d][j], 2);
+      const double range = support * 0.5 * (scale[i] + scale[j]);
+      if (j == i || r2 >= range * range) continue;
+      ++in_range;
+      missed += !std::binary_search(listed.begin(), listed.end(), static_cast<std::uint32_t>(j));
+    }
+  }
+  EXPECT_GT(in_range, static_cast<long>(ps.size())) << "the check saw pairs";
+  return missed;
+}
+
+}  // namespace
+
+// Zones with their own skins (-refine_neighbour_skin): a pair's list radius is the mean of the
+// two reaches, so each particle may use up its own skin's half before a rebuild. Without the
+// widening the same motion loses pairs (the check can fail).
+TEST(Neighbours, ZoneSkinsListEveryPairWithinTheirParticlesSkins) {
+  EXPECT_EQ(pairs_missed_after_moving<2>(9, true), 0);
+  EXPECT_EQ(pairs_missed_after_moving<3>(10, true), 0);
+  const long unwidened = pairs_missed_after_moving<2>(9, false);
+  std::printf("pairs missed after the same motion with lists of the bulk's skin everywhere: %ld (2D)\n", unwidened);
+  EXPECT_GT(unwidened, 0);
 }

@@ -97,6 +97,17 @@ TEST(Parallel, MultirateRefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
   check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 50);
 }
 
+// The zones with list skins of their own (-refine_neighbour_skin): the reaches and each
+// particle's own rebuild threshold come from global data only.
+TEST(Parallel, ZoneSkinsRefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
+  Settings s = test::small_column(2);
+  s.refine.radii = {0.06, 0.03};
+  s.refine.centre = {0.12, 0.0};
+  s.refine.neighbour_skin = {0.3, 1.0};
+  s.time_multirate = true;
+  check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 50);
+}
+
 // Pair lists (-neighbour_pair_skin) leave out only pairs that add exactly zero: against the
 // passes over the neighbour lists the collapse differs by the round-off of the lanes' order.
 // A dropped pair that counts would move particles by far more (a pair radius cut to 0.9 of the

@@ -359,3 +359,74 @@ TEST(Multirate, CoarseParticlesStepLessOftenThanTheFine) {
   EXPECT_GT(by_bin[2], 0);
   EXPECT_LT(steps, 0.8 * 4 * material);
 }
+
+namespace {
+
+/// A collapsing column whose toe runs into two refined zones, stepped at one rate: after every
+/// step, either every pair within its support (at the positions of now) is in the neighbour
+/// lists, or some particle has moved beyond its own half skin, and then the next step rebuilds.
+/// Returns the rebuilds of the run.
+long check_lists_hold_every_pair(const std::vector<double>& zone_skins, int steps) {
+  Settings s = test::small_column(2);
+  s.refine.radii = {0.08, 0.05};
+  s.refine.centre = {0.1, 0.0};
+  s.refine.band = 0.5;
+  s.neighbour_skin = 0.05;
+  s.refine.neighbour_skin = zone_skins;
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, 0), MPI_COMM_SELF);
+  const double support = WendlandC2<2>::support * s.smoothing_length();
+  long fine_pairs = 0;
+  for (int k = 0; k < steps; ++k) {
+    sim.step();
+    const auto& ps = sim.particles();
+    const auto& h = sim.particle_scales();
+    const auto& lists = sim.neighbour_lists();
+    bool beyond = false;
+    for (std::size_t i = 0; i < ps.n_owned; ++i) {
+      if (ps.kind[i] != Kind::Material) continue;
+      const double half = 0.5 * s.skin_at_scale(h[i]) * support * h[i];
+      beyond = beyond || std::hypot(ps.x[0][i] - ps.x_ref[0][i], ps.x[1][i] - ps.x_ref[1][i]) > half;
+    }
+    long missing = 0;
+    for (std::size_t i = 0; i < ps.n_owned; ++i) {
+      if (ps.kind[i] != Kind::Material) continue;
+      std::vector<std::uint32_t> listed(lists.index.begin() + lists.start[i], lists.index.begin() + lists.start[i + 1]);
+      std::sort(listed.begin(), listed.end());
+      for (std::size_t j = 0; j < ps.size(); ++j) {
+        const double range = support * 0.5 * (h[i] + h[j]);
+        const double dx = ps.x[0][i] - ps.x[0][j], dy = ps.x[1][i] - ps.x[1][j];
+        if (j == i || dx * dx + dy * dy >= range * range) continue;
+        missing += !std::binary_search(listed.begin(), listed.end(), static_cast<std::uint32_t>(j));
+        fine_pairs += h[i] < 0.26 && h[j] < 0.26;
+      }
+    }
+    if (!beyond) {
+      EXPECT_EQ(missing, 0) << "step " << k << ": pairs in range missing, no particle beyond its skin";
+    }
+    if (beyond && k + 1 < steps) {
+      const long now = sim.rebuild_count();
+      sim.step();
+      ++k;
+      EXPECT_GT(sim.rebuild_count(), now) << "step " << k << ": a particle beyond its skin, and no rebuild";
+    }
+  }
+  EXPECT_GT(fine_pairs, 0) << "the finest zone's particles met";
+  return sim.rebuild_count();
+}
+
+}  // namespace
+
+// Zones with list skins of their own (-refine_neighbour_skin) in a run: the lists hold every
+// pair in range whenever no particle has moved beyond its own half skin, a particle beyond it
+// makes the next step rebuild, and with the finest zone's skin widened the run rebuilds less
+// often. (In this collapse the coarse particles set off most rebuilds, so the fine particles
+// never use much of their skin: Neighbours.ZoneSkinsListEveryPairWithinTheirParticlesSkins
+// is the sharp test of the widened lists.)
+TEST(Refinement, ZoneSkinsKeepEveryPairInRangeListed) {
+  const long uniform = check_lists_hold_every_pair({}, 300);
+  const long wide = check_lists_hold_every_pair({0.05, 0.8}, 300);
+  std::printf("rebuilds over 300 steps: %ld with the bulk's skin (0.05) everywhere, %ld with the finest zone's at "
+              "0.8\n",
+              uniform, wide);
+  EXPECT_LT(wide, uniform);
+}

@@ -300,6 +300,11 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
          "Refinement: the smoothing length eases from one level's to the next over this many kernel supports of "
          "the coarser level inside each zone's edge, 0 = a step (-)",
          z.band);
+  r.reals("-refine_neighbour_skin",
+          "Refinement: the neighbour-list skin of each zone's particles, outermost first, as a fraction of their "
+          "support; the bulk keeps -neighbour_skin. A wider skin for the fast fine particles at an outlet "
+          "rebuilds the lists less often (-)",
+          z.neighbour_skin, 4);
   r.text("-restart", "Continue from a checkpoint file, or 'latest' in -output_dir", s.restart);
   r.integer("-checkpoint_every_steps", "Steps between checkpoints, 0 = off", s.checkpoint_every_steps);
   r.real("-checkpoint_every_time", "Simulated time between checkpoints, 0 = off (s)", s.checkpoint_every_time);
@@ -484,7 +489,30 @@ void validate_refinement(const Settings& s) {
   if (!(z.band >= 0.0 && z.band <= 10.0)) bad("-refine_band", fmt(z.band) + " is outside [0, 10]");
   if (z.levels() == 0) {
     if (!z.centre.empty()) bad("-refine_centre", "needs the zones' radii (-refine_radii)");
+    if (!z.neighbour_skin.empty()) bad("-refine_neighbour_skin", "needs the zones' radii (-refine_radii)");
     return;
+  }
+  if (!z.neighbour_skin.empty()) {
+    if (static_cast<int>(z.neighbour_skin.size()) != z.levels())
+      bad("-refine_neighbour_skin", std::to_string(z.neighbour_skin.size()) + " skins given for " +
+                                        std::to_string(z.levels()) + " zones");
+    for (int k = 1; k <= z.levels(); ++k) {
+      const double skin = z.neighbour_skin[k - 1];
+      if (!(skin >= 0.0 && skin <= 4.0))
+        bad("-refine_neighbour_skin", fmt(skin) + " for zone " + std::to_string(k) + " is outside [0, 4]");
+      if (s.pair_skin() > 0.0 && !(skin > s.neighbour_pair_skin))
+        bad("-refine_neighbour_skin", fmt(skin) + " for zone " + std::to_string(k) +
+                                          " is not above -neighbour_pair_skin " + fmt(s.neighbour_pair_skin));
+      // No particle may list beyond the cells (edge: the bulk's list radius), at its zone's scale
+      // or easing towards the coarser one's.
+      for (int q = 0; q <= 64; ++q) {
+        const double scale = std::ldexp(1.0, -k) * (1.0 + q / 64.0);
+        if (scale * (1.0 + s.skin_at_scale(scale)) > (1.0 + s.neighbour_skin) * (1.0 + 1e-12))
+          bad("-refine_neighbour_skin", fmt(skin) + " for zone " + std::to_string(k) + " lists beyond the cells' reach: " +
+                                            "h/h_bulk (1 + skin) must stay within 1 + -neighbour_skin (at h/h_bulk " +
+                                            fmt(scale) + ")");
+      }
+    }
   }
   if (!z.centre.empty() && static_cast<int>(z.centre.size()) != s.dim)
     bad("-refine_centre", std::to_string(z.centre.size()) + " coordinates given for a " + std::to_string(s.dim) +

@@ -61,6 +61,9 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   // Refined runs: each cell split into sub-cells about the finest level's list range (at most 4
   // per axis), and the particles ordered by sub-cell within a cell (cell_list.hpp).
   if (zones_.active()) grid_.sub_divisions = std::clamp(1 << zones_.levels(), 1, 4);
+  // Zones' skins all the bulk's: the plain lists, exactly.
+  for (double k : settings.refine.neighbour_skin) per_level_skin_ = per_level_skin_ || k != settings.neighbour_skin;
+  per_level_skin_ = per_level_skin_ && zones_.active();
   mirrors_ = MirrorGhosts<D>(mirror_axes(settings));
   periodic_ = PeriodicImages<D>(scene_periodicity<D>(settings));
   // Images of images are not made: a period must hold two list radii (validate() says so first).
@@ -225,8 +228,21 @@ void Simulation<Geo, Kernel>::assign_time_bins(int levels) {
       continue;
     }
     double pair = h_scale_[i];
-    for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1]; ++q)
-      pair = std::min(pair, 0.5 * (h_scale_[i] + h_scale_[neighbours_.index[q]]));
+    if (!per_level_skin_) {
+      for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1]; ++q)
+        pair = std::min(pair, 0.5 * (h_scale_[i] + h_scale_[neighbours_.index[q]]));
+    } else {
+      // Zones' own skins widen some lists: the bins take the pairs within the bulk's skin only,
+      // those a list of uniform skin would hold.
+      const double r2max = list_radius() * list_radius();
+      for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1]; ++q) {
+        const std::size_t j = neighbours_.index[q];
+        const double s = 0.5 * (h_scale_[i] + h_scale_[j]);
+        double r2 = 0.0;
+        for (int d = 0; d < D; ++d) r2 += (ps_.x_ref[d][i] - ps_.x_ref[d][j]) * (ps_.x_ref[d][i] - ps_.x_ref[d][j]);
+        if (r2 < r2max * s * s) pair = std::min(pair, s);
+      }
+    }
     ps_.time_bin[i] = static_cast<std::uint8_t>(time_bin_for_ratio(pair / min_scale_, levels));
   }
 }

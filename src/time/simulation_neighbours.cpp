@@ -49,9 +49,11 @@ typename Simulation<Geo, Kernel>::Moved Simulation<Geo, Kernel>::moved_beyond_sk
       p2 += dp * dp;
     }
     // Refined: each particle's own half skin, so a pair's two together stay within the skin
-    // of its list radius (scaled by the mean of the two scales).
+    // of its list radius (scaled by the mean of the two scales; with the zones' own skins, the
+    // list radius is the mean of the two reaches, so the margin is the sum of the half skins).
     const double scale = zones_.active() ? list_scale(i) : 1.0;
-    moved[0] = r2 > half_skin * scale * half_skin * scale;
+    const double own = per_level_skin_ ? 0.5 * settings_.skin_at_scale(scale) * support * scale : half_skin * scale;
+    moved[0] = r2 > own * own;
     moved[1] |= pairs && p2 > half_pair_skin * scale * half_pair_skin * scale;
   }
   MPI_Allreduce(MPI_IN_PLACE, moved, 2, MPI_INT, MPI_MAX, comm_);
@@ -101,36 +103,31 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   if (refined) {
     // The owned particles' scales first: how far each one's ghost and mirror image must reach
     // (halo.hpp, mirror_ghosts.hpp).
-    h_scale_.resize(ps_.n_owned);
-    for (std::size_t i = 0; i < ps_.n_owned; ++i) h_scale_[i] = list_scale(i);
-    owned_scales_.build(grid_, ps_, ps_.n_owned, h_scale_.data());
+    fill_scales(0);  // the set holds only the owned particles here (migrate)
+    owned_scales_.build(grid_, ps_, ps_.n_owned, reach_scales());
   }
   {
     LogScope ls(ev.halo);
     halo_.exchange_ghosts(ps_, grid_, decomp_, &periodic_, list_radius, settings_.halo == Settings::Halo::reach,
-                          reach ? h_scale_.data() : nullptr, reach ? &owned_scales_ : nullptr);
+                          reach ? reach_scales() : nullptr, reach ? &owned_scales_ : nullptr);
   }
   {
     LogScope ls(ev.neighbours);
-    if (refined) {
-      h_scale_.resize(ps_.size());
-      for (std::size_t j = ps_.n_owned; j < ps_.size(); ++j) h_scale_[j] = list_scale(j);
-    }
+    if (refined) fill_scales(ps_.n_owned);
     const std::size_t scaled = ps_.size();  // the images are appended (and sorted) after these
-    mirrors_.build(ps_, grid_, list_radius, reach ? h_scale_.data() : nullptr, reach ? &owned_scales_ : nullptr);
+    mirrors_.build(ps_, grid_, list_radius, reach ? reach_scales() : nullptr, reach ? &owned_scales_ : nullptr);
     periodic_.build(ps_, grid_, list_radius);
     cells_.build(grid_, ps_);
     if (refined) {
-      h_scale_.resize(ps_.size());
-      for (std::size_t j = scaled; j < ps_.size(); ++j) h_scale_[j] = list_scale(j);
+      fill_scales(scaled);
       min_scale_ = 1.0;
       for (std::size_t i = 0; i < ps_.n_owned; ++i) min_scale_ = std::min(min_scale_, h_scale_[i]);
       MPI_Allreduce(MPI_IN_PLACE, &min_scale_, 1, MPI_DOUBLE, MPI_MIN, comm_);
       // Sub-cells about the finest level's range (grid_.sub_divisions): the lists are the same,
       // found from fewer candidates (neighbour_list.hpp).
-      cells_.index_sub_cells(grid_, ps_, h_scale_.data());
+      cells_.index_sub_cells(grid_, ps_, reach_scales());
     }
-    build_neighbour_list(ps_, cells_, list_radius, neighbours_, scales());
+    build_neighbour_list(ps_, cells_, list_radius, neighbours_, refined ? reach_scales() : nullptr);
   }
   // A forced rebuild compacts from the positions of the last compaction (carried with the
   // particles, and checkpointed): the pair lists too come out as an uninterrupted run's.
@@ -139,6 +136,19 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   keep_reference_ = false;
   ++rebuilds_;
   ghosts_held_ += static_cast<double>(ps_.n_ghost());
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::fill_scales(std::size_t from) {
+  h_scale_.resize(ps_.size());
+  for (std::size_t j = from; j < ps_.size(); ++j) h_scale_[j] = list_scale(j);
+  if (!per_level_skin_) return;
+  // A pair is listed within list_radius() times the mean of the two reaches: each particle's
+  // share of the margin is then its own skin (moved_beyond_skins).
+  reach_scale_.resize(ps_.size());
+  const double bulk = 1.0 + settings_.neighbour_skin;
+  for (std::size_t j = from; j < ps_.size(); ++j)
+    reach_scale_[j] = h_scale_[j] * (1.0 + settings_.skin_at_scale(h_scale_[j])) / bulk;
 }
 
 template <class Geo, class Kernel>

@@ -144,6 +144,7 @@ struct RefinementSettings {
   std::vector<double> radii_outlet;  // silo: the same in outlet widths (-refine_radii_outlet)
   std::vector<double> centre;        // m; empty: a silo's outlet centre (x offset, on the outlet plane)
   double band = 2.0;                 // h eases to a zone's over this many supports of the coarser level
+  std::vector<double> neighbour_skin;  // each zone's list skin, outermost first (-refine_neighbour_skin)
   int levels() const { return static_cast<int>(std::max(radii.size(), radii_outlet.size())); }
 };
 
@@ -228,6 +229,22 @@ struct Settings {
   double gravity_along_slope() const;
   /// The pair lists' skin: 0 (no pair lists, the pair passes read the neighbour lists) unless
   /// below the neighbour lists' own.
+  /// The neighbour-list skin of particles at scale 2^-level (a fraction of their support): a
+  /// zone's own (-refine_neighbour_skin), else -neighbour_skin.
+  double level_skin(int level) const {
+    return level <= 0 || refine.neighbour_skin.empty() ? neighbour_skin : refine.neighbour_skin[level - 1];
+  }
+  /// The skin at smoothing-length scale s: a level's at its own scale, and linear in s between
+  /// two levels' scales (where h eases across a zone's band).
+  double skin_at_scale(double s) const {
+    const int levels = refine.levels();
+    if (refine.neighbour_skin.empty() || s >= 1.0) return neighbour_skin;
+    for (int l = 0; l < levels; ++l) {
+      const double coarse = std::ldexp(1.0, -l), fine = 0.5 * coarse;
+      if (s >= fine) return level_skin(l + 1) + (level_skin(l) - level_skin(l + 1)) * (s - fine) / (coarse - fine);
+    }
+    return level_skin(levels);
+  }
   double pair_skin() const { return neighbour_pair_skin < neighbour_skin ? neighbour_pair_skin : 0.0; }
   int effective_wall_layers() const;
 };

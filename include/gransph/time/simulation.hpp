@@ -66,6 +66,8 @@ class Simulation {
   /// Refined runs: every particle's scale (owned, ghosts, mirrors) as of the last rebuild;
   /// empty in a uniform run.
   const std::vector<double>& particle_scales() const { return h_scale_; }
+  /// The neighbour lists of the owned particles, as of the last rebuild (neighbour_list.hpp).
+  const NeighbourList& neighbour_lists() const { return neighbours_; }
   double time() const { return time_; }
   long step_count() const { return step_; }
   double last_dt() const { return dt_; }
@@ -293,6 +295,11 @@ class Simulation {
   }
   /// Per-particle smoothing-length scales for the pair passes: null in a uniform run.
   const double* scales() const { return zones_.active() ? h_scale_.data() : nullptr; }
+  /// Refined runs: each particle's reach in the neighbour search, in units of list_radius():
+  /// its scale, widened by its own skin over the bulk's where zones have their own skins.
+  const double* reach_scales() const { return per_level_skin_ ? reach_scale_.data() : h_scale_.data(); }
+  /// Refined runs: h_scale_ (and reach_scale_) of particles [from, size) from their reference positions.
+  void fill_scales(std::size_t from);
   /// Stage: neighbour lists rebuilt if stale, else ghosts moved with their owners.
   void update_neighbours();
   /// The lists the pair passes read: with a pair skin (-neighbour_pair_skin) the neighbour
@@ -342,6 +349,8 @@ class Simulation {
   Geo geo_;
   RefinementZones<D> zones_;
   std::vector<double> h_scale_;  // refined runs: 2^-level of every particle (owned, ghosts, mirrors)
+  std::vector<double> reach_scale_;  // -refine_neighbour_skin: reach_scales() of every particle
+  bool per_level_skin_ = false;      // zones with skins of their own (-refine_neighbour_skin)
   CellScales<D> owned_scales_;   // refined runs: the owned particles' largest scale in each cell
   double min_scale_ = 1.0;       // refined runs: the finest scale of any particle (all ranks)
   bool refinement_frozen_ = false;
