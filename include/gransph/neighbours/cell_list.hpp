@@ -187,13 +187,9 @@ class CellList {
         return;
       }
       const bool mixed = cell_min_scale_[w] < cell_max_scale_[w];
-      auto group = [&](int sub) {
-        const std::size_t c = w * kd + sub;
-        if (!mixed) {
-          for (std::uint32_t q = sub_begin_[c]; q < sub_end_[c]; ++q) f(sub_index_[q]);
-          return;
-        }
-        if (sub_begin_[c] == sub_end_[c]) return;
+      // In a cell of one scale the box test above is the sub-cells' too (a test per sub-cell
+      // costs more than it saves there).
+      auto beyond_reach = [&](std::size_t c) {
         double gap2 = 0.0;
         for (int d = 0; d < D; ++d) {
           const double below = sub_lo_[c * D + d] - x[d], above = x[d] - sub_hi_[c * D + d];
@@ -201,7 +197,11 @@ class CellList {
           gap2 += gap * gap;
         }
         const double r_sub = reach(sub_max_scale_[c]);
-        if (gap2 > r_sub * r_sub) return;
+        return gap2 > r_sub * r_sub;
+      };
+      auto group = [&](int sub) {
+        const std::size_t c = w * kd + sub;
+        if (mixed && (sub_begin_[c] == sub_end_[c] || beyond_reach(c))) return;
         for (std::uint32_t q = sub_begin_[c]; q < sub_end_[c]; ++q) f(sub_index_[q]);
       };
       if constexpr (D == 2) {
