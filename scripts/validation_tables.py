@@ -47,6 +47,7 @@ TABLES = {
     "pair-lists": (["pair_lists.py"], ["pair_lists"], "performance.md", 15),
     "zone-skins": (["zone_skins.py"], ["zone_skins"], "performance.md", 8),
     "halo-balance": (["halo_balance.py"], ["halo_balance"], "parallel.md", 10),
+    "scaling": (["scaling.py", "--doc", "doc/performance.md"], ["scaling"], "performance.md", 5),
 }
 
 

@@ -312,3 +312,45 @@ TEST(Parallel, ImbalancedStartIsRebalanced) {
   EXPECT_EQ(sim.rebalance_count(), 1);
   EXPECT_LE(sim.imbalance(), s.rebalance_threshold) << "was " << before;
 }
+
+// -decomp_overlap: the pair passes' interior particles run while the ghosts' values travel, the
+// others after. Against the same run without it, on this many ranks: the same bits, with particles
+// in both parts (so the test sees a real overlap). A periodic 3D chute with
+// hourglass control (images of owned particles and of ghosts, the strain-rate tensor in the halo)
+// and a quarter of a cylindrical column (mirror images across two planes) on a Coulomb floor.
+template <class Geo, class Kernel>
+void check_overlap_changes_nothing(Settings s, int steps) {
+  s.halo_overlap = true;
+  Settings plain = s;
+  plain.halo_overlap = false;
+  const int rank = world_rank();
+  auto scene = [&](const Settings& t) { return t.is_chute() ? build_chute<Geo::dim>(t, rank) : build_column<Geo::dim>(t, rank); };
+  Simulation<Geo, Kernel> overlapped(s, scene(s), MPI_COMM_WORLD), reference(plain, scene(plain), MPI_COMM_WORLD);
+  for (int k = 0; k < steps; ++k) {
+    overlapped.step();
+    reference.step();
+  }
+  // On many ranks a small scene leaves some without interior particles: counted over all.
+  unsigned long interior = overlapped.overlap_parts()[0];
+  MPI_Allreduce(MPI_IN_PLACE, &interior, 1, MPI_UNSIGNED_LONG, MPI_SUM, MPI_COMM_WORLD);
+  EXPECT_GT(interior, 0u) << "no interior particle on any rank";
+  EXPECT_GT(overlapped.overlap_parts()[1], 0u) << "rank " << rank << ": no boundary particle";
+  EXPECT_EQ(reference.overlap_parts()[0] + reference.overlap_parts()[1], 0u);
+  const auto a = test::gathered_state(overlapped.particles(), MPI_COMM_WORLD);
+  const auto b = test::gathered_state(reference.particles(), MPI_COMM_WORLD);
+  if (rank == 0) {
+    EXPECT_TRUE(test::bitwise_equal(a, b));
+  }
+}
+
+TEST(Parallel, HaloOverlapChangesNothing) {
+  Settings chute = test::bagnold_chute(3, 0.005);
+  chute.chute.length = 0.08;
+  chute.chute.width = 0.04;
+  chute.chute.depth = 0.03;
+  check_overlap_changes_nothing<ThreeD, WendlandC2<3>>(chute, 40);
+  Settings quarter = test::sand_cylinder(Model::Quarter, 0.5, 0.01, 0.2);
+  quarter.wall = WallCondition::Coulomb;
+  quarter.wall_friction = 0.4;
+  check_overlap_changes_nothing<ThreeD, WendlandC2<3>>(quarter, 40);
+}

@@ -222,6 +222,8 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
             s.rebalance_check_every);
   r.choice("-decomp_halo", "Ghosts: reach (only as far as each particle's pairs reach) | cells (whole cells next to a rank's, for comparison)",
            {"reach", "cells"}, s.halo);
+  r.flag("-decomp_overlap", "Run the pair passes' interior particles while the ghosts' new values are in flight (results unchanged)",
+         s.halo_overlap);
   r.choice("-decomp_load_model", "Work per particle: lists (its neighbour-list length) | kinds (12 per material, 1 per wall particle, for comparison)",
            {"lists", "kinds"}, s.load_model);
   r.choice("-column_shape", "Column footprint: box (against a back wall) | cylinder (free-standing, released at once)",

@@ -205,16 +205,46 @@ void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const
 }
 
 template <int D>
-void Halo<D>::update_ghosts(ParticleSet<D>&, const std::vector<std::vector<double>*>& fields,
-                            const Decomposition& decomp) {
+void Halo<D>::begin_update(ParticleSet<D>&, const std::vector<std::vector<double>*>& fields,
+                           const Decomposition& decomp) {
+  requests_.clear();
   if (decomp.size() == 1) return;
   const std::size_t nf = fields.size(), rec = nf * sizeof(double);
   sendbuf_.resize(send_index_.size() * rec);
   double* out = reinterpret_cast<double*>(sendbuf_.data());
   for (std::size_t i : send_index_)
     for (const auto* f : fields) *out++ = (*f)[i];
-  std::vector<int> rcounts;
-  exchange(decomp.comm(), send_count_, rec, sendbuf_, rcounts, recvbuf_);
+  // Point to point with the counts the ghosts were built with (no count exchange): each rank's
+  // records at its offset, in rank order, as the all-to-all of exchange_ghosts laid them out.
+  std::size_t total = 0;
+  for (int c : recv_count_) total += static_cast<std::size_t>(c);
+  recvbuf_.resize(total * rec);
+  const int tag = 7;
+  std::size_t at = 0;
+  for (int r = 0; r < decomp.size(); ++r) {
+    const std::size_t bytes = static_cast<std::size_t>(recv_count_[r]) * rec;
+    if (bytes > 0) {
+      requests_.emplace_back();
+      MPI_Irecv(recvbuf_.data() + at, static_cast<int>(bytes), MPI_BYTE, r, tag, decomp.comm(), &requests_.back());
+    }
+    at += bytes;
+  }
+  at = 0;
+  for (int r = 0; r < decomp.size(); ++r) {
+    const std::size_t bytes = static_cast<std::size_t>(send_count_[r]) * rec;
+    if (bytes > 0) {
+      requests_.emplace_back();
+      MPI_Isend(sendbuf_.data() + at, static_cast<int>(bytes), MPI_BYTE, r, tag, decomp.comm(), &requests_.back());
+    }
+    at += bytes;
+  }
+}
+
+template <int D>
+void Halo<D>::finish_update(ParticleSet<D>&, const std::vector<std::vector<double>*>& fields) {
+  if (requests_.empty() && ghost_slot_.empty()) return;
+  MPI_Waitall(static_cast<int>(requests_.size()), requests_.data(), MPI_STATUSES_IGNORE);
+  requests_.clear();
   const double* in = reinterpret_cast<const double*>(recvbuf_.data());
   for (std::size_t k = 0; k < ghost_slot_.size(); ++k)
     for (auto* f : fields) (*f)[ghost_slot_[k]] = *in++;

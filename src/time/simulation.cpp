@@ -180,25 +180,27 @@ double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
     LogScope ls(ev.walls);
     walls_.extrapolate(ps_, pairs, kernel_, scales());
   }
-  {
-    LogScope ls(ev.halo, comm_);
-    refresh_ghosts(wall_fields_);
-  }
-  {
-    LogScope ls(ev.rates);
-    material_steps_ += static_cast<double>(stress_update_.run(ps_, pairs, kernel_, geo_, steps, scales()));
-  }
-  {
-    LogScope ls(ev.halo, comm_);
-    refresh_stress_ghosts();
-  }
-  // The filter averages every particle's stress: only where all are in step (a cycle's start).
-  if (first) filter_and_measure_stress();
-  {
-    LogScope ls(ev.forces);
+  pass_after_refresh(Refresh::walls, ev.rates, [&](const PassPart& part) {
+    material_steps_ += static_cast<double>(stress_update_.run(ps_, pairs, kernel_, geo_, steps, scales(), part));
+  });
+  auto forces = [&](const PassPart& part) {
     pair_forces_.run(ps_, pairs, kernel_, geo_, walls_.pair_params(),
                      stress_update_.keeps_strain_rate() ? &stress_update_.strain_rate() : nullptr,
-                     stress_update_.hourglass_weight().data(), scales(), steps.bin != nullptr ? &steps : nullptr);
+                     stress_update_.hourglass_weight().data(), scales(), steps.bin != nullptr ? &steps : nullptr,
+                     part);
+  };
+  // The filter averages every particle's stress: only where all are in step (a cycle's start),
+  // and with every ghost's stress in.
+  if (first && stress_filter_due()) {
+    {
+      LogScope ls(ev.halo, comm_);
+      refresh_stress_ghosts();
+    }
+    filter_and_measure_stress();
+    LogScope ls(ev.forces);
+    forces(PassPart::whole());
+  } else {
+    pass_after_refresh(Refresh::stress, ev.forces, forces);
   }
   LogScope ls(ev.integrate);
   const double damping = time_ < settings_.damping_end ? settings_.damping : 0.0;
@@ -210,6 +212,42 @@ double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
     for (std::size_t i = 0; i < ps_.n_owned; ++i)
       if (ps_.kind[i] == Kind::Material) slope_work_ += ps_.mass[i] * gx * ps_.v[0][i] * steps.dt;
   return amax;
+}
+
+template <class Geo, class Kernel>
+template <class Pass>
+void Simulation<Geo, Kernel>::pass_after_refresh(Refresh r, PetscLogEvent event, Pass&& pass) {
+  const auto& ev = log_events();
+  if (!settings_.halo_overlap || decomp_.size() == 1) {
+    {
+      LogScope ls(ev.halo, comm_);
+      halo_.update_ghosts(ps_, halo_fields(r), decomp_);
+      refresh_images(r);
+    }
+    LogScope ls(event);
+    pass(PassPart::whole());
+    return;
+  }
+  split_interior();
+  const std::size_t n = ps_.n_owned;
+  {
+    LogScope ls(ev.halo, comm_);
+    halo_.begin_update(ps_, halo_fields(r), decomp_);
+    refresh_images(r);  // the images of owned particles are current now, the others after the wait
+  }
+  {
+    LogScope ls(event);
+    // Every particle's data prepared: the interior reads the images of owned particles, whose
+    // values are current; the ghosts' (and their images') are prepared again after the wait.
+    pass(PassPart{true, interior_.data(), interior_.size(), 0, ps_.size(), true, false});
+  }
+  {
+    LogScope ls(ev.halo);
+    halo_.finish_update(ps_, halo_fields(r));
+    refresh_images(r, n);
+  }
+  LogScope ls(event);
+  pass(PassPart{true, boundary_.data(), boundary_.size(), n, ps_.size(), false, true});
 }
 
 template <class Geo, class Kernel>

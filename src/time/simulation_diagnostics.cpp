@@ -15,6 +15,12 @@
 namespace gransph {
 
 template <class Geo, class Kernel>
+bool Simulation<Geo, Kernel>::stress_filter_due() const {
+  const long every = settings_.stress_filter_every;
+  return (every > 0 && step_ % every == 0) || (settings_.pressure_noise && (step_ + 1) % settings_.series_every == 0);
+}
+
+template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::filter_and_measure_stress() {
   const long every = settings_.stress_filter_every;
   const bool filter = every > 0 && step_ % every == 0;

@@ -160,12 +160,53 @@ void Simulation<Geo, Kernel>::refresh_ghosts(const std::vector<std::vector<doubl
 
 template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::refresh_stress_ghosts() {
-  if (!stress_update_.keeps_strain_rate()) return refresh_ghosts(stress_fields_);
-  halo_.update_ghosts(ps_, stress_and_hourglass_fields_, decomp_);
-  mirrors_.refresh(ps_, stress_and_weight_fields_);
-  mirrors_.refresh_symmetric_tensor(stress_update_.strain_rate());
-  periodic_.refresh(ps_, stress_and_weight_fields_);
-  periodic_.refresh_tensor(stress_update_.strain_rate());
+  halo_.update_ghosts(ps_, halo_fields(Refresh::stress), decomp_);
+  refresh_images(Refresh::stress);
+}
+
+template <class Geo, class Kernel>
+const std::vector<std::vector<double>*>& Simulation<Geo, Kernel>::halo_fields(Refresh r) const {
+  if (r == Refresh::walls) return wall_fields_;
+  return stress_update_.keeps_strain_rate() ? stress_and_hourglass_fields_ : stress_fields_;
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::refresh_images(Refresh r, std::size_t from) {
+  if (r == Refresh::walls || !stress_update_.keeps_strain_rate()) {
+    const auto& fields = r == Refresh::walls ? wall_fields_ : stress_fields_;
+    mirrors_.refresh(ps_, fields, from);
+    periodic_.refresh(ps_, fields, from);
+    return;
+  }
+  mirrors_.refresh(ps_, stress_and_weight_fields_, from);
+  mirrors_.refresh_symmetric_tensor(stress_update_.strain_rate(), from);
+  periodic_.refresh(ps_, stress_and_weight_fields_, from);
+  periodic_.refresh_tensor(stress_update_.strain_rate(), from);
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::split_interior() {
+  if (interior_at_rebuild_ == rebuilds_) return;
+  interior_at_rebuild_ = rebuilds_;
+  // Which of the ghosts and images take their values from another rank: the MPI ghosts, and
+  // the images whose source does (images of images: a quarter model's corners, a chute's ends).
+  const std::size_t n = ps_.n_owned;
+  std::vector<char> remote(ps_.size() - n, 0);
+  std::fill(remote.begin(), remote.begin() + static_cast<std::ptrdiff_t>(mirrors_.first() - n), 1);
+  auto inherit = [&](std::size_t first, const std::vector<std::size_t>& sources) {
+    for (std::size_t q = 0; q < sources.size(); ++q) remote[first + q - n] = sources[q] >= n && remote[sources[q] - n];
+  };
+  inherit(mirrors_.first(), mirrors_.sources());
+  inherit(periodic_.first(), periodic_.sources());
+  interior_.clear();
+  boundary_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (ps_.kind[i] != Kind::Material) continue;
+    bool inner = true;
+    for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1] && inner; ++q)
+      inner = neighbours_.index[q] < n || !remote[neighbours_.index[q] - n];
+    (inner ? interior_ : boundary_).push_back(static_cast<std::uint32_t>(i));
+  }
 }
 
 template <class Geo, class Kernel>

@@ -205,6 +205,7 @@ struct Settings {
   long rebalance_check_every = 50;        // steps
   enum class Halo { reach, cells };       // ghosts as far as pairs reach | whole cells (for comparison)
   Halo halo = Halo::reach;
+  bool halo_overlap = false;              // pair passes' interior particles while the ghosts' values travel
   enum class LoadModel { lists, kinds };  // work from list lengths | 12 per material, 1 per wall particle
   LoadModel load_model = LoadModel::lists;
   std::string restart;                    // checkpoint file to continue from, "latest", or empty

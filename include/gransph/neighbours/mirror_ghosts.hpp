@@ -69,10 +69,16 @@ class MirrorGhosts {
     mask_ = std::move(msk);
   }
 
-  /// Recompute the given fields of every mirror from its source.
-  void refresh(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields) const {
+  /// The index of the first image (the set's size before build) and each image's source.
+  std::size_t first() const { return first_; }
+  const std::vector<std::size_t>& sources() const { return source_; }
+
+  /// Recompute the given fields of every mirror from its source; with `from`, only of the
+  /// mirrors whose source's index is at least that (those of MPI ghosts).
+  void refresh(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields, std::size_t from = 0) const {
     for (auto* f : fields) {
       for (std::size_t q = 0; q < source_.size(); ++q) {
+        if (source_[q] < from) continue;
         const double sign = field_sign(ps, f, mask_[q]);
         (*f)[first_ + q] = sign * (*f)[source_[q]];
       }
@@ -81,11 +87,12 @@ class MirrorGhosts {
 
   /// Recompute a symmetric D x D tensor field of every mirror (the upper triangle a <= b in
   /// row order): a component changes sign where exactly one of its two axes is reflected.
-  void refresh_symmetric_tensor(std::array<std::vector<double>, D * (D + 1) / 2>& field) const {
+  void refresh_symmetric_tensor(std::array<std::vector<double>, D * (D + 1) / 2>& field, std::size_t from = 0) const {
     for (int a = 0, k = 0; a < D; ++a)
       for (int b = a; b < D; ++b, ++k) {
         auto& f = field[k];
         for (std::size_t q = 0; q < source_.size(); ++q) {
+          if (source_[q] < from) continue;
           const bool ra = (mask_[q] >> a) & 1, rb = (mask_[q] >> b) & 1;
           f[first_ + q] = (ra != rb ? -1.0 : 1.0) * f[source_[q]];
         }

@@ -117,13 +117,19 @@ class PeriodicImages {
     shift_ = std::move(sh);
   }
 
-  /// Recompute the given fields of every image from its source (positions shifted).
-  void refresh(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields) const {
+  /// The index of the first image (the set's size before build) and each image's source.
+  std::size_t first() const { return first_; }
+  const std::vector<std::size_t>& sources() const { return source_; }
+
+  /// Recompute the given fields of every image from its source (positions shifted); with
+  /// `from`, only of the images whose source's index is at least that (those of ghosts).
+  void refresh(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields, std::size_t from = 0) const {
     for (auto* f : fields) {
       int axis = -1;
       for (int a = 0; a < D; ++a)
         if (f == &ps.x[a]) axis = a;
       for (std::size_t q = 0; q < source_.size(); ++q) {
+        if (source_[q] < from) continue;
         const double v = (*f)[source_[q]];
         (*f)[first_ + q] = axis >= 0 && shift_[q][axis] != 0 ? v + shift_[q][axis] * period_.length[axis] : v;
       }
@@ -132,9 +138,10 @@ class PeriodicImages {
 
   /// Recompute the components of a tensor field of every image (copied: a shift turns nothing).
   template <std::size_t N>
-  void refresh_tensor(std::array<std::vector<double>, N>& field) const {
+  void refresh_tensor(std::array<std::vector<double>, N>& field, std::size_t from = 0) const {
     for (auto& f : field)
-      for (std::size_t q = 0; q < source_.size(); ++q) f[first_ + q] = f[source_[q]];
+      for (std::size_t q = 0; q < source_.size(); ++q)
+        if (source_[q] >= from) f[first_ + q] = f[source_[q]];
   }
 
   /// The positions at which a particle at reference position r is seen by the periodic ends

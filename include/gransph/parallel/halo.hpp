@@ -40,7 +40,17 @@ class Halo {
 
   /// Refresh the given per-particle fields of the ghosts from their owners.
   void update_ghosts(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields,
-                     const Decomposition& decomp);
+                     const Decomposition& decomp) {
+    begin_update(ps, fields, decomp);
+    finish_update(ps, fields);
+  }
+
+  /// The same in two halves, so that work which reads no ghost can run between them: the owned
+  /// particles' values are packed and sent here (they may change afterwards), the ghosts'
+  /// written by finish_update. The counts per rank are those of the last exchange_ghosts.
+  void begin_update(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields,
+                    const Decomposition& decomp);
+  void finish_update(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields);
 
   std::size_t ghosts_sent() const { return send_index_.size(); }
 
@@ -53,6 +63,7 @@ class Halo {
   std::vector<int> recv_count_;             // ghosts from each rank
   std::vector<std::size_t> ghost_slot_;     // k-th received ghost -> its index after sorting
   std::vector<char> sendbuf_, recvbuf_;
+  std::vector<MPI_Request> requests_;       // of an update in flight (begin_update)
 };
 
 /// Global number of owned particles (all ranks).

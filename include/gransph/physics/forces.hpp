@@ -14,6 +14,7 @@
 #include "gransph/physics/kernels.hpp"
 #include "gransph/core/lanes.hpp"
 #include "gransph/particles/particle_set.hpp"
+#include "gransph/particles/pass_part.hpp"
 #include "gransph/particles/time_bins.hpp"
 #include "gransph/physics/rates.hpp"
 
@@ -70,13 +71,15 @@ template <bool kArtificialStress, bool kShearFreeWalls, bool kHourglass, bool kR
 void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                          const ViscosityParams& visc, const ArtificialStressParams& art, bool wall_sums,
                          const HourglassFields<D>& hourglass, const double* scale, Forces<D>& out,
-                         const ActiveSet* active) {
+                         const ActiveSet* active, const PassPart& part) {
   const std::size_t n = ps.n_owned;
-  for (int d = 0; d < D; ++d) {
-    out.a[d].assign(n, 0.0);
-    out.a_wall[d].assign(wall_sums ? n : 0, 0.0);
-    out.n_wall[d].assign(wall_sums ? n : 0, 0.0);
-  }
+  if (part.first)
+    for (int d = 0; d < D; ++d) {
+      out.a[d].assign(n, 0.0);
+      out.a_wall[d].assign(wall_sums ? n : 0, 0.0);
+      out.n_wall[d].assign(wall_sums ? n : 0, 0.0);
+    }
+  const std::size_t prepare_to = part.prepare_to(ps.size());
   // In-plane stress components over rho^2, once per particle (owned and ghosts): the pair loop
   // then reads D(D+1)/2 numbers per neighbour instead of dividing.
   constexpr int nc = D * (D + 1) / 2;
@@ -92,12 +95,13 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     auto& dst = out.s_over_rho2[k];
     dst.resize(ps.size());
     const auto& src = ps.s[comp[k]];
-    for (std::size_t j = 0; j < ps.size(); ++j) dst[j] = src[j] / (ps.rho[j] * ps.rho[j] * geo.ring(ps.x[0][j]));
+    for (std::size_t j = part.prepare_begin; j < prepare_to; ++j)
+      dst[j] = src[j] / (ps.rho[j] * ps.rho[j] * geo.ring(ps.x[0][j]));
   }
   const double inv_w_dx = kArtificialStress ? 1.0 / kernel.W(art.spacing) : 0.0;
   if constexpr (kArtificialStress) {
     for (auto& r : out.r_art) r.resize(ps.size());
-    for (std::size_t j = 0; j < ps.size(); ++j) {
+    for (std::size_t j = part.prepare_begin; j < prepare_to; ++j) {
       double sj[nc], rj[nc];
       for (int k = 0; k < nc; ++k) sj[k] = out.s_over_rho2[k][j];
       artificial_stress_tensor<D>(sj, art.epsilon, rj);
@@ -119,7 +123,8 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   for (int e = 0; e < 8; ++e) use_factor[e] = e < art.exponent ? 1.0 : 0.0;
   const double alpha_c = visc.alpha * visc.sound_speed, beta = visc.beta, eps_h2 = 0.01 * h * h;
   const double hourglass_c = visc.hourglass * visc.sound_speed;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t q = 0, nq = part.size(n); q < nq; ++q) {
+    const std::size_t i = part[q];
     if (ps.kind[i] != Kind::Material) continue;
     if (active != nullptr && !active->active(i)) continue;  // multi-rate: its last acceleration holds
     double xi[D], vi[D], si[nc], ri[nc] = {}, Ei[nc] = {};
@@ -247,17 +252,18 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
 
 /// `hourglass`: read where visc.hourglass > 0 and both its fields are given. `scale`: each
 /// particle's smoothing-length scale in a refined run, else null. `active` (multi-rate steps,
-/// else null): the accelerations of its active particles only (the others' are left 0).
+/// else null): the accelerations of its active particles only (the others' are left 0). `part`:
+/// the particles visited and prepared (pass_part.hpp); the accelerations are zeroed with its first.
 template <class Geo, class Kernel, int D = Geo::dim>
 void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                     const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
                     const HourglassFields<D>& hourglass, Forces<D>& out, const double* scale = nullptr,
-                    const ActiveSet* active = nullptr) {
+                    const ActiveSet* active = nullptr, const PassPart& part = {}) {
   const bool f = walls.friction;
   auto with_scale = [&](auto art_on, auto shear_free, auto hourglass_on, auto refined) {
     compute_forces_with<decltype(art_on)::value, decltype(shear_free)::value, decltype(hourglass_on)::value,
                         decltype(refined)::value>(ps, nl, kernel, geo, visc, art, f, hourglass, scale, out,
-                                                                       active);
+                                                                       active, part);
   };
   auto with = [&](auto art_on, auto shear_free, auto hourglass_on) {
     scale ? with_scale(art_on, shear_free, hourglass_on, std::true_type{})

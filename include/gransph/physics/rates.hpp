@@ -12,6 +12,7 @@
 
 #include "gransph/neighbours/neighbour_list.hpp"
 #include "gransph/particles/particle_set.hpp"
+#include "gransph/particles/pass_part.hpp"
 #include "gransph/particles/time_bins.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/core/lanes.hpp"
@@ -74,16 +75,18 @@ bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, 
 ///
 /// `scale` (refined runs, else null): each particle's smoothing-length scale s_j (owned and
 /// ghosts); a pair's kernel is then the one at h (s_i + s_j) / 2 (kernels.hpp). `active`
-/// (multi-rate steps, else null): only its active particles are visited.
+/// (multi-rate steps, else null): only its active particles are visited. `part`: the particles
+/// visited and those whose volumes are prepared (pass_part.hpp), by default all.
 template <bool summation, bool refined, class Geo, class Kernel, class Visit, int D = Geo::dim>
 void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                              bool correct, bool normalise, const double* scale, std::vector<double>& weights,
-                             Visit&& visit, const ActiveSet* active = nullptr) {
+                             Visit&& visit, const ActiveSet* active = nullptr, const PassPart& part = {}) {
   const std::size_t n = ps.n_owned;
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   // The neighbours' volumes once per particle (owned and ghosts): no division in the pair loop.
   weights.resize(ps.size());
-  for (std::size_t j = 0; j < ps.size(); ++j) weights[j] = geo.gradient_weight(ps.mass[j], ps.rho[j]);
+  for (std::size_t j = part.prepare_begin; j < part.prepare_to(ps.size()); ++j)
+    weights[j] = geo.gradient_weight(ps.mass[j], ps.rho[j]);
   const double self_w = kernel.W(0.0);
   const Kernel kern = kernel;  // local copies: their constants stay in registers in the lane loop
   const Geo geom = geo;
@@ -91,7 +94,8 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
   const double *X[D], *V[D];
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data();
   const double *mass = ps.mass.data(), *rho = ps.rho.data(), *weight = weights.data();
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t q = 0, nq = part.size(n); q < nq; ++q) {
+    const std::size_t i = part[q];
     if (ps.kind[i] != Kind::Material) continue;
     if (active != nullptr && !active->active(i)) continue;
     const double s_i = refined ? scale[i] : 1.0;
@@ -185,10 +189,10 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
 template <class Geo, class Kernel, class Visit, int D = Geo::dim>
 void visit_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo, bool correct,
                  bool summation, bool normalise, std::vector<double>& weights, Visit&& visit,
-                 const double* scale = nullptr, const ActiveSet* active = nullptr) {
+                 const double* scale = nullptr, const ActiveSet* active = nullptr, const PassPart& part = {}) {
   auto with = [&](auto sum, auto refined) {
     for_each_particle_rates<decltype(sum)::value, decltype(refined)::value>(ps, nl, kernel, geo, correct, normalise,
-                                                                            scale, weights, visit, active);
+                                                                            scale, weights, visit, active, part);
   };
   auto with_scale = [&](auto sum) { scale ? with(sum, std::true_type{}) : with(sum, std::false_type{}); };
   summation ? with_scale(std::true_type{}) : with_scale(std::false_type{});

@@ -35,14 +35,16 @@ class StressUpdate {
     return run(ps, nl, kernel, geo, ActiveSet::single_rate(dt), scale);
   }
 
-  /// The same for the active particles of a multi-rate sub-step, each over its own step.
+  /// The same for the active particles of a multi-rate sub-step, each over its own step; `part`:
+  /// one part of the pass (pass_part.hpp), by default the whole. The deferred densities are
+  /// taken with the last part.
   std::size_t run(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
-                  const ActiveSet& steps, const double* scale = nullptr) {
+                  const ActiveSet& steps, const double* scale = nullptr, const PassPart& part = {}) {
     // Summation density and the hoop factor read the neighbours' densities: the new ones wait.
     const bool defer_density = density_.summation() || Geo::axisymmetric;
     if (defer_density) next_rho_.resize(ps.n_owned);
     if constexpr (Geo::axisymmetric) rates_.hoop.resize(ps.n_owned);
-    if (keep_strain_rate_) {
+    if (keep_strain_rate_ && part.first) {
       for (auto& c : strain_rate_) c.assign(ps.size(), 0.0);  // walls keep 0; ghosts filled by the caller
       hourglass_weight_.assign(ps.size(), elastic_only_ ? 0.0 : 1.0);
     }
@@ -79,8 +81,8 @@ class StressUpdate {
       ps.plastic_strain[i] += plastic;
       if (keep_strain_rate_ && elastic_only_) hourglass_weight_[i] = plastic > 0.0 ? 0.0 : 1.0;
       for (int c = 0; c < 6; ++c) ps.s[c][i] = s[c];
-    }, scale, steps.bin != nullptr ? &steps : nullptr);
-    if (defer_density)
+    }, scale, steps.bin != nullptr ? &steps : nullptr, part);
+    if (defer_density && part.last)
       for (std::size_t i = 0; i < ps.n_owned; ++i)
         if (ps.kind[i] == Kind::Material && steps.active(i)) ps.rho[i] = next_rho_[i];
     return visited;

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "gransph/core/log_events.hpp"
 #include "gransph/core/settings.hpp"
 #include "gransph/neighbours/cell_grid.hpp"
 #include "gransph/neighbours/cell_list.hpp"
@@ -207,6 +208,9 @@ class Simulation {
   const Scene<D>& scene_info() const { return scene_; }
   /// Material particle-steps done by all ranks since construction (collective): the work
   /// measure of throughput figures.
+  /// -decomp_overlap: this rank's interior and boundary material particles of the last split
+  /// (both 0 where it has not overlapped a pass).
+  std::array<std::size_t, 2> overlap_parts() const { return {interior_.size(), boundary_.size()}; }
   double material_particle_steps() const {
     double n = material_steps_;
     MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_DOUBLE, MPI_SUM, comm_);
@@ -313,8 +317,25 @@ class Simulation {
   /// After the stress update: stress and density, and the strain rate and weight where hourglass
   /// control wants them, in one exchange.
   void refresh_stress_ghosts();
+  /// The two refreshes a pair pass waits for: the walls' state before the rates pass, the stress
+  /// (and what hourglass control reads) before the force pass.
+  enum class Refresh { walls, stress };
+  const std::vector<std::vector<double>*>& halo_fields(Refresh r) const;
+  /// Mirror and periodic images of `r`'s fields from their sources; with `from`, only the images
+  /// of sources from that index on (the ghosts': those of owned particles keep the values the
+  /// pass began with, though the pass has changed their sources since).
+  void refresh_images(Refresh r, std::size_t from = 0);
+  /// Refresh `r`'s fields and run `pass(part)` (the rates or force pass, timed as `event`) over
+  /// every owned particle. With other ranks and -decomp_overlap: the interior particles' part
+  /// while the ghosts' values travel, the boundary's once they are in (pass_part.hpp).
+  template <class Pass>
+  void pass_after_refresh(Refresh r, PetscLogEvent event, Pass&& pass);
+  /// The interior and boundary particles of the lists of the last rebuild (split_interior_).
+  void split_interior();
   /// Stage: stress filter and pressure-noise measurement, after the stress update (ghosts current).
   void filter_and_measure_stress();
+  /// Does filter_and_measure_stress() filter or measure at this step?
+  bool stress_filter_due() const;
   /// Stage: the largest acceleration over all ranks, after the integrator.
   void reduce_max_acceleration(double local);
 
@@ -341,6 +362,11 @@ class Simulation {
   long bins_at_rebuild_ = -1;  // the rebuild (and levels) the time bins were assigned for (assign_time_bins)
   int bins_levels_ = -1;
   long compactions_ = 0;
+  // -decomp_overlap: the owned material particles whose neighbour lists hold no particle that
+  // takes its values from another rank (a ghost, or an image of one), and the others, in index
+  // order; split for the lists of rebuild interior_at_rebuild_.
+  std::vector<std::uint32_t> interior_, boundary_;
+  long interior_at_rebuild_ = -1;
   double ghosts_held_ = 0.0;
   double outflow_level_ = -1e300;
   double outlet_level_ = -1e300;
