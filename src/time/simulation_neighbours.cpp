@@ -36,7 +36,6 @@ void Simulation<Geo, Kernel>::update_neighbours() {
 template <class Geo, class Kernel>
 typename Simulation<Geo, Kernel>::Moved Simulation<Geo, Kernel>::moved_beyond_skins() const {
   const double support = Kernel::support * kernel_.h;
-  const double half_skin = 0.5 * settings_.neighbour_skin * support;
   const double half_pair_skin = 0.5 * settings_.pair_skin() * support;
   const bool pairs = half_pair_skin > 0.0;
   int moved[2] = {0, 0};  // beyond half the skin, beyond half the pair skin
@@ -51,8 +50,10 @@ typename Simulation<Geo, Kernel>::Moved Simulation<Geo, Kernel>::moved_beyond_sk
     // Refined: each particle's own half skin, so a pair's two together stay within the skin
     // of its list radius (scaled by the mean of the two scales; with the zones' own skins, the
     // list radius is the mean of the two reaches, so the margin is the sum of the half skins).
-    const double scale = zones_.active() ? list_scale(i) : 1.0;
-    const double own = per_level_skin_ ? 0.5 * settings_.skin_at_scale(scale) * support * scale : half_skin * scale;
+    // Both follow from x_ref alone: with the lists valid, as the last rebuild left them.
+    const bool cached = lists_valid_ && zones_.active() && half_skin_.size() == ps_.n_owned;
+    const double scale = cached ? h_scale_[i] : zones_.active() ? list_scale(i) : 1.0;
+    const double own = cached ? half_skin_[i] : own_half_skin(scale);
     moved[0] = r2 > own * own;
     moved[1] |= pairs && p2 > half_pair_skin * scale * half_pair_skin * scale;
   }
@@ -129,6 +130,11 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
     }
     build_neighbour_list(ps_, cells_, list_radius, neighbours_, refined ? reach_scales() : nullptr);
   }
+  if (refined) {
+    // The owned particles' half skins until the next rebuild (moved_beyond_skins, every step).
+    half_skin_.resize(ps_.n_owned);
+    for (std::size_t i = 0; i < ps_.n_owned; ++i) half_skin_[i] = own_half_skin(h_scale_[i]);
+  }
   // A forced rebuild compacts from the positions of the last compaction (carried with the
   // particles, and checkpointed): the pair lists too come out as an uninterrupted run's.
   compact_pair_lists(reset_reference);
@@ -136,6 +142,13 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   keep_reference_ = false;
   ++rebuilds_;
   ghosts_held_ += static_cast<double>(ps_.n_ghost());
+}
+
+template <class Geo, class Kernel>
+double Simulation<Geo, Kernel>::own_half_skin(double scale) const {
+  const double support = Kernel::support * kernel_.h;
+  return per_level_skin_ ? 0.5 * settings_.skin_at_scale(scale) * support * scale
+                         : 0.5 * settings_.neighbour_skin * support * scale;
 }
 
 template <class Geo, class Kernel>

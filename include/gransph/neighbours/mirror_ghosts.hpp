@@ -77,10 +77,13 @@ class MirrorGhosts {
   /// mirrors whose source's index is at least that (those of MPI ghosts).
   void refresh(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields, std::size_t from = 0) const {
     for (auto* f : fields) {
+      // The field's sign under each of the (at most 2^D) reflections, once per field.
+      double sign[1 << D];
+      for (int m = 0; m < (1 << D); ++m) sign[m] = field_sign(ps, f, m);
+      double* values = f->data();
       for (std::size_t q = 0; q < source_.size(); ++q) {
         if (source_[q] < from) continue;
-        const double sign = field_sign(ps, f, mask_[q]);
-        (*f)[first_ + q] = sign * (*f)[source_[q]];
+        values[first_ + q] = sign[mask_[q]] * values[source_[q]];
       }
     }
   }

@@ -278,6 +278,9 @@ class Simulation {
     bool lists = false, pairs = false;
   };
   Moved moved_beyond_skins() const;
+  /// Half the neighbour-list skin of a particle of smoothing-length scale `scale` (m): how far it
+  /// may move before the lists are rebuilt.
+  double own_half_skin(double scale) const;
   /// Migrate, sort, rebuild ghosts and the neighbour lists from x_ref.
   void rebuild_neighbours(bool reset_reference);
   void remove_outflow();
@@ -376,6 +379,7 @@ class Simulation {
   RefinementZones<D> zones_;
   std::vector<double> h_scale_;  // refined runs: 2^-level of every particle (owned, ghosts, mirrors)
   std::vector<double> reach_scale_;  // -refine_neighbour_skin: reach_scales() of every particle
+  std::vector<double> half_skin_;    // refined runs: own_half_skin() of each owned particle, at the last rebuild
   bool per_level_skin_ = false;      // zones with skins of their own (-refine_neighbour_skin)
   CellScales<D> owned_scales_;   // refined runs: the owned particles' largest scale in each cell
   double min_scale_ = 1.0;       // refined runs: the finest scale of any particle (all ranks)
