@@ -200,6 +200,36 @@ void check_pair_lists(unsigned seed, bool refined) {
   // The pair loops may read a block of lanes past the last list: valid indices there.
   ASSERT_GE(pairs.index.size(), pairs.start.back() + kLanes);
   for (int l = 0; l < kLanes; ++l) EXPECT_LT(pairs.index[pairs.start.back() + l], ps.size());
+
+  // Some particles move on (x_pair reset for them only, as between rebuilds): compacting afresh
+  // only their lists and their neighbours', and keeping the rest, gives the full compaction's
+  // lists exactly. Redoing only the moved particles' own lists does not: the test can fail.
+  std::vector<char> moved(ps.size(), 0), redo(ps.n_owned, 0), own_only(ps.n_owned, 0);
+  for (std::size_t j = 0; j < ps.size(); ++j)
+    if (ps.x[0][j] < 0.3) {
+      moved[j] = 1;
+      for (int d = 0; d < D; ++d) ps.x_pair[d][j] += jiggle(rng);
+    }
+  std::size_t redone = 0;
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    own_only[i] = moved[i];
+    redo[i] = moved[i];
+    for (std::uint32_t q = lists.start[i]; q < lists.start[i + 1]; ++q) redo[i] |= moved[lists.index[q]];
+    redone += redo[i] != 0;
+  }
+  NeighbourList full, incremental, wrong;
+  compact_in_range(ps, lists, pair_radius, refined ? scale.data() : nullptr, full);
+  compact_in_range(ps, lists, pair_radius, refined ? scale.data() : nullptr, incremental, &pairs, redo.data());
+  compact_in_range(ps, lists, pair_radius, refined ? scale.data() : nullptr, wrong, &pairs, own_only.data());
+  EXPECT_GT(redone, ps.n_owned / 10);
+  EXPECT_LT(redone, ps.n_owned * 3 / 4);
+  auto used = [](const NeighbourList& nl) {
+    return std::vector<std::uint32_t>(nl.index.begin(), nl.index.begin() + nl.start.back());
+  };
+  EXPECT_EQ(incremental.start, full.start);
+  EXPECT_EQ(incremental.first_wall, full.first_wall);
+  EXPECT_EQ(used(incremental), used(full));
+  EXPECT_NE(used(wrong), used(full));
 }
 
 }  // namespace

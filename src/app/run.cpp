@@ -398,6 +398,7 @@ class RunDriver {
     double ghosts = sim_.ghosts_held_at_rebuilds();
     MPI_Allreduce(MPI_IN_PLACE, &ghosts, 1, MPI_DOUBLE, MPI_SUM, comm_);
     out.ghosts_per_rebuild = sim_.rebuild_count() > 0 ? ghosts / static_cast<double>(sim_.rebuild_count()) : 0.0;
+    out.pair_lists_redone_share = sim_.pair_lists_redone_share();
     out.finer_than_zone = sim_.material_finer_than_zone();
     measure_memory(out);
     if (silo_) out.silo = silo_->report(sim_);
@@ -461,7 +462,7 @@ class RunDriver {
                    "marginal_memory_bytes_per_particle: %.4g\nmemory_bytes_per_particle_state: %.4g\n"
                    "memory_bytes_per_particle_neighbour_lists: %.4g\nmemory_bytes_per_particle_cells: %.4g\n"
                    "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\npair_list_compactions: %ld\n"
-                   "particles_split: %lld\nghosts_per_rebuild: %.4g\n",
+                   "particles_split: %lld\nghosts_per_rebuild: %.4g\npair_lists_redone_share: %.4g\n",
                    Geo::name, s_.scene.c_str(), size_, sim_.step_count(), sim_.time(), out.stop_reason.c_str(),
                    out.wall_seconds, out.particle_steps_per_core_second,
                    static_cast<long long>(out.final_state.n_material), out.final_state.kinetic_energy,
@@ -469,7 +470,7 @@ class RunDriver {
                    out.peak_memory_per_particle, out.marginal_memory_per_particle, out.memory_per_particle.particles,
                    out.memory_per_particle.neighbour_lists, out.memory_per_particle.cells,
                    out.memory_per_particle.pair_passes, sim_.rebuild_count(), sim_.compaction_count(),
-                   static_cast<long long>(sim_.split_count()), out.ghosts_per_rebuild);
+                   static_cast<long long>(sim_.split_count()), out.ghosts_per_rebuild, out.pair_lists_redone_share);
       if (sim_.refinement().active())
         std::fprintf(f, "refined_material_outside_zones: %lld\n", static_cast<long long>(out.finer_than_zone));
       // Only the figures that belong to the scene: the column's deposit, or the silo's discharge.

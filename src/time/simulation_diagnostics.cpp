@@ -105,7 +105,7 @@ template <class Geo, class Kernel>
 MemoryUse Simulation<Geo, Kernel>::memory_use() const {
   MemoryUse m;
   m.particles = static_cast<double>(ps_.bytes());
-  m.neighbour_lists = static_cast<double>(neighbours_.bytes() + in_range_.bytes());
+  m.neighbour_lists = static_cast<double>(neighbours_.bytes() + in_range_.bytes() + in_range_next_.bytes());
   m.cells = static_cast<double>(cells_.bytes());
   const auto& f = pair_forces_.forces();
   m.pair_passes = stress_update_.bytes() + bytes_of(f.a) + bytes_of(f.a_wall) + bytes_of(f.n_wall) +

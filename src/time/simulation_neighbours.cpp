@@ -21,7 +21,7 @@ void Simulation<Geo, Kernel>::update_neighbours() {
     rebuild_neighbours(reset);
     // Its pair lists, compacted from the last compaction's positions, are stale if a particle
     // has moved half the pair skin since: compacted afresh, as without the forced rebuild.
-    if (!reset && moved.pairs) compact_pair_lists(true);
+    if (!reset && moved.pairs) recompact_moved_pairs();
   } else {
     {
       LogScope ls(log_events().halo, comm_);
@@ -29,7 +29,7 @@ void Simulation<Geo, Kernel>::update_neighbours() {
       // refreshed after last step's stress update and have not changed since).
       refresh_ghosts(moving_fields_);
     }
-    if (moved.pairs) compact_pair_lists(true);
+    if (moved.pairs) recompact_moved_pairs();
   }
 }
 
@@ -70,6 +70,49 @@ void Simulation<Geo, Kernel>::compact_pair_lists(bool fresh) {
   compact_in_range(ps_, neighbours_, Kernel::support * kernel_.h * (1.0 + settings_.pair_skin()), scales(),
                    in_range_);
   ++compactions_;
+}
+
+template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::recompact_moved_pairs() {
+  LogScope ls(log_events().compact);
+  // Which particles have moved a quarter of their pair skin since their x_pair (half of the half
+  // that sets off a compaction: those close to it reset too, so the compactions stay as rare as
+  // when every particle resets), decided from each one's own position (a ghost's are its
+  // owner's bits), so every rank decides alike; an image as its source. Those take x_pair = x.
+  const double half_pair_skin = 0.5 * settings_.pair_skin() * Kernel::support * kernel_.h;
+  const std::size_t first_image = mirrors_.first(), size = ps_.size();
+  auto& reset = pair_reset_;
+  reset.assign(size, 0);
+  for (std::size_t j = 0; j < first_image; ++j) {
+    const double limit = half_pair_skin * (zones_.active() ? h_scale_[j] : 1.0);
+    double p2 = 0.0;
+    for (int d = 0; d < D; ++d) p2 += (ps_.x[d][j] - ps_.x_pair[d][j]) * (ps_.x[d][j] - ps_.x_pair[d][j]);
+    reset[j] = p2 > 0.25 * limit * limit;  // beyond limit / 2
+  }
+  for (std::size_t q = 0; q < mirrors_.sources().size(); ++q) reset[first_image + q] = reset[mirrors_.sources()[q]];
+  for (std::size_t q = 0; q < periodic_.sources().size(); ++q)
+    reset[periodic_.first() + q] = reset[periodic_.sources()[q]];
+  for (std::size_t j = 0; j < size; ++j)
+    if (reset[j])
+      for (int d = 0; d < D; ++d) ps_.x_pair[d][j] = ps_.x[d][j];
+  // A pair list is compacted afresh where its particle or one of its neighbour list's moved:
+  // every other one reads only positions x_pair that have not changed since it was made.
+  auto& redo = pair_redo_;
+  redo.assign(ps_.n_owned, 0);
+  std::size_t redone = 0;
+  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+    bool any = reset[i] != 0;
+    for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1] && !any; ++q)
+      any = reset[neighbours_.index[q]] != 0;
+    redo[i] = any;
+    redone += any;
+  }
+  compact_in_range(ps_, neighbours_, Kernel::support * kernel_.h * (1.0 + settings_.pair_skin()), scales(),
+                   in_range_next_, &in_range_, redo.data());
+  std::swap(in_range_, in_range_next_);
+  ++compactions_;
+  pair_lists_redone_ += static_cast<double>(redone);
+  pair_lists_kept_ += static_cast<double>(ps_.n_owned - redone);
 }
 
 template <class Geo, class Kernel>

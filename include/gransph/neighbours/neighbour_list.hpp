@@ -136,9 +136,14 @@ void build_neighbour_list(const ParticleSet<D>& ps, const CellList<D>& cells, do
 /// the entries, and the compaction, which reads only positions, is redone whenever a particle
 /// has moved half the pair skin since x_pair (time/simulation_neighbours.cpp). The pairs left
 /// out add exactly zero in the pair loops; only the order of the lanes' sums changes.
+///
+/// With `previous` and `redo` (one flag per owned particle): only the lists of the particles
+/// flagged are compacted afresh; the others are copied from `previous` (the last compaction of the
+/// same neighbour lists), which is what a compaction would give them where none of the positions
+/// it reads has changed since.
 template <int D>
 void compact_in_range(const ParticleSet<D>& ps, const NeighbourList& lists, double radius, const double* scale,
-                      NeighbourList& out) {
+                      NeighbourList& out, const NeighbourList* previous = nullptr, const char* redo = nullptr) {
   const std::size_t n = ps.n_owned;
   const double limit = radius * radius;
   out.start.resize(n + 1);
@@ -179,8 +184,21 @@ void compact_in_range(const ParticleSet<D>& ps, const NeighbourList& lists, doub
       }
     }
   };
+  // A list kept: its two parts copied as they were.
+  auto copy = [&](std::size_t i) {
+    const std::uint32_t b = previous->start[i], w = previous->first_wall[i], e = previous->start[i + 1];
+    if (out.index.size() < m + (e - b) + 2 * kLanes)
+      out.index.resize(std::max(m + (e - b) + 2 * kLanes, out.index.size() + out.index.size() / 4));
+    std::copy(previous->index.begin() + b, previous->index.begin() + e, out.index.begin() + static_cast<std::ptrdiff_t>(m));
+    out.first_wall[i] = static_cast<std::uint32_t>(m + (w - b));
+    m += e - b;
+  };
   for (std::size_t i = 0; i < n; ++i) {
     out.start[i] = static_cast<std::uint32_t>(m);
+    if (redo != nullptr && !redo[i]) {
+      copy(i);
+      continue;
+    }
     auto both = [&](auto refined_tag) {
       part(refined_tag, i, lists.start[i], lists.first_wall[i]);
       out.first_wall[i] = static_cast<std::uint32_t>(m);

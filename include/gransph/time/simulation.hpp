@@ -134,6 +134,13 @@ class Simulation {
   long rebuild_count() const { return rebuilds_; }
   /// Number of pair-list compactions so far (each rebuild's included; 0 without a pair skin).
   long compaction_count() const { return compactions_; }
+  /// Of the pair lists at the compactions between rebuilds (recompact_moved_pairs), the share
+  /// compacted afresh, all ranks (collective); 0 if there were none.
+  double pair_lists_redone_share() const {
+    double c[2] = {pair_lists_redone_, pair_lists_kept_};
+    MPI_Allreduce(MPI_IN_PLACE, c, 2, MPI_DOUBLE, MPI_SUM, comm_);
+    return c[0] + c[1] > 0.0 ? c[0] / (c[0] + c[1]) : 0.0;
+  }
   /// Ghosts (MPI ghosts, mirror and periodic images) this rank held after each rebuild, summed.
   double ghosts_held_at_rebuilds() const { return ghosts_held_; }
   /// Mean number of particles within the kernel support of a material particle (collective).
@@ -315,6 +322,12 @@ class Simulation {
   /// The pair lists compacted from the neighbour lists at x_pair; `fresh`: x_pair = x first
   /// (for every particle, ghosts and images included: their positions are current).
   void compact_pair_lists(bool fresh);
+  /// Between rebuilds, once a particle has moved half the pair skin: x_pair = x for every
+  /// particle that has moved a quarter of it (owned, ghosts, images), and the pair lists of those
+  /// particles and of the lists that hold one compacted afresh; every other list is kept
+  /// (neighbour_list.hpp). The lists
+  /// stay a function of the x_pair alone, so the same on any number of ranks and across restarts.
+  void recompact_moved_pairs();
   /// Refresh ghost fields from their owners (MPI), mirror and periodic images from their sources.
   void refresh_ghosts(const std::vector<std::vector<double>*>& fields);
   /// After the stress update: stress and density, and the strain rate and weight where hourglass
@@ -354,6 +367,9 @@ class Simulation {
   PeriodicImages<D> periodic_;  // a chute's periodic ends (inactive otherwise)
   NeighbourList neighbours_;
   NeighbourList in_range_;  // -neighbour_pair_skin: the pairs of neighbours_ within the pair skin
+  NeighbourList in_range_next_;  // recompact_moved_pairs()'s new lists, swapped with in_range_
+  std::vector<char> pair_reset_, pair_redo_;  // its scratch: x_pair reset (every particle), list redone (owned)
+  double pair_lists_redone_ = 0.0, pair_lists_kept_ = 0.0;  // over its calls (this rank)
   // Ghost refreshes: positions and velocities between rebuilds; wall state after the walls'
   // extrapolation; stress and density after the stress update.
   std::vector<std::vector<double>*> moving_fields_, wall_fields_, stress_fields_;
