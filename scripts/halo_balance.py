@@ -20,7 +20,6 @@ idle machine (about 10 minutes on 2 cores).
 import argparse
 import datetime
 import os
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -63,19 +62,11 @@ def case_rows(exe, title, case_opts, rounds, work):
             if particles != reference:
                 sys.exit("%s, %s: the particles differ from the first run's" % (title, label))
             runs[label].append((summary, times))
-    rows = ["| %s, 2 ranks | wall time (s) | ratio to the first row (medians) | ghosts held per rebuild | "
-            "halo exchange (s) | rates + forces passes (s) | rebalances |" % title,
-            "|---|---|---|---|---|---|---|"]
-    first = None
-    for label, _ in CONFIGS:
-        wall = [float(s["wall_seconds"]) for s, _ in runs[label]]
-        med = statistics.median(wall)
-        first = first or med
-        s, t = runs[label][-1]
-        rows.append("| %s | %s | %.2f | %.0f | %.1f | %.1f | %s |" % (
-            label, ", ".join("%.1f" % w for w in wall), first / med, float(s["ghosts_per_rebuild"]),
-            t.get("HaloExchange", 0.0), t.get("RatesLoop", 0.0) + t.get("ForceLoop", 0.0), s["rebalances"]))
-    return rows
+    header = ("| %s, 2 ranks | wall time (s) | ratio to the first row (medians) | ghosts held per rebuild | "
+              "halo exchange (s) | rates + forces passes (s) | rebalances |" % title)
+    return run_output.timing_rows(header, [label for label, _ in CONFIGS], runs, lambda s, t: (
+        "%.0f" % float(s["ghosts_per_rebuild"]), "%.1f" % t.get("HaloExchange", 0.0),
+        "%.1f" % (t.get("RatesLoop", 0.0) + t.get("ForceLoop", 0.0)), s["rebalances"]))
 
 
 def main():

@@ -84,21 +84,11 @@ def silo_rows(exe, rounds, work):
             if out.returncode != 0:
                 sys.exit("run failed: " + " ".join(cmd) + "\n" + out.stdout[-2000:] + out.stderr[-2000:])
             runs[label].append((run_output.summary(out_dir), events(out.stdout)))
-    rows = ["| Edinburgh axisymmetric with zones, 0 to %s s, 2 ranks | wall time (s) | ratio to the first row "
-            "(medians) | neighbour search (s) | pair passes (s) | rebuilds | compactions |" % SILO_END,
-            "|---|---|---|---|---|---|---|"]
-    first = None
-    for label, _ in SILO:
-        wall = [float(s["wall_seconds"]) for s, _ in runs[label]]
-        med = statistics.median(wall)
-        first = first or med
-        t = runs[label][-1][1]
-        s = runs[label][-1][0]
-        rows.append("| %s | %s | %.2f | %.1f | %.1f | %s | %s |" % (
-            label, ", ".join("%.1f" % w for w in wall), first / med, t.get("NeighbourSearch", 0.0),
-            t.get("RatesLoop", 0.0) + t.get("ForceLoop", 0.0), s["neighbour_rebuilds"],
-            s.get("pair_list_compactions", "0")))
-    return rows
+    header = ("| Edinburgh axisymmetric with zones, 0 to %s s, 2 ranks | wall time (s) | ratio to the first row "
+              "(medians) | neighbour search (s) | pair passes (s) | rebuilds | compactions |" % SILO_END)
+    return run_output.timing_rows(header, [label for label, _ in SILO], runs, lambda s, t: (
+        "%.1f" % t.get("NeighbourSearch", 0.0), "%.1f" % (t.get("RatesLoop", 0.0) + t.get("ForceLoop", 0.0)),
+        s["neighbour_rebuilds"], s.get("pair_list_compactions", "0")))
 
 
 def main():

@@ -9,6 +9,7 @@ and nearest-neighbour distances.
 import csv
 import glob
 import os
+import statistics
 
 import needs  # noqa: E402
 
@@ -34,6 +35,21 @@ def summary(run_dir):
     """summary.txt of a run as a dict of strings."""
     with open(os.path.join(run_dir, "summary.txt")) as f:
         return dict(line.strip().split(": ", 1) for line in f if ": " in line)
+
+
+def timing_rows(header, labels, runs, cells):
+    """Rows of a timing table: `header` (its first two columns the configuration and its wall
+    times), then per label its runs' wall times (runs[label] a list of (summary, extra)), the
+    first label's median over its own, and the cells that cells(summary, extra) of its last run
+    gives (a tuple of strings)."""
+    rows, first = [header, "|---" * header.count(" | ") + "|---|"], None
+    for label in labels:
+        wall = [float(s["wall_seconds"]) for s, _ in runs[label]]
+        med = statistics.median(wall)
+        first = first or med
+        rows.append("| %s | %s | %.2f | %s |" % (label, ", ".join("%.1f" % w for w in wall), first / med,
+                                                  " | ".join(cells(*runs[label][-1]))))
+    return rows
 
 
 def discharge_rate(run_dir, start, end):

@@ -7,8 +7,11 @@
 #include <cstdio>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "gransph/geometry/dimension.hpp"
+#include "gransph/parallel/decomposition.hpp"
+#include "gransph/parallel/halo.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/scene/chute.hpp"
 #include "gransph/scene/column.hpp"
@@ -293,6 +296,17 @@ TEST(Parallel, MigrationKeepsCountAndMass) {
   MPI_Allreduce(MPI_IN_PLACE, &sum_ids, 1, MPI_INT64_T, MPI_SUM, MPI_COMM_WORLD);
   for (std::int64_t g = 0; g < after.n_total; ++g) expect_ids += g;
   EXPECT_EQ(sum_ids, expect_ids);
+}
+
+// A ghost refresh takes its counts from the last ghost exchange: one asked for before any
+// exchange is a programming error, reported as such, not a send of unsized buffers.
+TEST(Parallel, GhostRefreshBeforeAnyExchangeIsRefused) {
+  Decomposition decomp(MPI_COMM_WORLD);
+  ASSERT_GT(decomp.size(), 1) << "run on 2 or more ranks";
+  Halo<2> halo;
+  ParticleSet<2> ps;
+  std::vector<std::vector<double>*> fields{&ps.rho};
+  EXPECT_THROW(halo.begin_update(ps, fields, decomp), std::logic_error);
 }
 
 TEST(Parallel, ImbalancedStartIsRebalanced) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 #include <numeric>
+#include <stdexcept>
 
 #include "gransph/neighbours/cell_list.hpp"
 
@@ -209,6 +210,10 @@ void Halo<D>::begin_update(ParticleSet<D>&, const std::vector<std::vector<double
                            const Decomposition& decomp) {
   requests_.clear();
   if (decomp.size() == 1) return;
+  // The counts come from the last exchange_ghosts: without one there is nothing to refresh from.
+  if (recv_count_.size() != static_cast<std::size_t>(decomp.size()) ||
+      send_count_.size() != static_cast<std::size_t>(decomp.size()))
+    throw std::logic_error("Halo::begin_update called before exchange_ghosts");
   const std::size_t nf = fields.size(), rec = nf * sizeof(double);
   sendbuf_.resize(send_index_.size() * rec);
   double* out = reinterpret_cast<double*>(sendbuf_.data());

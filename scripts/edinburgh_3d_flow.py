@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+"""The Edinburgh silo in 3D (inputs/edinburgh-3d.opts, the quarter with refinement zones) over the
+first seconds of its discharge, against the axisymmetric input (inputs/edinburgh-axi.opts) over
+the same seconds: the flow rate W in windows after opening, against each other and against
+Beverloo, with what the 3D run cost per simulated second.
+
+Runs the 3D input on 2 ranks to --until s (the outlet opens at 0.3 s), checkpointing every 5 wall
+minutes into --run; a run cut off restarts from its newest checkpoint with --resume. Then runs
+the axisymmetric input to the same time (a minute) unless --axi-run names a run that got there.
+Prints the table and writes it into doc/silo.md between <!-- edinburgh_3d_flow:begin --> and
+<!-- edinburgh_3d_flow:end -->. Run it on an idle machine (about 95 minutes for the default 30.3 s).
+
+  python3 scripts/edinburgh_3d_flow.py [--until 30.3] [--run out/edinburgh-3d-flow] [--resume]
+                                       [--axi-run DIR] [--binary build/gransph] [--analyse-only]
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(__file__))
+from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
+import edinburgh_axi  # noqa: E402
+import run_output  # noqa: E402
+
+EDGES = (1.0, 4.0, 8.0, 12.0, 20.0, 30.0, 45.0, 60.0)  # s after opening: W's windows run between these
+OPEN = 0.3                      # s: both inputs open the outlet then
+HEIGHTS = (0.5, 1.0, 2.0, 3.0, 4.0, 5.0)
+
+
+def run_input(binary, name, run_dir, until, extra, resume=False):
+    """Runs inputs/NAME.opts on 2 ranks to `until`, its log to RUN_DIR.log (appended to when it
+    resumes from the run's newest checkpoint, else written afresh)."""
+    os.makedirs(os.path.dirname(run_dir), exist_ok=True)
+    if resume:
+        extra = extra + ["-restart", "latest"]
+    with open(run_dir + ".log", "a" if resume else "w") as log:
+        subprocess.run(["mpiexec", "-n", "2", binary, "-options_file", os.path.join(ROOT, "inputs", name + ".opts"),
+                        "-time_end", str(until), "-output_dir", run_dir] + extra,
+                       env=mpi_env(), stdout=log, check=True)
+
+
+def reached(run_dir):
+    try:
+        return float(run_output.summary(run_dir)["simulated_time_s"])
+    except (OSError, KeyError):
+        return 0.0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
+    ap.add_argument("--until", type=float, default=30.3, help="simulated s to run both inputs to")
+    ap.add_argument("--run", default=os.path.join(ROOT, "out", "edinburgh-3d-flow"))
+    ap.add_argument("--axi-run", default=os.path.join(ROOT, "out", "edinburgh-axi-early"))
+    ap.add_argument("--resume", action="store_true", help="continue the 3D run from its newest checkpoint")
+    ap.add_argument("--analyse-only", action="store_true", help="read the two runs, run nothing")
+    ap.add_argument("--doc", default=os.path.join(ROOT, "doc", "silo.md"))
+    ap.add_argument("--figure", default=os.path.join(ROOT, "doc", "figures", "edinburgh-3d-flow-rate.png"))
+    a = ap.parse_args()
+    if not a.analyse_only:
+        if reached(a.run) < a.until - 1e-9:
+            run_input(a.binary, "edinburgh-3d", a.run, a.until, ["-checkpoint_every_wall_minutes", "5"], a.resume)
+        if reached(a.axi_run) < a.until - 1e-9:
+            run_input(a.binary, "edinburgh-axi", a.axi_run, a.until, ["-checkpoint_every_wall_minutes", "0"])
+    edges = [e for e in EDGES if e <= a.until - OPEN + 1e-9]
+    windows = list(zip(edges, edges[1:])) + [(2.0, edges[-1])]
+    flowing = (edges[-1] / 3.0, edges[-1])  # s after opening: the wall's stress while it flows
+    runs = {"3D quarter (`edinburgh-3d`)": a.run, "axisymmetric (`edinburgh-axi`)": a.axi_run}
+    summaries = {label: run_output.summary(d) for label, d in runs.items()}
+    bev = float(summaries[next(iter(runs))]["beverloo_kg_s"])
+    head = ["| model | particles at the start (material per level; walls) | simulated to | wall time | "
+            "wall per simulated second | " + " | ".join("W, %g–%g s after opening" % w for w in windows) +
+            " | discharged (of the bed) |",
+            "|---|---|---|---|---|" + "---|" * len(windows) + "---|"]
+    rates = {}
+    for label, d in runs.items():
+        s = summaries[label]
+        log = open(d + ".log").read() if os.path.exists(d + ".log") else ""
+        levels = re.search(r"material particles per level ([0-9 /]+), walls ([0-9 /]+)", log)
+        # A resumed run's summary counts only its last part: the wall time is the sum over the parts'
+        # done lines (a part cut off before its done line is not counted).
+        walls = [float(w) for w in re.findall(r"^done: .*?, wall ([0-9.]+) s", log, re.M)] or [float(s["wall_seconds"])]
+        wall = sum(walls)
+        rates[label] = [run_output.discharge_rate(d, *w) for w in windows]
+        simulated = float(s["simulated_time_s"])
+        m0, out = float(s["initial_mass_kg"]), float(s["discharged_mass_kg"])
+        head.append("| %s | %s | %.1f s | %.0f s | %.0f s | %s | %.1f t (%.1f%%) |" % (
+            label, ("%s; %s" % (levels.group(1).strip(), levels.group(2).strip())) if levels else "?",
+            simulated, wall, wall / max(simulated, 1e-9),
+            " | ".join("%.0f kg/s (%.2f × Beverloo)" % (w, w / bev) for w in rates[label]),
+            out / 1000, 100 * out / m0))
+    three, axi = (rates[k] for k in runs)
+    head.append("| 3D / axisymmetric | | | | | %s | |" % " | ".join("%.3f" % (t / x) for t, x in zip(three, axi)))
+    walls = ["| height (m) | " + " | ".join("%s at opening (kPa) | %s, %.0f–%.0f s after opening (kPa)" % (
+        (label.split(" (")[0],) * 2 + flowing) for label in runs) + " | 3D / axisymmetric, at opening | flowing |",
+             "|---|" + "---|" * (2 * len(runs) + 2)]
+    profiles = {label: (edinburgh_axi.wall_profile(d, OPEN - 0.25, OPEN),
+                        edinburgh_axi.wall_profile(d, OPEN + flowing[0], OPEN + flowing[1])) for label, d in runs.items()}
+    for h in HEIGHTS:
+        cells = [edinburgh_axi.nearest(p, h) for label in runs for p in profiles[label]]
+        walls.append("| %.1f | %s | %.2f | %.2f |" % (h, " | ".join("%.1f" % (c / 1000) for c in cells),
+                                                     cells[0] / cells[2], cells[1] / cells[3]))
+    table = ("Beverloo for the 480 mm outlet: %.0f kg/s. Both on 2 ranks, from the inputs as they are, "
+             "to t = %.1f s (the outlet opens at 0.3 s).\n\n" % (bev, a.until)) + "\n".join(head) + "\n\n" + "\n".join(walls) + "\n"
+    print(table)
+    write_tables(a.doc, "edinburgh_3d_flow", table)
+    plot_rates(runs, bev, a.figure)
+
+
+def plot_rates(runs, bev, out):
+    """W over one-second windows after opening, each model, against Beverloo."""
+    run_output.needs.require("matplotlib")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(7, 3.8))
+    for label, d in runs.items():
+        end = float(run_output.summary(d)["simulated_time_s"]) - OPEN
+        starts = [t * 1.0 for t in range(int(end))]
+        ax.plot([t + 0.5 for t in starts], [run_output.discharge_rate(d, t, t + 1.0) for t in starts], "o-", ms=3,
+                label=label.replace("`", ""))
+    ax.axhline(bev, color="k", ls="--", lw=1, label="Beverloo, %.0f kg/s" % bev)
+    ax.set_xlabel("time after opening (s)")
+    ax.set_ylabel("W over 1 s (kg/s)")
+    ax.set_ylim(bottom=0)
+    ax.legend(fontsize=8, loc="lower right")
+    ax.set_title("Edinburgh silo, 480 mm outlet, 20 spacings across it")
+    run_output.save_figure(fig, out)
+
+
+if __name__ == "__main__":
+    main()
