@@ -34,36 +34,30 @@ def janssen(z, gamma, au, mu, k):
     return gamma * au / (mu * k) * (1.0 - math.exp(-mu * k * z / au))
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("run_dir")
-    ap.add_argument("--diameter", type=float, required=True, help="silo diameter or slot width (m)")
-    ap.add_argument("--fill", type=float, required=True, help="fill height (m)")
-    ap.add_argument("--mu", type=float, required=True, help="wall friction coefficient of the run")
-    ap.add_argument("--spacing", type=float, required=True, help="particle spacing (m): layer thickness")
-    ap.add_argument("--density", type=float, default=2260.0)
-    ap.add_argument("--gravity", type=float, default=9.81)
-    ap.add_argument("--h-ratio", type=float, default=1.3, help="h/dx (support = 2 h)")
-    ap.add_argument("--axisymmetric", action="store_true", help="the run used -model axisymmetric")
-    ap.add_argument("-o", "--output", default=None)
-    a = ap.parse_args()
-    with open(os.path.join(a.run_dir, "relaxed_state.csv"), newline="") as f:
+def layer_fit(run_dir, diameter, fill, mu, spacing, density=2260.0, gravity=9.81, h_ratio=1.3,
+              axisymmetric=False, k_fixed=None):
+    """The relaxed_state.csv of a run binned by initial height, one layer per spacing. Returns a
+    dict: kind, A/U (au), gamma, layers [(depth, mean sigma_v, wall-normal over sigma_v or None,
+    height)], the window compared (below one diameter of depth, two supports above the floor),
+    the measured mean K over it, and the worst |sigma_v / Janssen - 1| with the measured K
+    (worst) and, with k_fixed, with K fixed in advance (worst_fixed)."""
+    with open(os.path.join(run_dir, "relaxed_state.csv"), newline="") as f:
         rows = list(csv.DictReader(f))
     if not rows:
         sys.exit("no particles in relaxed_state.csv")
     three_d = "z" in rows[0]
-    cylinder = three_d or a.axisymmetric
+    cylinder = three_d or axisymmetric
     weighted = "mass" in rows[0]  # older files have no mass: every particle counts the same
     sv_key = "s_zz" if three_d else "s_yy"
-    R = 0.5 * a.diameter
-    support = 2.0 * a.h_ratio * a.spacing
-    n = int(round(a.fill / a.spacing))
+    R = 0.5 * diameter
+    support = 2.0 * h_ratio * spacing
+    n = int(round(fill / spacing))
     sv = [0.0] * n
     cnt = [0.0] * n
     sh = [0.0] * n
     cnt_w = [0.0] * n
     for r in rows:
-        k = min(n - 1, max(0, int(float(r["marker"]) / a.spacing)))
+        k = min(n - 1, max(0, int(float(r["marker"]) / spacing)))
         m = float(r["mass"]) if weighted else 1.0
         sv[k] += -float(r[sv_key]) * m
         cnt[k] += m
@@ -79,31 +73,58 @@ def main():
         if rad > R - support:
             sh[k] += -sn * m
             cnt_w[k] += m
-    gamma = a.density * a.gravity
-    au = a.diameter / 4.0 if cylinder else a.diameter / 2.0
-    kind = "3D cylinder" if three_d else ("axisymmetric cylinder" if cylinder else "plane-strain slot")
+    gamma = density * gravity
+    au = diameter / 4.0 if cylinder else diameter / 2.0
     layers = []
     for k in range(n):
         if cnt[k] == 0:
             continue
-        z = a.fill - (k + 0.5) * a.spacing
+        z = fill - (k + 0.5) * spacing
         layers.append((z, sv[k] / cnt[k], (sh[k] / cnt_w[k]) / (sv[k] / cnt[k]) if cnt_w[k] and sv[k] > 0 else None,
-                       (k + 0.5) * a.spacing))
-    window = [l for l in layers if l[0] >= a.diameter and l[3] >= 2.0 * support and l[2] is not None]
+                       (k + 0.5) * spacing))
+    window = [l for l in layers if l[0] >= diameter and l[3] >= 2.0 * support and l[2] is not None]
     if not window:
         sys.exit("no layers below one diameter of depth: is the fill taller than the diameter?")
     K = sum(l[2] for l in window) / len(window)
-    worst = max(abs(l[1] / janssen(l[0], gamma, au, a.mu, K) - 1.0) for l in window)
-    zmax = max(l[0] for l in layers)
-    print(f"{kind}: A/U = {au:.4g} m, mu = {a.mu}, measured K = {K:.3f}")
-    print(f"worst |sigma_v / Janssen - 1| below one diameter of depth: {worst:.3f}")
-    # Effective wall friction from the layer balance: the wall carries tau_w = (A/U)(gamma - dsigma_v/dz)
-    # against the wall-normal stress sigma_n = K sigma_v; Coulomb's law allows tau_w <= mu sigma_n.
-    by_z = sorted(window)
+
+    def worst_for(k):
+        return max(abs(l[1] / janssen(l[0], gamma, au, mu, k) - 1.0) for l in window)
+    return {"kind": "3D cylinder" if three_d else ("axisymmetric cylinder" if cylinder else "plane-strain slot"),
+            "au": au, "gamma": gamma, "layers": layers, "window": window, "K": K, "worst": worst_for(K),
+            "worst_fixed": worst_for(k_fixed) if k_fixed else None}
+
+
+def wall_friction(fit):
+    """The effective wall friction tau_w / sigma_n of each layer of a layer_fit's window from the
+    layer balance: the wall carries tau_w = (A/U)(gamma - dsigma_v/dz) against the wall-normal
+    stress sigma_n = K sigma_v; Coulomb's law allows tau_w <= mu sigma_n."""
+    by_z, au, gamma = sorted(fit["window"]), fit["au"], fit["gamma"]
     mus = []
     for lo_l, mid, hi_l in zip(by_z, by_z[1:], by_z[2:]):
         dsdz = (hi_l[1] - lo_l[1]) / (hi_l[0] - lo_l[0])
         mus.append(au * (gamma - dsdz) / (mid[2] * mid[1]))
+    return mus
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run_dir")
+    ap.add_argument("--diameter", type=float, required=True, help="silo diameter or slot width (m)")
+    ap.add_argument("--fill", type=float, required=True, help="fill height (m)")
+    ap.add_argument("--mu", type=float, required=True, help="wall friction coefficient of the run")
+    ap.add_argument("--spacing", type=float, required=True, help="particle spacing (m): layer thickness")
+    ap.add_argument("--density", type=float, default=2260.0)
+    ap.add_argument("--gravity", type=float, default=9.81)
+    ap.add_argument("--h-ratio", type=float, default=1.3, help="h/dx (support = 2 h)")
+    ap.add_argument("--axisymmetric", action="store_true", help="the run used -model axisymmetric")
+    ap.add_argument("-o", "--output", default=None)
+    a = ap.parse_args()
+    f = layer_fit(a.run_dir, a.diameter, a.fill, a.mu, a.spacing, a.density, a.gravity, a.h_ratio, a.axisymmetric)
+    kind, au, gamma, layers, window, K, worst = (f[k] for k in ("kind", "au", "gamma", "layers", "window", "K", "worst"))
+    zmax = max(l[0] for l in layers)
+    print(f"{kind}: A/U = {au:.4g} m, mu = {a.mu}, measured K = {K:.3f}")
+    print(f"worst |sigma_v / Janssen - 1| below one diameter of depth: {worst:.3f}")
+    mus = wall_friction(f)
     if mus:
         print(f"effective wall friction tau_w/sigma_n below one diameter: mean {sum(mus) / len(mus):.3f}, "
               f"max {max(mus):.3f} (the run's mu = {a.mu})")
