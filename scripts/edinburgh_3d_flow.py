@@ -111,7 +111,8 @@ def main():
 
 def plot_rates(runs, bev, out):
     """W over one-second windows after opening, each model, against Beverloo."""
-    run_output.needs.require("matplotlib")
+    import needs
+    needs.require("matplotlib")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

@@ -17,12 +17,11 @@ measures of scripts/plot_janssen.py). Prints the table and writes it into doc/va
 import argparse
 import os
 import re
-import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
+from compare_laws import ROOT, mpi_env, write_tables, run as run_two_ranks  # noqa: E402
 import plot_janssen  # noqa: E402
 
 DIAMETER, FILL, MU_W, NU = 2.0, 6.0, 0.3, 0.4
@@ -56,14 +55,12 @@ def main():
             if name not in chosen:
                 continue
             out = os.path.join(work, name)
-            log = subprocess.run(["mpiexec", "-n", "2", a.binary] + BED + ["-model", model, "-particle_spacing",
-                                 repr(dx), "-output_dir", out] + extra, env=mpi_env(), capture_output=True, text=True)
-            if log.returncode != 0:
-                sys.exit("%s failed:\n%s" % (name, log.stdout[-2000:] + log.stderr[-2000:]))
+            log = run_two_ranks(a.binary, BED + ["-model", model, "-particle_spacing", repr(dx), "-output_dir", out] +
+                                extra, mpi_env())
             f = plot_janssen.layer_fit(out, DIAMETER, FILL, MU_W, dx, axisymmetric=model == "axisymmetric",
                                        k_fixed=k0)
-            done = re.search(r"relaxation converged in (\d+) iterations, .*?wall ([0-9.]+) s", log.stdout)
-            material = re.search(r"scene, (\d+) material", log.stdout)
+            done = re.search(r"relaxation converged in (\d+) iterations, .*?wall ([0-9.]+) s", log)
+            material = re.search(r"scene, (\d+) material", log)
             mus = plot_janssen.wall_friction(f)
             rows.append("| %s | %s | %s | %s | %.3f | **%.1f%%** | %.1f%% | %.3f (%.3f) |" % (
                 label, material.group(1) if material else "?", done.group(1) if done else "?",
