@@ -61,6 +61,24 @@ def discharge_rate(run_dir, start, end):
     return (m1 - m0) / (t1 - t0) if t1 > t0 else float("nan")
 
 
+def packing(particles_csv, regions, sector=1.0):
+    """How full each region is by the material particles' own volumes: sum(m / rho) over the
+    material particles inside, over the region's volume (1 where the particles tile it; above 1
+    where they crowd in without their density rising). Regions are (r0, r1, z0, z1) annuli about
+    the vertical axis (x = 0 in the meridian plane of an axisymmetric run, whose masses are
+    whole rings; x = y = 0 in 3D); `sector` is the share of the full circle a 3D model holds
+    (1/4 for a quarter)."""
+    rows = [r for r in csv.DictReader(open(particles_csv)) if r["kind"] == "0"]
+    three_d = "z" in rows[0]
+    z = np.array([float(r["z" if three_d else "y"]) for r in rows])
+    r = np.hypot(*(np.array([float(q[a]) for q in rows]) for a in ("x", "y"))) if three_d else \
+        np.abs(np.array([float(q["x"]) for q in rows]))
+    volume = np.array([float(q["mass"]) / float(q["rho"]) for q in rows])
+    share = sector if three_d else 1.0
+    return [volume[(r >= r0) & (r < r1) & (z >= z0) & (z < z1)].sum() / (share * np.pi * (r1 * r1 - r0 * r0) * (z1 - z0))
+            for r0, r1, z0, z1 in regions]
+
+
 def stress_change(run_dir):
     """How far the stresses moved from the relaxed state (relaxed_state.csv) to the run's last
     checkpoint: per material particle the largest change of a stress component over its relaxed
