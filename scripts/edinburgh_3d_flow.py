@@ -50,13 +50,6 @@ def run_input(binary, name, run_dir, until, extra, resume=False):
                        env=mpi_env(), stdout=log, check=True)
 
 
-def reached(run_dir):
-    try:
-        return float(run_output.summary(run_dir)["simulated_time_s"])
-    except (OSError, KeyError):
-        return 0.0
-
-
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
@@ -71,11 +64,11 @@ def main():
     ap.add_argument("--figure", default=os.path.join(ROOT, "doc", "figures", "edinburgh-3d-flow-rate.png"))
     a = ap.parse_args()
     if not a.analyse_only:
-        if reached(a.run) < a.until - 1e-9:
+        if run_output.reached(a.run) < a.until - 1e-9:
             run_input(a.binary, "edinburgh-3d", a.run, a.until, ["-checkpoint_every_wall_minutes", "5"], a.resume)
-        if reached(a.axi_run) < a.until - 1e-9:
+        if run_output.reached(a.axi_run) < a.until - 1e-9:
             run_input(a.binary, "edinburgh-axi", a.axi_run, a.until, ["-checkpoint_every_wall_minutes", "0"])
-        if reached(a.axi_continuity_run) < a.until - 1e-9:
+        if run_output.reached(a.axi_continuity_run) < a.until - 1e-9:
             run_input(a.binary, "edinburgh-axi", a.axi_continuity_run, a.until,
                       ["-checkpoint_every_wall_minutes", "0", "-density_method", "continuity"])
     edges = [e for e in EDGES if e <= a.until - OPEN + 1e-9]
@@ -136,9 +129,7 @@ def packing_table(runs):
     rows = ["| model | t (s) | " + " | ".join("r %g–%g m, z %g–%g m" % g for g in REGIONS) + " |",
             "|---|---|" + "---|" * len(REGIONS)]
     for label, d in runs.items():
-        options = open(os.path.join(d, "options_used.txt")).read()
-        model = re.search(r"^-model (\S+)", options, re.M)
-        sector = {"quarter": 0.25, "half": 0.5}.get(model.group(1) if model else "", 1.0)
+        sector = {"quarter": 0.25, "half": 0.5}.get(run_output.options_used(d).get("-model"), 1.0)
         for path in sorted(glob.glob(os.path.join(d, "particles_t*.csv"))):
             t = float(re.search(r"particles_t([0-9.]+)\.csv", path).group(1))
             rows.append("| %s | %.1f | %s |" % (label.split(" (")[0], t, " | ".join(

@@ -41,11 +41,10 @@ def profile(run_dir, dx):
 
 def spacing(run_dir):
     """-particle_spacing of the run, from its options_used.txt."""
-    for line in open(os.path.join(run_dir, "options_used.txt")):
-        words = line.split()
-        if len(words) == 2 and words[0] == "-particle_spacing":
-            return float(words[1])
-    sys.exit("%s: no -particle_spacing in options_used.txt" % run_dir)
+    value = run_output.options_used(run_dir).get("-particle_spacing")
+    if not value:
+        sys.exit("%s: no -particle_spacing in options_used.txt" % run_dir)
+    return float(value)
 
 
 def main():

@@ -37,6 +37,25 @@ def summary(run_dir):
         return dict(line.strip().split(": ", 1) for line in f if ": " in line)
 
 
+def reached(run_dir):
+    """The simulated time a run got to (its summary.txt), 0 where it has none yet."""
+    try:
+        return float(summary(run_dir)["simulated_time_s"])
+    except (OSError, KeyError):
+        return 0.0
+
+
+def options_used(run_dir):
+    """The options a run was given, from its options_used.txt: {name: value} (value '' for a flag)."""
+    out = {}
+    with open(os.path.join(run_dir, "options_used.txt")) as f:
+        for line in f:
+            words = line.split(None, 1)
+            if words and not words[0].startswith("#"):
+                out[words[0]] = words[1].strip() if len(words) > 1 else ""
+    return out
+
+
 def timing_rows(header, labels, runs, cells):
     """Rows of a timing table: `header` (its first two columns the configuration and its wall
     times), then per label its runs' wall times (runs[label] a list of (summary, extra)), the
@@ -68,7 +87,8 @@ def packing(particles_csv, regions, sector=1.0):
     the vertical axis (x = 0 in the meridian plane of an axisymmetric run, whose masses are
     whole rings; x = y = 0 in 3D); `sector` is the share of the full circle a 3D model holds
     (1/4 for a quarter)."""
-    rows = [r for r in csv.DictReader(open(particles_csv)) if r["kind"] == "0"]
+    with open(particles_csv) as f:
+        rows = [r for r in csv.DictReader(f) if r["kind"] == "0"]
     three_d = "z" in rows[0]
     z = np.array([float(r["z" if three_d else "y"]) for r in rows])
     r = np.hypot(*(np.array([float(q[a]) for q in rows]) for a in ("x", "y"))) if three_d else \

@@ -61,20 +61,16 @@ VARIANTS = {
 
 def finished(out, args):
     """Whether `out` holds a run that reached TIME_END with every option of `args` as given."""
-    try:
-        reached = float(run_output.summary(out)["simulated_time_s"]) >= TIME_END - 1e-6
-        used = set(line.strip() for line in open(os.path.join(out, "options_used.txt")))
-    except (OSError, KeyError):
+    if run_output.reached(out) < TIME_END - 1e-6:
         return False
-    pairs, k = [], 0
+    used = run_output.options_used(out)
+    k = 0
     while k < len(args):
-        if k + 1 < len(args) and not args[k + 1].startswith("-"):
-            pairs.append("%s %s" % (args[k], args[k + 1]))
-            k += 2
-        else:
-            pairs.append(args[k])
-            k += 1
-    return reached and all(p in used for p in pairs if not p.startswith(("-options_file", "-output_dir")))
+        value = args[k + 1] if k + 1 < len(args) and not args[k + 1].startswith("-") else ""
+        if args[k] not in ("-options_file", "-output_dir") and used.get(args[k]) != value:
+            return False
+        k += 2 if value else 1
+    return True
 
 
 def main():
