@@ -107,6 +107,24 @@ def compare_arguments(doc, cases, work, extra=None, doc_name="validation.md"):
     return ap.parse_args(), mpi_env(), py
 
 
+def variant_arguments(variants):
+    """`extra` for compare_arguments in a script whose cases are ensembles of runs: --variants (the
+    keys of `variants`; a subset prints its table without writing it) and --reuse."""
+    def extra(ap):
+        ap.add_argument("--variants", nargs="+", default=list(variants), choices=list(variants),
+                        help="run only these (the table is then printed, not written)")
+        ap.add_argument("--reuse", action="store_true",
+                        help="read a run already in --work that reached the end with the same options")
+    return extra
+
+
+def run_unless_reused(a, env, out, args, time_end):
+    """Runs gransph with `args` (their -output_dir `out`), unless --reuse was given and `out` holds
+    that run, finished at `time_end` with the same options (run_output.finished)."""
+    if not (a.reuse and run_output.finished(out, args, time_end)):
+        run(a.binary, args, env)
+
+
 def mpi_env():
     """The environment for mpiexec as root and oversubscribed."""
     return dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",

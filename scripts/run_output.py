@@ -56,6 +56,22 @@ def options_used(run_dir):
     return out
 
 
+def finished(run_dir, args, time_end):
+    """Whether `run_dir` holds a run that reached `time_end` with every option of `args` (a
+    gransph command line) as given there; -options_file and -output_dir are not compared. The
+    scripts' --reuse reads such a run instead of running it again."""
+    if reached(run_dir) < time_end - 1e-6:
+        return False
+    used = options_used(run_dir)
+    k = 0
+    while k < len(args):
+        value = args[k + 1] if k + 1 < len(args) and not args[k + 1].startswith("-") else ""
+        if args[k] not in ("-options_file", "-output_dir") and used.get(args[k]) != value:
+            return False
+        k += 2 if value else 1
+    return True
+
+
 def timing_rows(header, labels, runs, cells):
     """Rows of a timing table: `header` (its first two columns the configuration and its wall
     times), then per label its runs' wall times (runs[label] a list of (summary, extra)), the

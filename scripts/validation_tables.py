@@ -40,6 +40,7 @@ TABLES = {
                "performance.md", 60),
     "edinburgh-axi": (["edinburgh_axi.py"], ["edinburgh_axi"], "silo.md", 30),
     "edinburgh-axi-zones": (["edinburgh_axi_zones.py"], ["edinburgh_axi_zones"], "silo.md", 10),
+    "edinburgh-axi-sensitivity": (["edinburgh_axi_sensitivity.py"], ["edinburgh_axi_sensitivity"], "silo.md", 40),
     "edinburgh-3d-cost": (["edinburgh_3d_cost.py"], ["edinburgh_3d_cost"], "silo.md", 15),
     "edinburgh-3d-flow": (["edinburgh_3d_flow.py"], ["edinburgh_3d_flow", "edinburgh_packing"], "silo.md", 95),
     "zones-by-model": (["zones_by_model.py"], ["zones_by_model"], "silo.md", 70),

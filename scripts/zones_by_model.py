@@ -30,7 +30,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, compare_arguments, run, write_tables  # noqa: E402
+from compare_laws import ROOT, compare_arguments, run_unless_reused, variant_arguments, write_tables  # noqa: E402
 import run_output  # noqa: E402
 
 WINDOW = (2.0, 6.0)  # s after opening; the thesis silo is about half empty by then
@@ -59,28 +59,9 @@ VARIANTS = {
 }
 
 
-def finished(out, args):
-    """Whether `out` holds a run that reached TIME_END with every option of `args` as given."""
-    if run_output.reached(out) < TIME_END - 1e-6:
-        return False
-    used = run_output.options_used(out)
-    k = 0
-    while k < len(args):
-        value = args[k + 1] if k + 1 < len(args) and not args[k + 1].startswith("-") else ""
-        if args[k] not in ("-options_file", "-output_dir") and used.get(args[k]) != value:
-            return False
-        k += 2 if value else 1
-    return True
-
-
 def main():
-    def extra(ap):
-        ap.add_argument("--variants", nargs="+", default=list(VARIANTS), choices=list(VARIANTS),
-                        help="run only these (the table is then printed, not written)")
-        ap.add_argument("--reuse", action="store_true",
-                        help="read a run already in --work that reached the end with the same options")
-
-    a, env, _ = compare_arguments(__doc__, ["thesis"], "zones-by-model", extra, doc_name="silo.md")
+    a, env, _ = compare_arguments(__doc__, ["thesis"], "zones-by-model", variant_arguments(VARIANTS),
+                                  doc_name="silo.md")
     results = {}
     for key in a.variants:
         model, label, spacings, opts, _ = VARIANTS[key]
@@ -89,8 +70,7 @@ def main():
             out = os.path.join(a.work, "%s-%g" % (key, dx))
             args = ["-options_file", os.path.join(ROOT, "inputs", "thesis-silo-3d.opts"), "-model", model,
                     "-particle_spacing", repr(dx), "-time_end", repr(TIME_END), "-output_dir", out] + BASE + opts
-            if not (a.reuse and finished(out, args)):
-                run(a.binary, args, env)
+            run_unless_reused(a, env, out, args, TIME_END)
             s = run_output.summary(out)
             w, wall = run_output.discharge_rate(out, *WINDOW), float(s["wall_seconds"])
             core = run_output.packing(os.path.join(out, "particles_final.csv"), [CORE],

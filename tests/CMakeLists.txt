@@ -74,8 +74,15 @@ add_test(NAME test_silo_stop
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/silo_stop.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
 add_test(NAME test_silo_box_walls
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/silo_box_walls.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
+# Axisymmetric rings over the outlet do not crowd onto the axis with the Edinburgh input's density;
+# the continuity density's crowding is pinned as a known defect (label known-issue).
+add_test(NAME test_axis_crowding
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/axis_crowding.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR} input)
+add_test(NAME test_axis_crowding_known_continuity_density
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/axis_crowding.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR} continuity)
 set_tests_properties(test_bad_options test_inputs_run test_silo_restart test_blowup_detected test_pressure_noise
-                     test_silo_stop test_silo_box_walls PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
+                     test_silo_stop test_silo_box_walls test_axis_crowding test_axis_crowding_known_continuity_density
+                     PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 
 # Checkpoint/restart: 1 rank, 2 ranks, and 3 ranks oversubscribed (written on 2, read on 1 and 3).
 gransph_test(test_checkpoint)
@@ -129,12 +136,13 @@ endif()
 # Labels: `ctest -L unit` is the quick check (about a minute); `mpi` runs on several ranks;
 # `validation` compares with analytic or published results; `known-issue` pins a documented
 # defect (doc/stability.md cases 7 and 8, the jam at 3 particles across an outlet, the stress at
-# a refinement zone's edge, the fitted walls' frictionless cylinder, the Coulomb floor).
+# a refinement zone's edge, the fitted walls' frictionless cylinder, the Coulomb floor, the
+# axisymmetric rings' crowding with the continuity density).
 set_tests_properties(test_kernels test_neighbours test_constitutive test_momentum test_bad_options test_layering
                      test_checkpoint test_scenes test_plot_scripts_name_missing_packages test_doc_tables_have_scripts
                      PROPERTIES LABELS unit)
 set_tests_properties(test_column_rest test_axisymmetric test_walls test_stability test_relaxation test_pressure_noise test_refinement test_chute
-                     test_blowup_detected PROPERTIES LABELS validation)
+                     test_blowup_detected test_axis_crowding PROPERTIES LABELS validation)
 set_tests_properties(test_relaxation_parallel_2ranks test_relaxation_parallel_3ranks_oversubscribed
                      test_parallel_2ranks test_parallel_4ranks_oversubscribed test_checkpoint_2ranks
                      test_checkpoint_3ranks_oversubscribed PROPERTIES LABELS mpi)
@@ -142,7 +150,7 @@ set_tests_properties(test_relaxation_cli test_inputs_run test_silo_restart test_
                      test_disk_full test_output_lock test_silo_box_walls PROPERTIES LABELS "integration;mpi")
 set_tests_properties(test_stability_known_curved_wall_mode test_silo_stop test_refinement_known_interface_stress
                      test_walls_known_coulomb_floor_overbrakes test_relaxation_known_fitted_frictionless_cylinder
-                     PROPERTIES LABELS known-issue)
+                     test_axis_crowding_known_continuity_density PROPERTIES LABELS known-issue)
 if(GRANSPH_PVPYTHON)
   set_tests_properties(test_snapshot_paraview PROPERTIES LABELS integration)
 endif()

@@ -132,4 +132,9 @@ silo -silo_bottom -silo_bottom pyramid -silo_outlet_shape rectangle -silo_outlet
 check -wall_floor_friction -wall_condition free_slip -wall_floor_friction 0.3
 check -wall_floor_condition -wall_floor_condition sticky
 check -wall_pair_shear_free -wall_condition coulomb -wall_floor_condition no_slip -wall_pair_shear_free
+check -wall_side_condition -wall_side_condition no_slip          # the column is plane strain: no front and back walls
+check -wall_side_condition -scene_dim 3 -column_shape cylinder -wall_side_condition coulomb
+check -wall_side_friction -scene_dim 3 -wall_condition free_slip -wall_side_friction 0.3
+check -wall_side_condition -scene_dim 3 -wall_side_condition glass
+check -wall_pair_shear_free -scene_dim 3 -wall_condition coulomb -wall_side_condition no_slip -wall_pair_shear_free
 exit $fail

@@ -1,5 +1,6 @@
-// One wall condition per wall: the floor (-wall_floor_condition, -wall_floor_friction) may
-// differ from the other walls. Each wall particle takes its own group's condition when the
+// One wall condition per wall: the floor (-wall_floor_condition, -wall_floor_friction) and a 3D
+// box's front and back walls (-wall_side_condition, -wall_side_friction) may differ from the
+// other walls. Each wall particle takes its own group's condition when the
 // walls' state is extrapolated; a block sliding on a Coulomb floor keeps the side walls'
 // own friction. Known issue: the Coulomb floor brakes the block harder than mu g.
 #include <gtest/gtest.h>
@@ -20,8 +21,9 @@ using namespace gransph;
 namespace {
 
 /// One material particle moving at (1, 0.5, 0) with a floor particle (normal +z) below it and a
-/// side-wall particle (normal +y) beside it: the two walls' extrapolated velocities.
-std::array<std::array<double, 3>, 2> wall_velocities(WallCondition walls, WallCondition floor) {
+/// side-wall particle (normal +y) beside it: the two walls' extrapolated velocities, each wall
+/// group's condition as `groups` gives.
+std::array<std::array<double, 3>, 2> wall_velocities(const WallGroups& groups) {
   ParticleSet<3> ps;
   const double dx = 0.01;
   ps.push_back(0, Kind::Material, {0.0, 0.0, 0.0}, 1e-3, 1000.0, 0.0);
@@ -36,15 +38,25 @@ std::array<std::array<double, 3>, 2> wall_velocities(WallCondition walls, WallCo
   nl.first_wall = {0, 1, 2};
   nl.index = {0, 0};
   const WendlandC2<3> kernel(1.3 * dx);
-  extrapolate_to_walls(ps, nl, kernel, walls, 0.0, 1000.0, 1e6, nullptr, floor, floor != walls);
+  extrapolate_to_walls(ps, nl, kernel, groups, 0.0, 1000.0, 1e6);
   return {{{ps.v[0][1], ps.v[1][1], ps.v[2][1]}, {ps.v[0][2], ps.v[1][2], ps.v[2][2]}}};
+}
+
+/// The same with the walls' and the floor's condition (the side particle one of the walls).
+std::array<std::array<double, 3>, 2> wall_velocities(WallCondition walls, WallCondition floor) {
+  WallGroups g = WallGroups::uniform(walls);
+  g.condition[WallGroups::kFloor] = floor;
+  g.differ = floor != walls;
+  return wall_velocities(g);
 }
 
 /// How far the centre of mass of an elastic block (0.1 x 0.06 x 0.05 m, 1 cm) sliding at 1 m/s
 /// along a channel travels before it stops, with the floor's and the side walls' conditions given.
 /// `alpha`, `hourglass`: the run's artificial viscosity and hourglass control (0.1 and off by default).
-double slide_distance(WallCondition walls, double mu_walls, WallCondition floor, double mu_floor, double dx = 0.01,
-                      double alpha = 0.1, double hourglass = 0.0) {
+double slide(const Settings& s);
+
+/// The block's settings: elastic, 1 cm, the walls' and the floor's condition given.
+Settings sliding_block(WallCondition walls, double mu_walls, WallCondition floor, double mu_floor, double dx = 0.01) {
   Settings s = test::small_column(3);
   s.spacing = dx;
   s.material.model = "elastic";
@@ -57,8 +69,27 @@ double slide_distance(WallCondition walls, double mu_walls, WallCondition floor,
   s.wall_friction = mu_walls;
   s.wall_floor = static_cast<int>(floor);
   s.wall_floor_friction = mu_floor;
+  return s;
+}
+
+double slide_distance(WallCondition walls, double mu_walls, WallCondition floor, double mu_floor, double dx = 0.01,
+                      double alpha = 0.1, double hourglass = 0.0) {
+  Settings s = sliding_block(walls, mu_walls, floor, mu_floor, dx);
   s.viscosity_alpha = alpha;
   s.viscosity_hourglass = hourglass;
+  return slide(s);
+}
+
+/// The same with the channel's front and back walls (normal along y) a group of their own.
+double slide_distance(WallCondition walls, double mu_walls, WallCondition sides, double mu_sides,
+                      WallCondition floor, double mu_floor) {
+  Settings s = sliding_block(walls, mu_walls, floor, mu_floor);
+  s.wall_side = static_cast<int>(sides);
+  s.wall_side_friction = mu_sides;
+  return slide(s);
+}
+
+double slide(const Settings& s) {
   Scene<3> scene = build_column<3>(s, 0);
   auto& ps = scene.particles;
   // Moved off the back wall by 0.1 m (more than a support): a block leaving a wall it touched
@@ -110,6 +141,43 @@ TEST(WallConditions, SideWallsKeepTheirOwnFrictionBesideACoulombFloor) {
   EXPECT_EQ(free_sides, smooth_sides);
   EXPECT_LT(rough_sides, 0.8 * free_sides);
   EXPECT_GT(free_sides, 0.05);
+}
+
+// The front and back walls their own group (-wall_side_condition): the side particle (normal
+// +y) takes the sides' condition, the floor its own, and with the sides as the walls nothing
+// changes.
+TEST(WallConditions, FrontAndBackWallsExtrapolateTheirOwnCondition) {
+  WallGroups g = WallGroups::uniform(WallCondition::FreeSlip);
+  g.condition[WallGroups::kSides] = WallCondition::NoSlip;
+  g.sides = g.differ = true;
+  const auto sides = wall_velocities(g);
+  EXPECT_DOUBLE_EQ(sides[1][0], -1.0);  // side wall: no-slip
+  EXPECT_DOUBLE_EQ(sides[1][1], -0.5);
+  EXPECT_DOUBLE_EQ(sides[0][0], 1.0);   // floor: free slip, as the walls
+  g.sides = false;                      // not a group of its own: the walls' condition
+  EXPECT_DOUBLE_EQ(wall_velocities(g)[1][0], 1.0);
+}
+
+// The block of the test above on a mu = 0.3 floor with each wall group its own friction. The
+// back wall is never reached; the edges where the channel's sides meet the floor (diagonal
+// normals) belong to the walls' group, not to the sides'. From most to least braked: every wall
+// Coulomb mu = 0.3; the front and back walls Coulomb, the walls (so the edges) free-slip; the
+// front and back free-slip, the walls (the edges) Coulomb; every wall free-slip. Measured at
+// 1 cm: 0.0753, 0.0788, 0.1170, 0.1250 m.
+TEST(WallConditions, FrontAndBackWallsKeepTheirOwnFriction) {
+  const double rough_all = slide_distance(WallCondition::Coulomb, 0.3, WallCondition::Coulomb, 0.3);
+  const double rough_sides = slide_distance(WallCondition::FreeSlip, 0.0, WallCondition::Coulomb, 0.3,
+                                            WallCondition::Coulomb, 0.3);
+  const double rough_edges = slide_distance(WallCondition::Coulomb, 0.3, WallCondition::FreeSlip, 0.0,
+                                            WallCondition::Coulomb, 0.3);
+  const double free_all = slide_distance(WallCondition::FreeSlip, 0.0, WallCondition::Coulomb, 0.3);
+  std::printf("block on a mu = 0.3 floor: mu = 0.3 walls %.4f m, mu = 0.3 front and back only %.4f m, mu = 0.3 "
+              "walls with free-slip front and back %.4f m, free-slip walls %.4f m\n",
+              rough_all, rough_sides, rough_edges, free_all);
+  EXPECT_LT(rough_all, rough_sides);
+  EXPECT_LT(rough_sides, 0.8 * rough_edges);  // the sides carry most of the walls' friction
+  EXPECT_LT(rough_edges, free_all);
+  EXPECT_GT(rough_sides, 1.02 * rough_all);   // the edges their share
 }
 
 // Known issue (labelled, ctest test_walls_known_coulomb_floor_overbrakes): a rigid block on a

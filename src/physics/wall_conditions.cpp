@@ -57,6 +57,15 @@ OptionSection wall_options() {
     s.wall_floor = floor - 1;
     r.real("-wall_floor_friction", "The floor's Coulomb friction coefficient, < 0 = as -wall_friction (-)",
            s.wall_floor_friction);
+    int side = s.wall_side + 1;
+    r.choice_index("-wall_side_condition",
+                   ("The front and back walls' condition (3D box scenes: wall particles whose normal lies along y "
+                    "within 8 deg): " + names("as_walls"))
+                       .c_str(),
+                   choices("as_walls"), side);
+    s.wall_side = side - 1;
+    r.real("-wall_side_friction", "The front and back walls' Coulomb friction coefficient, < 0 = as -wall_friction (-)",
+           s.wall_side_friction);
     r.flag("-wall_pair_shear_free", "Free-slip and Coulomb wall pairs carry no shear on the wall plane",
            s.wall_pair_shear_free);
     long layers = s.wall_layers;
@@ -68,11 +77,23 @@ OptionSection wall_options() {
     if (s.wall_floor_friction >= 0.0 && !info(s.floor_wall_condition()).friction)
       option_error("-wall_floor_friction",
                    "acts on a Coulomb floor only (-wall_floor_condition coulomb, or Coulomb walls)");
-    if (s.wall_pair_shear_free && s.floor_differs() &&
-        (s.wall == WallCondition::NoSlip) != (s.floor_wall_condition() == WallCondition::NoSlip))
+    if (s.wall_side_friction >= 0.0 && !info(s.side_wall_condition()).friction)
+      option_error("-wall_side_friction",
+                   "acts on Coulomb front and back walls only (-wall_side_condition coulomb, or Coulomb walls)");
+    if (s.wall_side >= 0 || s.wall_side_friction >= 0.0) {
+      const char* name = s.wall_side >= 0 ? "-wall_side_condition" : "-wall_side_friction";
+      const bool box = s.dim == 3 && ((s.scene == "silo" && s.silo.shape == SiloShape::Box) ||
+                                      (s.scene == "column" && !s.column.cylinder()));
+      if (!box)
+        option_error(name, "the front and back walls (normal along y) are those of a 3D box silo or box column "
+                           "(-scene_dim 3 with -silo_shape box or -column_shape box)");
+    }
+    const bool no_slip = s.wall == WallCondition::NoSlip;
+    if (s.wall_pair_shear_free && ((s.floor_wall_condition() == WallCondition::NoSlip) != no_slip ||
+                                   (s.side_wall_condition() == WallCondition::NoSlip) != no_slip))
       option_error("-wall_pair_shear_free",
-                   "takes the shear out of every wall pair: with a no-slip floor or no-slip walls beside sliding "
-                   "ones it would take it from the no-slip ones too");
+                   "takes the shear out of every wall pair: with a no-slip floor, front and back, or no-slip walls "
+                   "beside sliding ones it would take it from the no-slip ones too");
     if (s.wall_layers < 0) option_error("-wall_layers", "must be >= 0");
   };
   return section;

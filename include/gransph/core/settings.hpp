@@ -184,6 +184,14 @@ struct Settings {
   double floor_wall_friction() const { return wall_floor_friction < 0.0 ? wall_friction : wall_floor_friction; }
   /// Whether the floor's condition or friction differs from the other walls'.
   bool floor_differs() const { return floor_wall_condition() != wall || floor_wall_friction() != wall_friction; }
+  // The front and back walls of a 3D box scene (normal along y, is_side_normal in
+  // physics/walls.hpp), e.g. a quasi-2D silo's glass panes: -1 / < 0 take the walls' own.
+  int wall_side = -1;                     // a WallCondition, or -1
+  double wall_side_friction = -1.0;
+  WallCondition side_wall_condition() const { return wall_side < 0 ? wall : static_cast<WallCondition>(wall_side); }
+  double side_wall_friction() const { return wall_side_friction < 0.0 ? wall_friction : wall_side_friction; }
+  /// Whether the front and back walls' condition or friction differs from the other walls'.
+  bool sides_differ() const { return side_wall_condition() != wall || side_wall_friction() != wall_friction; }
   bool wall_pair_shear_free = false;      // free-slip/Coulomb wall pairs carry no shear (experimental)
   int wall_layers = 0;                    // 0: as deep as the kernel support
   double time_end = 1.0;                  // s

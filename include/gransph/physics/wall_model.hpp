@@ -15,25 +15,19 @@ namespace gransph {
 class WallModel {
  public:
   explicit WallModel(const Settings& s)
-      : condition_(s.wall), floor_condition_(s.floor_wall_condition()), friction_(s.wall_friction),
-        floor_friction_(s.floor_wall_friction()), gravity_(s.gravity_normal()),
-        along_slope_(s.gravity_along_slope()), rho0_(s.material.density),
-        bulk_modulus_(s.material.bulk_modulus()), floor_differs_(s.floor_differs()),
-        pairs_{s.wall_pair_shear_free && s.wall != WallCondition::NoSlip,
-               s.wall == WallCondition::Coulomb || floor_condition_ == WallCondition::Coulomb} {}
+      : groups_(WallGroups::of(s)), gravity_(s.gravity_normal()), along_slope_(s.gravity_along_slope()),
+        rho0_(s.material.density), bulk_modulus_(s.material.bulk_modulus()),
+        pairs_{s.wall_pair_shear_free && s.wall != WallCondition::NoSlip, groups_.any(WallCondition::Coulomb)} {}
 
   /// Wall particles take the kernel-weighted stress and velocity of the material around them.
-  /// `scale`: the particles' smoothing-length scales in a refined run, else null. With a floor
-  /// that differs from the other walls, each material particle's friction coefficient is
-  /// refreshed here too (wall_friction_of).
+  /// `scale`: the particles' smoothing-length scales in a refined run, else null. Where the wall
+  /// groups (floor, front and back walls) differ from the other walls, each material particle's
+  /// friction coefficient is refreshed here too (wall_friction_of).
   template <int D, class Kernel>
   void extrapolate(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
                    const double* scale = nullptr) const {
-    extrapolate_to_walls(ps, nl, kernel, condition_, gravity_, rho0_, bulk_modulus_, scale, floor_condition_,
-                         floor_differs_, along_slope_);
-    if (floor_differs_ && pairs_.friction)
-      wall_friction_of(ps, nl, kernel, condition_ == WallCondition::Coulomb ? friction_ : 0.0,
-                       floor_condition_ == WallCondition::Coulomb ? floor_friction_ : 0.0, scale, mu_of_);
+    extrapolate_to_walls(ps, nl, kernel, groups_, gravity_, rho0_, bulk_modulus_, scale, along_slope_);
+    if (groups_.differ && pairs_.friction) wall_friction_of(ps, nl, kernel, groups_, scale, mu_of_);
   }
 
   /// How the force pass treats wall pairs.
@@ -45,16 +39,15 @@ class WallModel {
   template <int D>
   void apply_friction(const ParticleSet<D>& ps, Forces<D>& f, const ActiveSet& steps, double wall_rise) const {
     if (!pairs_.friction) return;
-    if (floor_differs_)
+    if (groups_.differ)
       apply_wall_friction(ps, f, 0.0, steps, wall_rise, mu_of_.data());  // refreshed by extrapolate this sub-step
     else
-      apply_wall_friction(ps, f, friction_, steps, wall_rise);
+      apply_wall_friction(ps, f, groups_.friction[0], steps, wall_rise);
   }
 
  private:
-  WallCondition condition_, floor_condition_;
-  double friction_, floor_friction_, gravity_, along_slope_, rho0_, bulk_modulus_;
-  bool floor_differs_;
+  WallGroups groups_;
+  double gravity_, along_slope_, rho0_, bulk_modulus_;
   WallPairParams pairs_;
   mutable std::vector<double> mu_of_;  // per-wall friction: each owned material particle's mu
 };

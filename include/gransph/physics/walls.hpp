@@ -26,6 +26,48 @@ namespace gransph {
 /// particles where a floor meets a wall (diagonal normals), nor a hopper's walls.
 inline bool is_floor_normal(double n_up) { return n_up >= 0.99; }
 
+/// A wall particle is part of the front or back wall of a 3D box scene when its normal lies
+/// along y within 8 degrees (not the edges where those walls meet the floor or the others).
+inline bool is_side_normal(double n_y) { return std::abs(n_y) >= 0.99; }
+
+/// The wall groups that may each have their own condition and friction (-wall_floor_*,
+/// -wall_side_*): the walls (every wall particle in no other group), the floor and, in a 3D box
+/// scene, the front and back walls.
+struct WallGroups {
+  enum Group : int { kWalls = 0, kFloor = 1, kSides = 2 };
+  std::array<WallCondition, 3> condition{WallCondition::FreeSlip, WallCondition::FreeSlip, WallCondition::FreeSlip};
+  std::array<double, 3> friction{};  // Coulomb coefficient of each group (0 where it is not Coulomb)
+  bool sides = false;                // the front and back walls are a group of their own
+  bool differ = false;               // some group's condition or friction differs from the walls'
+
+  /// One condition and friction for every wall.
+  static WallGroups uniform(WallCondition c, double mu = 0.0) {
+    WallGroups g;
+    g.condition = {c, c, c};
+    g.friction.fill(c == WallCondition::Coulomb ? mu : 0.0);
+    return g;
+  }
+  /// The groups the settings ask for.
+  static WallGroups of(const Settings& s) {
+    WallGroups g;
+    g.condition = {s.wall, s.floor_wall_condition(), s.side_wall_condition()};
+    const double mu[3] = {s.wall_friction, s.floor_wall_friction(), s.side_wall_friction()};
+    for (int k = 0; k < 3; ++k) g.friction[k] = g.condition[k] == WallCondition::Coulomb ? mu[k] : 0.0;
+    g.sides = s.sides_differ();
+    g.differ = s.floor_differs() || s.sides_differ();
+    return g;
+  }
+  bool any(WallCondition c) const { return condition[0] == c || condition[1] == c || condition[2] == c; }
+
+  /// The group of a wall particle with normal `n` (D components, the last one up).
+  template <int D>
+  int group(const double* n) const {
+    if (is_floor_normal(n[D - 1])) return kFloor;
+    if (D == 3 && sides && is_side_normal(n[1])) return kSides;
+    return kWalls;
+  }
+};
+
 /// The kernel weight W(r_ij) of a wall-material pair, or 0 beyond the support (the pair's mean
 /// smoothing length where `scale` is given).
 template <int D, class Kernel>
@@ -42,13 +84,12 @@ double wall_pair_weight(const ParticleSet<D>& ps, std::size_t i, std::size_t j, 
 }
 
 /// `scale`: each particle's smoothing-length scale in a refined run (kernels.hpp), else null.
-/// `floor_condition`: the floor's (is_floor_normal), where it differs from the other walls'.
+/// `groups`: each wall group's condition (WallGroups; each wall particle takes its own group's).
 /// `along_slope`: gravity's component along +x on a chute (else 0); the head then has its share.
 template <int D, class Kernel>
 void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
-                          WallCondition wall_condition, double gravity, double rho0, double bulk_modulus,
-                          const double* scale = nullptr, WallCondition floor_condition = WallCondition::NoSlip,
-                          bool floor_differs = false, double along_slope = 0.0) {
+                          const WallGroups& groups, double gravity, double rho0, double bulk_modulus,
+                          const double* scale = nullptr, double along_slope = 0.0) {
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   for (std::size_t w = 0; w < ps.n_owned; ++w) {
     if (ps.kind[w] != Kind::Wall) continue;
@@ -78,7 +119,7 @@ void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Ker
     for (int c = 0; c < 3; ++c) sig[c] -= dp;
     std::array<double, D> nrm;
     for (int d = 0; d < D; ++d) nrm[d] = ps.n[d][w];
-    const WallCondition condition = floor_differs && is_floor_normal(nrm[D - 1]) ? floor_condition : wall_condition;
+    const WallCondition condition = groups.condition[groups.differ ? groups.group<D>(nrm.data()) : 0];
     if (condition == WallCondition::NoSlip) {
       for (int d = 0; d < D; ++d) vel[d] = -vel[d];
     } else {
@@ -154,13 +195,13 @@ void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu_all, 
   }
 }
 
-/// Where the floor's friction differs from the other walls': each owned material particle's
-/// friction coefficient, the kernel-weighted mean over the wall particles around it of theirs
-/// (mu_floor on the floor, mu_walls elsewhere; 0 on a wall that is not Coulomb), so a particle
-/// in a corner meets a blend in the proportion of the walls it sees.
+/// Where the wall groups' friction differs: each owned material particle's friction
+/// coefficient, the kernel-weighted mean over the wall particles around it of theirs (their
+/// group's, 0 on a group that is not Coulomb), so a particle in a corner meets a blend in the
+/// proportion of the walls it sees.
 template <int D, class Kernel>
-void wall_friction_of(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, double mu_walls,
-                      double mu_floor, const double* scale, std::vector<double>& mu) {
+void wall_friction_of(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
+                      const WallGroups& groups, const double* scale, std::vector<double>& mu) {
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   mu.assign(ps.n_owned, 0.0);
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
@@ -170,7 +211,9 @@ void wall_friction_of(const ParticleSet<D>& ps, const NeighbourList& nl, const K
       const std::size_t j = nl.index[q];
       const double W = wall_pair_weight(ps, i, j, kernel, scale, r2max);
       sum_w += W;
-      sum_mu += W * (is_floor_normal(ps.n[D - 1][j]) ? mu_floor : mu_walls);
+      double n[D];
+      for (int d = 0; d < D; ++d) n[d] = ps.n[d][j];
+      sum_mu += W * groups.friction[groups.group<D>(n)];
     }
     mu[i] = sum_w > 0.0 ? sum_mu / sum_w : 0.0;
   }

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# Axisymmetric rings over a flat-bottomed silo's outlet must not crowd onto the axis
+# (doc/models.md, "Rings that crowd onto the axis"). The Edinburgh input (summation density)
+# on a Ø 2 m, 2 m fill version of its silo, discharged for 5 s: the core over the outlet
+# (r < 0.3 m, 0.3 m <= z < 1 m) is filled by the rings' own volumes, sum(m/rho) over the
+# core's volume, about once (1.02 measured), mean over the snapshots at 2-5 s after opening.
+# With `continuity` the same run pins the known defect: with the continuity density the rings
+# crowd in while their density stays near rho0 (1.13 measured) and the outlet passes the
+# extra mass (W over the 5 s 630 against 529 kg/s).
+#   axis_crowding.sh EXE SRC input|continuity
+set -u
+exe=$1
+src=$2
+mode=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+extra=()
+[ "$mode" = continuity ] && extra=(-density_method continuity)
+"$exe" -options_file "$src/inputs/edinburgh-axi.opts" -silo_diameter 2.0 -silo_height 2.4 -silo_fill_height 2.0 \
+  -time_end 5.3 -silo_particles_interval 1 -checkpoint_every_wall_minutes 0 -checkpoint_at_end false \
+  -output_progress_every 1000000 -output_dir "$work/run" "${extra[@]}" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
+grep "^silo: discharged" "$work/log"
+# packing of one particles file: r < 0.3 m (|x| in the meridian plane), 0.3 <= y < 1 m
+packing() {
+  awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
+    $col["kind"] == 0 { x = $col["x"]; if (x < 0) x = -x; y = $col["y"]
+      if (x < 0.3 && y >= 0.3 && y < 1.0) v += $col["mass"] / $col["rho"] }
+    END { printf "%.4f\n", v / (3.141592653589793 * 0.09 * 0.7) }' "$1"
+}
+sum=0
+n=0
+for f in "$work"/run/particles_t000[2345].*.csv; do
+  p=$(packing "$f")
+  echo "packing at $(basename "$f"): $p"
+  sum=$(awk -v s="$sum" -v p="$p" 'BEGIN { print s + p }')
+  n=$((n + 1))
+done
+[ "$n" -eq 4 ] || { echo "FAIL: expected 4 snapshots at 2-5 s, found $n"; exit 1; }
+mean=$(awk -v s="$sum" -v n="$n" 'BEGIN { printf "%.4f", s / n }')
+if [ "$mode" = continuity ]; then
+  # the known defect: the core holds 8% more than the rings' volumes allow, or more
+  if awk -v m="$mean" 'BEGIN { exit !(m >= 1.08) }'; then
+    echo "ok   known defect still there: continuity density, mean core packing $mean (>= 1.08)"
+  else
+    echo "FAIL continuity density: mean core packing $mean; the crowding is gone: update doc/models.md and this test"
+    exit 1
+  fi
+else
+  if awk -v m="$mean" 'BEGIN { exit !(m > 0.94 && m <= 1.06) }'; then
+    echo "ok   the input's density: mean core packing $mean (within 0.94-1.06)"
+  else
+    echo "FAIL the input's density: mean core packing $mean (want 0.94-1.06)"
+    exit 1
+  fi
+fi
