@@ -92,6 +92,17 @@ def run(binary, args, env, allow_failure=False):
 
 
 
+def run_input(binary, name, run_dir, extra, until=None, resume=False):
+    """Runs inputs/NAME.opts on 2 ranks into `run_dir` (to `until` s where given, else to the
+    input's -time_end), its log to RUN_DIR.log: appended to when it resumes from the run's newest
+    checkpoint, else written afresh. A failed run raises CalledProcessError."""
+    os.makedirs(os.path.dirname(run_dir), exist_ok=True)
+    args = ["-options_file", os.path.join(ROOT, "inputs", name + ".opts"), "-output_dir", run_dir]
+    args += (["-time_end", str(until)] if until is not None else []) + extra + (["-restart", "latest"] if resume else [])
+    with open(run_dir + ".log", "a" if resume else "w") as log:
+        subprocess.run(["mpiexec", "-n", "2", binary] + args, env=mpi_env(), stdout=log, check=True)
+
+
 def compare_arguments(doc, cases, work, extra=None, doc_name="validation.md"):
     """The command line every comparison script shares (--cases, --binary, --work, --doc; `extra`
     adds its own to the parser), parsed, with the MPI environment and the Python for the plot
@@ -164,12 +175,13 @@ def write_tables(doc, name, table):
         print("wrote the tables into", doc)
 
 
-def finish_table(a, all_cases, name, rows):
-    """Print the table of `rows` and, when the run covered every case, write it into a.doc between
-    its markers; a subset leaves the doc as it is. Returns whether it was written."""
+def finish_table(a, all_cases, name, rows, chosen=None):
+    """Print the table of `rows` and, when the run covered every case (`chosen`, default a.cases),
+    write it into a.doc between its markers; a subset leaves the doc as it is. Returns whether it
+    was written."""
     table = "\n".join(rows) + "\n"
-    print(table)
-    if set(a.cases) == set(all_cases):
+    print(table, flush=True)
+    if set(a.cases if chosen is None else chosen) == set(all_cases):
         write_tables(a.doc, name, table)
         return True
     print("(a subset of the cases: %s left as it is)" % os.path.relpath(a.doc, ROOT))

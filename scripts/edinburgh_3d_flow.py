@@ -23,11 +23,10 @@ import argparse
 import glob
 import os
 import re
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
+from compare_laws import ROOT, run_input, write_tables  # noqa: E402
 import edinburgh_axi  # noqa: E402
 import run_output  # noqa: E402
 
@@ -37,18 +36,6 @@ HEIGHTS = (0.5, 1.0, 2.0, 3.0, 4.0, 5.0)
 # (r0, r1, z0, z1) in m: the flowing core above the outlet (radius 0.24 m), the zone about it,
 # the bed beyond, and the bulk above and beside the zones
 REGIONS = ((0.0, 0.2, 0.3, 1.0), (0.0, 0.4, 0.3, 3.0), (0.4, 1.0, 0.3, 3.0), (0.0, 1.0, 3.0, 5.0), (1.0, 2.0, 0.3, 5.0))
-
-
-def run_input(binary, name, run_dir, until, extra, resume=False):
-    """Runs inputs/NAME.opts on 2 ranks to `until`, its log to RUN_DIR.log (appended to when it
-    resumes from the run's newest checkpoint, else written afresh)."""
-    os.makedirs(os.path.dirname(run_dir), exist_ok=True)
-    if resume:
-        extra = extra + ["-restart", "latest"]
-    with open(run_dir + ".log", "a" if resume else "w") as log:
-        subprocess.run(["mpiexec", "-n", "2", binary, "-options_file", os.path.join(ROOT, "inputs", name + ".opts"),
-                        "-time_end", str(until), "-output_dir", run_dir] + extra,
-                       env=mpi_env(), stdout=log, check=True)
 
 
 def main():
@@ -66,12 +53,12 @@ def main():
     a = ap.parse_args()
     if not a.analyse_only:
         if run_output.reached(a.run) < a.until - 1e-9:
-            run_input(a.binary, "edinburgh-3d", a.run, a.until, ["-checkpoint_every_wall_minutes", "5"], a.resume)
+            run_input(a.binary, "edinburgh-3d", a.run, ["-checkpoint_every_wall_minutes", "5"], a.until, a.resume)
         if run_output.reached(a.axi_run) < a.until - 1e-9:
-            run_input(a.binary, "edinburgh-axi", a.axi_run, a.until, ["-checkpoint_every_wall_minutes", "0"])
+            run_input(a.binary, "edinburgh-axi", a.axi_run, ["-checkpoint_every_wall_minutes", "0"], a.until)
         if run_output.reached(a.axi_continuity_run) < a.until - 1e-9:
-            run_input(a.binary, "edinburgh-axi", a.axi_continuity_run, a.until,
-                      ["-checkpoint_every_wall_minutes", "0", "-density_method", "continuity"])
+            run_input(a.binary, "edinburgh-axi", a.axi_continuity_run,
+                      ["-checkpoint_every_wall_minutes", "0", "-density_method", "continuity"], a.until)
     edges = [e for e in EDGES if e <= a.until - OPEN + 1e-9]
     windows = list(zip(edges, edges[1:])) + [(2.0, edges[-1])]
     flowing = (edges[-1] / 3.0, edges[-1])  # s after opening: the wall's stress while it flows

@@ -22,7 +22,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
+from compare_laws import ROOT, mpi_env, run_input, write_tables  # noqa: E402
 import run_output  # noqa: E402
 
 DIAMETER, FILL, RHO, G, NU, MU_W = 4.2, 6.4, 2260.0, 9.81, 0.4, 0.49
@@ -86,11 +86,7 @@ def main():
     run = a.run
     if not run:
         run = os.path.join(ROOT, "out", "edinburgh-axi")
-        os.makedirs(os.path.dirname(run), exist_ok=True)
-        with open(run + ".log", "w") as log:
-            subprocess.run(["mpiexec", "-n", "2", a.binary, "-options_file",
-                            os.path.join(ROOT, "inputs", "edinburgh-axi.opts"), "-output_dir", run],
-                           env=mpi_env(), stdout=log, check=True)
+        run_input(a.binary, "edinburgh-axi", run, [])
     log = open(run + ".log").read() if os.path.exists(run + ".log") else ""
     s = run_output.summary(run)
     outside = s.get("refined_material_outside_zones") or outside_from_checkpoint(a.binary, run, s)

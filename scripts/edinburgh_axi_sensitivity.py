@@ -25,7 +25,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, compare_arguments, run_unless_reused, variant_arguments, write_tables  # noqa: E402
+from compare_laws import ROOT, compare_arguments, finish_table, run_unless_reused, variant_arguments  # noqa: E402
 import run_output  # noqa: E402
 
 WINDOW = (2.0, 30.0)  # s after opening
@@ -78,10 +78,7 @@ def main():
             label, ", ".join("%g" % (100 * dx) for dx, _, _ in members), ", ".join("%.0f" % w for w in ws),
             mean(key), 100 * (max(ws) - min(ws)) / mean(key),
             "%.3f" % (mean(key) / mean("input")) if "input" in results else "", mean(key) / beverloo))
-    table = "\n".join(rows) + "\n"
-    print(table, flush=True)
-    if set(a.variants) == set(VARIANTS):
-        write_tables(a.doc, "edinburgh_axi_sensitivity", table)
+    finish_table(a, VARIANTS, "edinburgh_axi_sensitivity", rows, a.variants)
 
 
 if __name__ == "__main__":

@@ -30,7 +30,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from compare_laws import ROOT, compare_arguments, run_unless_reused, variant_arguments, write_tables  # noqa: E402
+from compare_laws import ROOT, compare_arguments, finish_table, run_unless_reused, variant_arguments  # noqa: E402
 import run_output  # noqa: E402
 
 WINDOW = (2.0, 6.0)  # s after opening; the thesis silo is about half empty by then
@@ -97,10 +97,7 @@ def main():
             "%.3f" % (mean(key) / mean(ref)) if ref in results else "", mean(key) / beverloo,
             statistics.mean(core for _, _, _, core in members),
             statistics.mean(wall for _, _, wall, _ in members)))
-    table = "\n".join(rows) + "\n"
-    print(table, flush=True)
-    if set(a.variants) == set(VARIANTS):
-        write_tables(a.doc, "zones_by_model", table)
+    finish_table(a, VARIANTS, "zones_by_model", rows, a.variants)
 
 
 if __name__ == "__main__":
