@@ -9,6 +9,7 @@ and nearest-neighbour distances.
 import csv
 import glob
 import os
+import re
 import statistics
 
 import needs  # noqa: E402
@@ -65,7 +66,8 @@ def finished(run_dir, args, time_end):
     used = options_used(run_dir)
     k = 0
     while k < len(args):
-        value = args[k + 1] if k + 1 < len(args) and not args[k + 1].startswith("-") else ""
+        # an option's value follows it unless the next word is another option (-name, not -0.5)
+        value = args[k + 1] if k + 1 < len(args) and not re.match(r"-[A-Za-z_]", args[k + 1]) else ""
         if args[k] not in ("-options_file", "-output_dir") and used.get(args[k]) != value:
             return False
         k += 2 if value else 1

@@ -74,15 +74,8 @@ add_test(NAME test_silo_stop
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/silo_stop.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
 add_test(NAME test_silo_box_walls
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/silo_box_walls.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
-# Axisymmetric rings over the outlet do not crowd onto the axis with the Edinburgh input's density;
-# the continuity density's crowding is pinned as a known defect (label known-issue).
-add_test(NAME test_axis_crowding
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/axis_crowding.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR} input)
-add_test(NAME test_axis_crowding_known_continuity_density
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/axis_crowding.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR} continuity)
 set_tests_properties(test_bad_options test_inputs_run test_silo_restart test_blowup_detected test_pressure_noise
-                     test_silo_stop test_silo_box_walls test_axis_crowding test_axis_crowding_known_continuity_density
-                     PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
+                     test_silo_stop test_silo_box_walls PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 
 # Checkpoint/restart: 1 rank, 2 ranks, and 3 ranks oversubscribed (written on 2, read on 1 and 3).
 gransph_test(test_checkpoint)
@@ -103,6 +96,16 @@ add_test(NAME test_checkpoint_xdmf
          COMMAND ${GRANSPH_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_checkpoint_xdmf.py $<TARGET_FILE:gransph>
                  ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_checkpoint_cli test_checkpoint_xdmf PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)
+# Axisymmetric rings over the outlet do not crowd onto the axis with the Edinburgh input's density;
+# the continuity density's crowding is pinned as a known defect (label known-issue).
+add_test(NAME test_axis_crowding
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/axis_crowding.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR}
+                 ${GRANSPH_SYSTEM_PYTHON} input)
+add_test(NAME test_axis_crowding_known_continuity_density
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/axis_crowding.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR}
+                 ${GRANSPH_SYSTEM_PYTHON} continuity)
+set_tests_properties(test_axis_crowding test_axis_crowding_known_continuity_density
+                     PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
 
 # The include graph follows the layers documented in the README.
 add_test(NAME test_plot_scripts_name_missing_packages

@@ -7,11 +7,12 @@
 # With `continuity` the same run pins the known defect: with the continuity density the rings
 # crowd in while their density stays near rho0 (1.13 measured) and the outlet passes the
 # extra mass (W over the 5 s 630 against 529 kg/s).
-#   axis_crowding.sh EXE SRC input|continuity
+#   axis_crowding.sh EXE SRC PYTHON input|continuity   (PYTHON: one with numpy and h5py)
 set -u
 exe=$1
 src=$2
-mode=$3
+py=$3
+mode=$4
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 extra=()
@@ -20,23 +21,22 @@ extra=()
   -time_end 5.3 -silo_particles_interval 1 -checkpoint_every_wall_minutes 0 -checkpoint_at_end false \
   -output_progress_every 1000000 -output_dir "$work/run" "${extra[@]}" > "$work/log" 2>&1 || { cat "$work/log"; exit 1; }
 grep "^silo: discharged" "$work/log"
-# packing of one particles file: r < 0.3 m (|x| in the meridian plane), 0.3 <= y < 1 m
-packing() {
-  awk -F, 'NR == 1 { for (c = 1; c <= NF; ++c) col[$c] = c; next }
-    $col["kind"] == 0 { x = $col["x"]; if (x < 0) x = -x; y = $col["y"]
-      if (x < 0.3 && y >= 0.3 && y < 1.0) v += $col["mass"] / $col["rho"] }
-    END { printf "%.4f\n", v / (3.141592653589793 * 0.09 * 0.7) }' "$1"
-}
-sum=0
-n=0
-for f in "$work"/run/particles_t000[2345].*.csv; do
-  p=$(packing "$f")
-  echo "packing at $(basename "$f"): $p"
-  sum=$(awk -v s="$sum" -v p="$p" 'BEGIN { print s + p }')
-  n=$((n + 1))
-done
+# The core's packing in each snapshot at 2-5 s, by run_output.packing (the function doc/silo.md's
+# packing tables use), and their mean.
+packing=$("$py" - "$src/scripts" "$work"/run/particles_t000[2345].*.csv <<'PY'
+import os, sys
+sys.path.insert(0, sys.argv[1])
+import run_output
+values = [run_output.packing(f, [(0.0, 0.3, 0.3, 1.0)])[0] for f in sys.argv[2:]]
+for f, v in zip(sys.argv[2:], values):
+    print("packing at %s: %.4f" % (os.path.basename(f), v))
+print("snapshots %d mean %.4f" % (len(values), sum(values) / max(len(values), 1)))
+PY
+) || { echo "FAIL: the packing could not be measured"; exit 1; }
+echo "$packing" | grep "^packing"
+n=$(echo "$packing" | awk '/^snapshots/ {print $2}')
+mean=$(echo "$packing" | awk '/^snapshots/ {print $4}')
 [ "$n" -eq 4 ] || { echo "FAIL: expected 4 snapshots at 2-5 s, found $n"; exit 1; }
-mean=$(awk -v s="$sum" -v n="$n" 'BEGIN { printf "%.4f", s / n }')
 if [ "$mode" = continuity ]; then
   # the known defect: the core holds 8% more than the rings' volumes allow, or more
   if awk -v m="$mean" 'BEGIN { exit !(m >= 1.08) }'; then
