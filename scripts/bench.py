@@ -8,7 +8,7 @@ resident size over the particles held, the same less the process's size before t
 Run it on an otherwise idle machine; compare figures from one run, not across machines.
 
     scripts/bench.py [--ranks N] [--quick] [--build build]
-    scripts/bench.py --baseline OLD_BUILD [--rounds 2] [--doc doc/performance.md]
+    scripts/bench.py --baseline OLD_BUILD [--rounds 2] [--doc doc/performance.md [--marker bench]]
 
 With --baseline the two binaries run alternately, --rounds times each, case by case, and a table
 of both throughputs and their ratio is printed; with --doc it is also written into that file
@@ -113,9 +113,9 @@ def version(exe):
     return out[2].strip("()") if len(out) > 2 else exe
 
 
-def write_doc(doc, table):
+def write_doc(doc, table, marker="bench"):
     text = open(doc, encoding="utf-8").read()
-    begin, end = "<!-- bench:begin -->", "<!-- bench:end -->"
+    begin, end = f"<!-- {marker}:begin -->", f"<!-- {marker}:end -->"
     if begin not in text or end not in text:
         sys.exit(f"{doc} has no {begin} ... {end} markers")
     head, rest = text.split(begin, 1)
@@ -126,8 +126,8 @@ def write_doc(doc, table):
 def compare(a, exe, baseline):
     """Both binaries, alternately, a.rounds times each, case by case."""
     rows = ["| case | material particles | mean neighbours | baseline, particle-steps/s/core | this build | "
-            "ratio (medians) | phases, this build |",
-            "|---|---|---|---|---|---|---|"]
+            "ratio (medians) | marginal bytes/particle, baseline / this build | phases, this build |",
+            "|---|---|---|---|---|---|---|---|"]
     for name, opts, steps, quick in CASES:
         runs = {"baseline": [], "new": []}
         for _ in range(a.rounds):
@@ -138,9 +138,11 @@ def compare(a, exe, baseline):
         base = [r[0] for r in runs["baseline"]]
         new = [r[0] for r in runs["new"]]
         s, times = runs["new"][-1][1], runs["new"][-1][2]
+        marginal = [float(runs[w][-1][1].get("marginal_memory_bytes_per_particle", "nan")) for w in ("baseline", "new")]
         row = (f"| {name} | {int(s['n_material']):,} | {float(s['mean_neighbours']):.1f} | "
                f"{', '.join(f'{v:.3g}' for v in base)} | {', '.join(f'{v:.3g}' for v in new)} | "
-               f"{statistics.median(new) / statistics.median(base):.2f} | {shares_text(times)} |")
+               f"{statistics.median(new) / statistics.median(base):.2f} | {marginal[0]:.0f} / {marginal[1]:.0f} | "
+               f"{shares_text(times)} |")
         rows.append(row)
         print(row, flush=True)
     when = datetime.date.today().isoformat()
@@ -150,7 +152,7 @@ def compare(a, exe, baseline):
              f"`scripts/bench.py --baseline DIR --rounds {a.rounds}` ({machine_text(exe)}); the two binaries "
              f"alternate, case by case.\n")
     if a.doc:
-        write_doc(a.doc, table)
+        write_doc(a.doc, table, a.marker)
 
 
 def main():
@@ -162,6 +164,8 @@ def main():
     ap.add_argument("--rounds", type=int, default=2, help="runs of each binary per case with --baseline")
     ap.add_argument("--doc", help="with --baseline: write the comparison table into this file")
     ap.add_argument("--baseline-name", help="what to call the baseline (default: the commit its -version prints)")
+    ap.add_argument("--marker", default="bench",
+                    help="with --doc: the table goes between <!-- MARKER:begin --> and <!-- MARKER:end -->")
     a = ap.parse_args()
     exe = os.path.join(a.build, "gransph")
     if a.doc and not a.baseline:

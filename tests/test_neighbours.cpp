@@ -95,12 +95,11 @@ void check_sub_cell_lists(unsigned seed, bool sorted_by_sub_cell) {
   cells.index_sub_cells(grid, ps, scale.data());
   ASSERT_TRUE(cells.has_sub_cells());
   build_neighbour_list(ps, cells, radius, sub, scale.data());
-  ASSERT_EQ(sub.start, plain.start);
-  ASSERT_EQ(sub.first_wall, plain.first_wall);
-  ASSERT_EQ(sub.index, plain.index);
+  ASSERT_EQ(sub.flattened(), plain.flattened());
   std::size_t pairs = 0;
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    std::set<std::size_t> listed(sub.index.begin() + sub.start[i], sub.index.begin() + sub.start[i + 1]), brute;
+    const auto entries = sub.entries(i);
+    std::set<std::size_t> listed(entries.begin(), entries.end()), brute;
     for (std::size_t j = 0; j < ps.size(); ++j) {
       if (j == i || (ps.kind[i] == Kind::Wall && ps.kind[j] == Kind::Wall)) continue;
       double r2 = 0.0;
@@ -177,29 +176,34 @@ void check_pair_lists(unsigned seed, bool refined) {
     for (std::size_t i = 0; i < ps.size(); ++i) ps.x_pair[d][i] = ps.x[d][i] + jiggle(rng);
   const double pair_radius = 0.8 * radius;
   compact_in_range(ps, lists, pair_radius, refined ? scale.data() : nullptr, pairs);
-  ASSERT_EQ(pairs.start.size(), lists.start.size());
+  ASSERT_EQ(pairs.size(), lists.size());
   std::size_t kept = 0;
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     std::vector<std::uint32_t> expect[2], got[2];
-    for (std::uint32_t q = lists.start[i]; q < lists.start[i + 1]; ++q) {
-      const std::size_t j = lists.index[q];
+    const auto listed = lists.entries(i);
+    for (std::size_t q = 0; q < listed.size(); ++q) {
+      const std::size_t j = listed[q];
       double r2 = 0.0;
       for (int d = 0; d < D; ++d) r2 += std::pow(ps.x_pair[d][i] - ps.x_pair[d][j], 2);
       const double s = 0.5 * (scale[i] + scale[j]);
-      if (r2 < pair_radius * pair_radius * s * s) expect[q >= lists.first_wall[i]].push_back(lists.index[q]);
+      if (r2 < pair_radius * pair_radius * s * s) expect[q >= static_cast<std::size_t>(lists.material_count(i))].push_back(listed[q]);
     }
-    got[0].assign(pairs.index.begin() + pairs.start[i], pairs.index.begin() + pairs.first_wall[i]);
-    got[1].assign(pairs.index.begin() + pairs.first_wall[i], pairs.index.begin() + pairs.start[i + 1]);
+    got[0] = pairs.material_entries(i);
+    got[1] = pairs.wall_entries(i);
     ASSERT_EQ(got[0], expect[0]) << "material part of particle " << ps.gid[i];
     ASSERT_EQ(got[1], expect[1]) << "wall part of particle " << ps.gid[i];
     kept += got[0].size() + got[1].size();
   }
   // Some entries left out, most kept: the check saw both outcomes.
-  EXPECT_GT(kept, lists.start.back() / 4);
-  EXPECT_LT(kept, lists.start.back());
-  // The pair loops may read a block of lanes past the last list: valid indices there.
-  ASSERT_GE(pairs.index.size(), pairs.start.back() + kLanes);
-  for (int l = 0; l < kLanes; ++l) EXPECT_LT(pairs.index[pairs.start.back() + l], ps.size());
+  EXPECT_GT(kept, lists.total_entries() / 4);
+  EXPECT_LT(kept, lists.total_entries());
+  EXPECT_EQ(kept, pairs.total_entries());
+  // The pair loops may read a block of lanes past any list: valid indices there.
+  std::vector<std::uint32_t> decoded(static_cast<std::size_t>(pairs.max_count()) + kLanes);
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    const std::uint32_t* list = pairs.decode(i, decoded.data());
+    for (int l = 0; l < kLanes; ++l) ASSERT_LT(list[pairs.count(i) + l], ps.size());
+  }
 
   // Some particles move on (x_pair reset for them only, as between rebuilds): compacting afresh
   // only their lists and their neighbours', and keeping the rest, gives the full compaction's
@@ -214,7 +218,7 @@ void check_pair_lists(unsigned seed, bool refined) {
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     own_only[i] = moved[i];
     redo[i] = moved[i];
-    for (std::uint32_t q = lists.start[i]; q < lists.start[i + 1]; ++q) redo[i] |= moved[lists.index[q]];
+    lists.for_each(i, [&](std::size_t j) { redo[i] |= moved[j]; });
     redone += redo[i] != 0;
   }
   NeighbourList full, incremental, wrong;
@@ -223,13 +227,8 @@ void check_pair_lists(unsigned seed, bool refined) {
   compact_in_range(ps, lists, pair_radius, refined ? scale.data() : nullptr, wrong, &pairs, own_only.data());
   EXPECT_GT(redone, ps.n_owned / 10);
   EXPECT_LT(redone, ps.n_owned * 3 / 4);
-  auto used = [](const NeighbourList& nl) {
-    return std::vector<std::uint32_t>(nl.index.begin(), nl.index.begin() + nl.start.back());
-  };
-  EXPECT_EQ(incremental.start, full.start);
-  EXPECT_EQ(incremental.first_wall, full.first_wall);
-  EXPECT_EQ(used(incremental), used(full));
-  EXPECT_NE(used(wrong), used(full));
+  EXPECT_EQ(incremental.flattened(), full.flattened());
+  EXPECT_NE(wrong.flattened(), full.flattened());
 }
 
 }  // namespace
@@ -292,7 +291,7 @@ long pairs_missed_after_moving(unsigned seed, bool widened) {
   long missed = 0, in_range = 0;
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
-    std::vector<std::uint32_t> listed(lists.index.begin() + lists.start[i], lists.index.begin() + lists.start[i + 1]);
+    std::vector<std::uint32_t> listed = lists.entries(i);
     std::sort(listed.begin(), listed.end());
     for (std::size_t j = 0; j < ps.size(); ++j) {
       double r2 = 0.0;
@@ -318,4 +317,58 @@ TEST(Neighbours, ZoneSkinsListEveryPairWithinTheirParticlesSkins) {
   const long unwidened = pairs_missed_after_moving<2>(9, false);
   std::printf("pairs missed after the same motion with lists of the bulk's skin everywhere: %ld (2D)\n", unwidened);
   EXPECT_GT(unwidened, 0);
+}
+
+// The lists' 16-bit storage (neighbour_list.hpp): a list in one run of 32,768 indices, in two
+// runs, and spread wider read back the same entries in order, with a valid index in every lane
+// past their end; lists stored with shorter runs (more of them two-run or wide) hold the same.
+TEST(Neighbours, NarrowTwoRunAndWideListsReadBackTheirEntries) {
+  const std::vector<std::uint32_t> one_run = {7, 3, 32770, 9}, two_runs = {5, 100000, 6, 132000},
+                                   wide = {5, 100000, 200000, 6}, walls = {99999, 4};
+  NeighbourList nl;
+  nl.begin(4, 16);
+  nl.add(0, one_run.data(), one_run.size(), nullptr, 0);
+  nl.add(1, two_runs.data(), two_runs.size(), walls.data(), walls.size());
+  nl.add(2, wide.data(), wide.size(), walls.data(), walls.size());
+  nl.add(3, nullptr, 0, nullptr, 0);
+  nl.end();
+  EXPECT_FALSE(nl.wide(0));
+  EXPECT_FALSE(nl.wide(1));
+  EXPECT_TRUE(nl.wide(2));
+  EXPECT_EQ(nl.wide_lists(), 1u);
+  EXPECT_EQ(nl.entries(0), one_run);
+  EXPECT_EQ(nl.material_entries(1), two_runs);
+  EXPECT_EQ(nl.wall_entries(1), walls);
+  EXPECT_EQ(nl.material_entries(2), wide);
+  EXPECT_EQ(nl.wall_entries(2), walls);
+  EXPECT_EQ(nl.count(3), 0);
+  EXPECT_EQ(nl.total_entries(), 4u + 6u + 6u);
+  // Narrow lists take a slot per entry, the wide one two (and one of alignment at most).
+  EXPECT_LE(nl.slots(), 4u + 6u + 2u * 6u + 1u + 2u * kLanes);
+  std::vector<std::uint32_t> out(static_cast<std::size_t>(nl.max_count()) + kLanes);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const std::uint32_t* e = nl.decode(i, out.data());
+    for (int l = 0; l < kLanes; ++l) EXPECT_EQ(e[nl.count(i) + l], e[0]) << "lane past list " << i;
+  }
+
+  std::mt19937 rng(11);
+  ParticleSet<3> ps;
+  const double radius = 0.08;
+  const CellGrid<3> grid = scattered_particles<3>(rng, 4000, -0.05, 1.05, true, radius, ps);
+  CellList<3> cells;
+  cells.build(grid, ps);
+  NeighbourList plain, short_runs;
+  short_runs.run_span = 100;
+  build_neighbour_list(ps, cells, radius, plain);
+  build_neighbour_list(ps, cells, radius, short_runs);
+  EXPECT_EQ(plain.wide_lists(), 0u);
+  EXPECT_GT(short_runs.wide_lists(), ps.size() / 20) << "wide lists with runs of 100";
+  EXPECT_LT(short_runs.wide_lists(), ps.size());
+  EXPECT_EQ(short_runs.flattened(), plain.flattened());
+  NeighbourList pairs_plain, pairs_short;
+  pairs_short.run_span = 100;
+  compact_in_range(ps, plain, 0.8 * radius, nullptr, pairs_plain);
+  compact_in_range(ps, short_runs, 0.8 * radius, nullptr, pairs_short);
+  EXPECT_EQ(pairs_short.flattened(), pairs_plain.flattened());
+  EXPECT_LT(pairs_plain.total_entries(), plain.total_entries());
 }

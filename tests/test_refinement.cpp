@@ -390,7 +390,7 @@ long check_lists_hold_every_pair(const std::vector<double>& zone_skins, int step
     long missing = 0;
     for (std::size_t i = 0; i < ps.n_owned; ++i) {
       if (ps.kind[i] != Kind::Material) continue;
-      std::vector<std::uint32_t> listed(lists.index.begin() + lists.start[i], lists.index.begin() + lists.start[i + 1]);
+      std::vector<std::uint32_t> listed = lists.entries(i);
       std::sort(listed.begin(), listed.end());
       for (std::size_t j = 0; j < ps.size(); ++j) {
         const double range = support * 0.5 * (h[i] + h[j]);

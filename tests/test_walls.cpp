@@ -33,10 +33,13 @@ std::array<std::array<double, 3>, 2> wall_velocities(const WallGroups& groups) {
   ps.n[2][1] = 1.0;
   ps.n[1][2] = 1.0;
   ps.n_owned = ps.size();
-  NeighbourList nl;
-  nl.start = {0, 0, 1, 2};  // each wall lists the material particle
-  nl.first_wall = {0, 1, 2};
-  nl.index = {0, 0};
+  NeighbourList nl;  // each wall lists the material particle
+  const std::uint32_t material = 0;
+  nl.begin(ps.n_owned, 2);
+  nl.add(0, nullptr, 0, nullptr, 0);
+  nl.add(1, &material, 1, nullptr, 0);
+  nl.add(2, &material, 1, nullptr, 0);
+  nl.end();
   const WendlandC2<3> kernel(1.3 * dx);
   extrapolate_to_walls(ps, nl, kernel, groups, 0.0, 1000.0, 1e6);
   return {{{ps.v[0][1], ps.v[1][1], ps.v[2][1]}, {ps.v[0][2], ps.v[1][2], ps.v[2][2]}}};

@@ -446,9 +446,10 @@ class RunDriver {
     out.marginal_memory_per_particle = per[1];
     // What the main structures hold, over all ranks' particles.
     const MemoryUse m = sim_.memory_use();
-    double parts[5] = {m.particles, m.neighbour_lists, m.cells, m.pair_passes, held};
-    MPI_Allreduce(MPI_IN_PLACE, parts, 5, MPI_DOUBLE, MPI_SUM, comm_);
+    double parts[7] = {m.particles, m.neighbour_lists, m.cells, m.pair_passes, held, m.lists, m.wide_lists};
+    MPI_Allreduce(MPI_IN_PLACE, parts, 7, MPI_DOUBLE, MPI_SUM, comm_);
     out.memory_per_particle = {parts[0] / parts[4], parts[1] / parts[4], parts[2] / parts[4], parts[3] / parts[4]};
+    out.wide_list_share = parts[5] > 0.0 ? parts[6] / parts[5] : 0.0;
   }
 
   void write_summary(const RunSummary& out) const {
@@ -462,7 +463,8 @@ class RunDriver {
                    "marginal_memory_bytes_per_particle: %.4g\nmemory_bytes_per_particle_state: %.4g\n"
                    "memory_bytes_per_particle_neighbour_lists: %.4g\nmemory_bytes_per_particle_cells: %.4g\n"
                    "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\npair_list_compactions: %ld\n"
-                   "particles_split: %lld\nghosts_per_rebuild: %.4g\npair_lists_redone_share: %.4g\n",
+                   "particles_split: %lld\nghosts_per_rebuild: %.4g\npair_lists_redone_share: %.4g\n"
+                   "neighbour_lists_wide_share: %.4g\n",
                    Geo::name, s_.scene.c_str(), size_, sim_.step_count(), sim_.time(), out.stop_reason.c_str(),
                    out.wall_seconds, out.particle_steps_per_core_second,
                    static_cast<long long>(out.final_state.n_material), out.final_state.kinetic_energy,
@@ -470,7 +472,8 @@ class RunDriver {
                    out.peak_memory_per_particle, out.marginal_memory_per_particle, out.memory_per_particle.particles,
                    out.memory_per_particle.neighbour_lists, out.memory_per_particle.cells,
                    out.memory_per_particle.pair_passes, sim_.rebuild_count(), sim_.compaction_count(),
-                   static_cast<long long>(sim_.split_count()), out.ghosts_per_rebuild, out.pair_lists_redone_share);
+                   static_cast<long long>(sim_.split_count()), out.ghosts_per_rebuild, out.pair_lists_redone_share,
+                   out.wide_list_share);
       if (sim_.refinement().active())
         std::fprintf(f, "refined_material_outside_zones: %lld\n", static_cast<long long>(out.finer_than_zone));
       // Only the figures that belong to the scene: the column's deposit, or the silo's discharge.

@@ -1,34 +1,22 @@
 #include "gransph/parallel/exact_sum.hpp"
 
-#include <algorithm>
-#include <cmath>
 #include <cstdint>
 
-namespace gransph {
+namespace gransph::detail {
 
-std::vector<double> exact_global_sums(const std::vector<double>& terms, int k, MPI_Comm comm) {
-  const std::size_t n = k > 0 ? terms.size() / static_cast<std::size_t>(k) : 0;
-  // A non-finite term makes its quantity's largest term infinite (NaN counts as infinite here):
-  // the sum is then reported as it is, and the state check names the particle.
-  std::vector<double> largest(k, 0.0);
-  for (std::size_t j = 0; j < n; ++j)
-    for (int c = 0; c < k; ++c) {
-      const double t = std::abs(terms[j * k + c]);
-      largest[c] = std::isfinite(t) ? std::max(largest[c], t) : HUGE_VAL;
-    }
-  MPI_Allreduce(MPI_IN_PLACE, largest.data(), k, MPI_DOUBLE, MPI_MAX, comm);  // exact
+void exact_sum_scales(double* largest, int* shift, int k, MPI_Comm comm) {
+  MPI_Allreduce(MPI_IN_PLACE, largest, k, MPI_DOUBLE, MPI_MAX, comm);  // exact
   // Per quantity, the scale 2^(96 - e) with largest < 2^e: every scaled term is below 2^96 and up
   // to 2^31 of them fit in a signed 128-bit sum.
-  std::vector<int> shift(k, 0);
   for (int c = 0; c < k; ++c) {
     int e = 0;
     if (largest[c] > 0.0 && std::isfinite(largest[c])) std::frexp(largest[c], &e);
     shift[c] = 96 - e;
   }
-  std::vector<__int128> local(k, 0);
-  for (std::size_t j = 0; j < n; ++j)
-    for (int c = 0; c < k; ++c)
-      if (std::isfinite(largest[c])) local[c] += static_cast<__int128>(std::ldexp(terms[j * k + c], shift[c]));
+}
+
+void exact_sum_finish(const double* largest, const int* shift, const __int128* local, int k, double* sums,
+                      MPI_Comm comm) {
   // The ranks' 128-bit partial sums as two 64-bit words each, added in one fixed order.
   int ranks = 1;
   MPI_Comm_size(comm, &ranks);
@@ -39,7 +27,6 @@ std::vector<double> exact_global_sums(const std::vector<double>& terms, int k, M
     words[2 * c + 1] = static_cast<std::uint64_t>(u);
   }
   MPI_Allgather(words.data(), 2 * k, MPI_UINT64_T, all.data(), 2 * k, MPI_UINT64_T, comm);
-  std::vector<double> sums(k, 0.0);
   for (int c = 0; c < k; ++c) {
     if (!std::isfinite(largest[c])) {
       sums[c] = largest[c];  // a non-finite term: report it, the state check will name it
@@ -52,7 +39,6 @@ std::vector<double> exact_global_sums(const std::vector<double>& terms, int k, M
     }
     sums[c] = std::ldexp(static_cast<double>(static_cast<__int128>(total)), -shift[c]);
   }
-  return sums;
 }
 
-}  // namespace gransph
+}  // namespace gransph::detail

@@ -267,19 +267,17 @@ void Simulation<Geo, Kernel>::assign_time_bins(int levels) {
     }
     double pair = h_scale_[i];
     if (!per_level_skin_) {
-      for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1]; ++q)
-        pair = std::min(pair, 0.5 * (h_scale_[i] + h_scale_[neighbours_.index[q]]));
+      neighbours_.for_each(i, [&](std::size_t j) { pair = std::min(pair, 0.5 * (h_scale_[i] + h_scale_[j])); });
     } else {
       // Zones' own skins widen some lists: the bins take the pairs within the bulk's skin only,
       // those a list of uniform skin would hold.
       const double r2max = list_radius() * list_radius();
-      for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1]; ++q) {
-        const std::size_t j = neighbours_.index[q];
+      neighbours_.for_each(i, [&](std::size_t j) {
         const double s = 0.5 * (h_scale_[i] + h_scale_[j]);
         double r2 = 0.0;
         for (int d = 0; d < D; ++d) r2 += (ps_.x_ref[d][i] - ps_.x_ref[d][j]) * (ps_.x_ref[d][i] - ps_.x_ref[d][j]);
         if (r2 < r2max * s * s) pair = std::min(pair, s);
-      }
+      });
     }
     ps_.time_bin[i] = static_cast<std::uint8_t>(time_bin_for_ratio(pair / min_scale_, levels));
   }

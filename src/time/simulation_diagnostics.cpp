@@ -31,16 +31,17 @@ void Simulation<Geo, Kernel>::filter_and_measure_stress() {
   if (measure) {
     // Interior particles only (a full material neighbourhood): near a free surface or a wall the
     // one-sided average differs from a smooth linear field too, and that is not noise.
-    auto& terms = sum_terms_;  // (d^2, 1) per interior particle: sums independent of the ranks
-    terms.clear();
-    for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-      if (ps_.kind[i] != Kind::Material || shepard_.completeness[i] < 0.95) continue;
-      const double d = (shepard_.s[0][i] + shepard_.s[1][i] + shepard_.s[2][i] - ps_.s[0][i] - ps_.s[1][i] -
-                        ps_.s[2][i]) / 3.0;
-      terms.push_back(d * d);
-      terms.push_back(1.0);
-    }
-    const std::vector<double> sums = exact_global_sums(terms, 2, comm_);
+    // (d^2, 1) per interior particle: sums independent of the ranks
+    const auto sums = exact_global_sums<2>(
+        [&](auto&& term) {
+          for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+            if (ps_.kind[i] != Kind::Material || shepard_.completeness[i] < 0.95) continue;
+            const double d = (shepard_.s[0][i] + shepard_.s[1][i] + shepard_.s[2][i] - ps_.s[0][i] - ps_.s[1][i] -
+                              ps_.s[2][i]) / 3.0;
+            term(std::array<double, 2>{d * d, 1.0});
+          }
+        },
+        comm_);
     pressure_noise_ = sums[1] > 0.0 ? std::sqrt(sums[0] / sums[1]) : 0.0;
   }
   if (filter) {
@@ -60,22 +61,28 @@ Diagnostics Simulation<Geo, Kernel>::diagnostics() const {
   g.step = step_;
   // Per material particle: KE, momentum x3, mass; summed exactly, so the totals (series.csv, the
   // at-rest rule's peak) are the same bits on any number of ranks.
-  auto& terms = sum_terms_;
-  terms.clear();
   double vmax = 0.0;
   std::int64_t counts[2] = {0, static_cast<std::int64_t>(ps_.n_owned)};
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {
     if (ps_.kind[i] != Kind::Material) continue;
     ++counts[0];
-    double v2 = 0.0, p[3] = {0.0, 0.0, 0.0};
-    for (int d = 0; d < D; ++d) {
-      v2 += ps_.v[d][i] * ps_.v[d][i];
-      p[d] = ps_.mass[i] * ps_.v[d][i];
-    }
-    terms.insert(terms.end(), {0.5 * ps_.mass[i] * v2, p[0], p[1], p[2], ps_.mass[i]});
+    double v2 = 0.0;
+    for (int d = 0; d < D; ++d) v2 += ps_.v[d][i] * ps_.v[d][i];
     vmax = std::max(vmax, std::sqrt(v2));
   }
-  const std::vector<double> sums = exact_global_sums(terms, 5, comm_);
+  const auto sums = exact_global_sums<5>(
+      [&](auto&& term) {
+        for (std::size_t i = 0; i < ps_.n_owned; ++i) {
+          if (ps_.kind[i] != Kind::Material) continue;
+          double v2 = 0.0, p[3] = {0.0, 0.0, 0.0};
+          for (int d = 0; d < D; ++d) {
+            v2 += ps_.v[d][i] * ps_.v[d][i];
+            p[d] = ps_.mass[i] * ps_.v[d][i];
+          }
+          term(std::array<double, 5>{0.5 * ps_.mass[i] * v2, p[0], p[1], p[2], ps_.mass[i]});
+        }
+      },
+      comm_);
   MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_SUM, comm_);
   MPI_Allreduce(MPI_IN_PLACE, &vmax, 1, MPI_DOUBLE, MPI_MAX, comm_);
   g.kinetic_energy = sums[0];
@@ -107,6 +114,8 @@ MemoryUse Simulation<Geo, Kernel>::memory_use() const {
   m.particles = static_cast<double>(ps_.bytes());
   m.neighbour_lists = static_cast<double>(neighbours_.bytes() + in_range_.bytes() + in_range_next_.bytes());
   m.cells = static_cast<double>(cells_.bytes());
+  m.lists = static_cast<double>(neighbours_.size());
+  m.wide_lists = static_cast<double>(neighbours_.wide_lists());
   const auto& f = pair_forces_.forces();
   m.pair_passes = stress_update_.bytes() + bytes_of(f.a) + bytes_of(f.a_wall) + bytes_of(f.n_wall) +
                   bytes_of(f.s_over_rho2) + bytes_of(f.r_art) + bytes_of(shepard_.s) + bytes_of(shepard_.completeness);
@@ -152,7 +161,7 @@ std::vector<int> Simulation<Geo, Kernel>::particle_works() const {
   const NeighbourList& lists = pair_lists();
   const bool listed = settings_.load_model == Settings::LoadModel::lists && lists_match_particles();
   for (std::size_t i = 0; i < ps_.n_owned; ++i)
-    works[i] = listed ? particle_work(ps_.kind[i], lists.start[i + 1] - lists.start[i]) : particle_work(ps_.kind[i]);
+    works[i] = listed ? particle_work(ps_.kind[i], lists.count(i)) : particle_work(ps_.kind[i]);
   return works;
 }
 

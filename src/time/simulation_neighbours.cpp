@@ -101,9 +101,7 @@ void Simulation<Geo, Kernel>::recompact_moved_pairs() {
   redo.assign(ps_.n_owned, 0);
   std::size_t redone = 0;
   for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-    bool any = reset[i] != 0;
-    for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1] && !any; ++q)
-      any = reset[neighbours_.index[q]] != 0;
+    const bool any = reset[i] != 0 || neighbours_.any_of(i, [&](std::size_t j) { return reset[j] != 0; });
     redo[i] = any;
     redone += any;
   }
@@ -258,9 +256,7 @@ void Simulation<Geo, Kernel>::split_interior() {
   boundary_.clear();
   for (std::size_t i = 0; i < n; ++i) {
     if (ps_.kind[i] != Kind::Material) continue;
-    bool inner = true;
-    for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1] && inner; ++q)
-      inner = neighbours_.index[q] < n || !remote[neighbours_.index[q] - n];
+    const bool inner = !neighbours_.any_of(i, [&](std::size_t j) { return j >= n && remote[j - n]; });
     (inner ? interior_ : boundary_).push_back(static_cast<std::uint32_t>(i));
   }
 }
@@ -273,13 +269,12 @@ double Simulation<Geo, Kernel>::mean_neighbours() const {
     for (std::size_t i = 0; i < ps_.n_owned; ++i) {
       if (ps_.kind[i] != Kind::Material) continue;
       sums[1] += 1.0;
-      for (std::uint32_t q = neighbours_.start[i]; q < neighbours_.start[i + 1]; ++q) {
-        const std::size_t j = neighbours_.index[q];
+      neighbours_.for_each(i, [&](std::size_t j) {
         double r2 = 0.0;
         for (int d = 0; d < D; ++d) r2 += (ps_.x[d][i] - ps_.x[d][j]) * (ps_.x[d][i] - ps_.x[d][j]);
         const double s = zones_.active() ? 0.5 * (h_scale_[i] + h_scale_[j]) : 1.0;
         sums[0] += r2 < r2max * s * s;
-      }
+      });
     }
   MPI_Allreduce(MPI_IN_PLACE, sums, 2, MPI_DOUBLE, MPI_SUM, comm_);
   return sums[1] > 0.0 ? sums[0] / sums[1] : 0.0;

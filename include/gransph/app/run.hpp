@@ -24,6 +24,7 @@ struct RunSummary {
   double mean_neighbours = 0.0;        // material particles within the kernel support
   double ghosts_per_rebuild = 0.0;     // ghosts and images held after a rebuild, all ranks, mean over rebuilds
   double pair_lists_redone_share = 0.0;  // of the pair lists at compactions between rebuilds, the share compacted afresh
+  double wide_list_share = 0.0;  // of the neighbour lists at the end, the share stored wide (neighbour_list.hpp)
   std::int64_t finer_than_zone = 0;    // refined material that has left its zone (stays fine)
   double peak_memory_per_particle = 0.0;  // bytes: max over ranks of peak RSS / particles held
   double marginal_memory_per_particle = 0.0;  // the same less the process's size before the scene

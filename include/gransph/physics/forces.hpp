@@ -123,6 +123,8 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   for (int e = 0; e < 8; ++e) use_factor[e] = e < art.exponent ? 1.0 : 0.0;
   const double alpha_c = visc.alpha * visc.sound_speed, beta = visc.beta, eps_h2 = 0.01 * h * h;
   const double hourglass_c = visc.hourglass * visc.sound_speed;
+  thread_local std::vector<std::uint32_t> list_buffer;  // each particle's list, decoded
+  list_buffer.resize(static_cast<std::size_t>(nl.max_count()) + kLanes);
   for (std::size_t q = 0, nq = part.size(n); q < nq; ++q) {
     const std::size_t i = part[q];
     if (ps.kind[i] != Kind::Material) continue;
@@ -143,10 +145,11 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     // Material neighbours, then wall neighbours: the wall-only sums (a_wall, n_wall) stay out
     // of the long first part.
     double acc[D][kLanes] = {}, accw[D][kLanes] = {}, nw[D][kLanes] = {};
-    auto pairs = [&](auto wall_part, std::uint32_t begin, std::uint32_t end) {
+    const std::uint32_t* const decoded = nl.decode(i, list_buffer.data());
+    auto pairs = [&](auto wall_part, int begin, int end) {
       constexpr bool wall = decltype(wall_part)::value;
-      const std::uint32_t* list = nl.index.data() + begin;
-      const int count = static_cast<int>(end - begin);
+      const std::uint32_t* list = decoded + begin;
+      const int count = end - begin;
       for (int k0 = 0; k0 < count; k0 += kLanes) {
 #pragma omp simd
         for (int l = 0; l < kLanes; ++l) {
@@ -239,8 +242,9 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
         }
       }
     };
-    pairs(std::false_type{}, nl.start[i], nl.first_wall[i]);
-    pairs(std::true_type{}, nl.first_wall[i], nl.start[i + 1]);
+    const int m = nl.material_count(i), c = nl.count(i);
+    pairs(std::false_type{}, 0, m);
+    pairs(std::true_type{}, m, c);
     for (int d = 0; d < D; ++d) out.a[d][i] = sum_lanes(acc[d]);
     if (wall_sums)
       for (int d = 0; d < D; ++d) {

@@ -94,6 +94,8 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
   const double *X[D], *V[D];
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data();
   const double *mass = ps.mass.data(), *rho = ps.rho.data(), *weight = weights.data();
+  thread_local std::vector<std::uint32_t> list_buffer;  // each particle's list, decoded
+  list_buffer.resize(static_cast<std::size_t>(nl.max_count()) + kLanes);
   for (std::size_t q = 0, nq = part.size(n); q < nq; ++q) {
     const std::size_t i = part[q];
     if (ps.kind[i] != Kind::Material) continue;
@@ -106,8 +108,8 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
     // One partial sum per lane (core/lanes.hpp); lanes past the list's end contribute nothing.
     double gl[D * D][kLanes] = {}, ml[D * D][kLanes] = {};
     double rho_l[kLanes] = {}, unity_l[kLanes] = {}, hoop_l[kLanes] = {};
-    const std::uint32_t* list = nl.index.data() + nl.start[i];
-    const int count = static_cast<int>(nl.start[i + 1] - nl.start[i]);
+    const std::uint32_t* list = nl.decode(i, list_buffer.data());
+    const int count = nl.count(i);
     for (int k0 = 0; k0 < count; k0 += kLanes) {
 #pragma omp simd
       for (int l = 0; l < kLanes; ++l) {

@@ -35,18 +35,17 @@ void shepard_average_stress(const ParticleSet<D>& ps, const NeighbourList& nl, c
     double vi = geo.pair_mass(ps.mass[i], ps.x[0][i]) / ps.rho[i] * (scale ? w0 * kernel_scale_factor<D>(1.0 / scale[i]) : w0);
     double sum[6], weight = vi;
     for (int c = 0; c < 6; ++c) sum[c] = vi * ps.s[c][i];
-    for (std::uint32_t q = nl.start[i]; q < nl.start[i + 1]; ++q) {
-      const std::size_t j = nl.index[q];
-      if (ps.kind[j] != Kind::Material) continue;
+    nl.for_each(i, [&](std::size_t j) {
+      if (ps.kind[j] != Kind::Material) return;
       double r2 = 0.0;
       for (int d = 0; d < D; ++d) r2 += (ps.x[d][i] - ps.x[d][j]) * (ps.x[d][i] - ps.x[d][j]);
       const double inv_s = scale ? pair_inv_scale(scale[i], scale[j]) : 1.0;
-      if (r2 * inv_s * inv_s >= r2max) continue;
+      if (r2 * inv_s * inv_s >= r2max) return;
       const double kw = scale ? kernel.W(std::sqrt(r2) * inv_s) * kernel_scale_factor<D>(inv_s) : kernel.W(std::sqrt(r2));
       const double w = geo.pair_mass(ps.mass[j], ps.x[0][j]) / ps.rho[j] * kw;
       weight += w;
       for (int c = 0; c < 6; ++c) sum[c] += w * ps.s[c][j];
-    }
+    });
     for (int c = 0; c < 6; ++c) out.s[c][i] = sum[c] / weight;
     out.completeness[i] = weight;
   }

@@ -96,16 +96,15 @@ void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Ker
     double sum_w = 0.0, head = 0.0;
     std::array<double, 6> sig{};
     std::array<double, D> vel{};
-    for (std::uint32_t q = nl.start[w]; q < nl.start[w + 1]; ++q) {
-      const std::size_t f = nl.index[q];  // material only
+    nl.for_each(w, [&](std::size_t f) {  // material only
       const double W = wall_pair_weight(ps, w, f, kernel, scale, r2max);
-      if (W == 0.0) continue;
+      if (W == 0.0) return;
       sum_w += W;
       for (int c = 0; c < 6; ++c) sig[c] += ps.s[c][f] * W;
       for (int d = 0; d < D; ++d) vel[d] += ps.v[d][f] * W;
       head += ps.rho[f] * gravity * (ps.x[D - 1][f] - ps.x[D - 1][w]) * W;
       if (along_slope != 0.0) head += ps.rho[f] * along_slope * (ps.x[0][w] - ps.x[0][f]) * W;
-    }
+    });
     if (sum_w <= 0.0) {
       for (int c = 0; c < 6; ++c) ps.s[c][w] = 0.0;
       for (int d = 0; d < D; ++d) ps.v[d][w] = 0.0;
@@ -207,14 +206,13 @@ void wall_friction_of(const ParticleSet<D>& ps, const NeighbourList& nl, const K
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
     double sum_w = 0.0, sum_mu = 0.0;
-    for (std::uint32_t q = nl.first_wall[i]; q < nl.start[i + 1]; ++q) {
-      const std::size_t j = nl.index[q];
+    nl.for_each_wall(i, [&](std::size_t j) {
       const double W = wall_pair_weight(ps, i, j, kernel, scale, r2max);
       sum_w += W;
       double n[D];
       for (int d = 0; d < D; ++d) n[d] = ps.n[d][j];
       sum_mu += W * groups.friction[groups.group<D>(n)];
-    }
+    });
     mu[i] = sum_w > 0.0 ? sum_mu / sum_w : 0.0;
   }
 }

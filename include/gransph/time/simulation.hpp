@@ -39,6 +39,7 @@ struct MemoryUse {
   double neighbour_lists = 0.0;  // Verlet lists
   double cells = 0.0;            // cell index
   double pair_passes = 0.0;      // per-particle arrays of the rates and force passes
+  double lists = 0.0, wide_lists = 0.0;  // neighbour lists, and those stored wide (neighbour_list.hpp)
 };
 
 template <class Geo, class Kernel>
@@ -203,7 +204,7 @@ class Simulation {
   /// Each owned particle's work in the load model (decomposition.hpp): from its pair list's
   /// length while the lists are valid, else from its kind alone.
   std::vector<int> particle_works() const;
-  bool lists_match_particles() const { return lists_valid_ && pair_lists().start.size() == ps_.n_owned + 1; }
+  bool lists_match_particles() const { return lists_valid_ && pair_lists().size() == ps_.n_owned; }
   std::int64_t rebalance_count() const { return rebalances_; }
   /// Particles created by splits so far (rings split in two, refinement's daughters; all ranks).
   std::int64_t split_count() const { return split_count_; }
@@ -409,7 +410,6 @@ class Simulation {
   double wall_rise_ = 0.0;
   ShepardAverage<D> shepard_;
   double pressure_noise_ = 0.0;
-  mutable std::vector<double> sum_terms_;  // per-particle terms of the exact global sums (scratch)
   // Energy the run can ever turn into motion: kinetic plus elastic at the start (gravity's
   // share is counted as it is released); negative until measured.
   double energy_budget_ = -1.0;
