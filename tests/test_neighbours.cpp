@@ -372,3 +372,34 @@ TEST(Neighbours, NarrowTwoRunAndWideListsReadBackTheirEntries) {
   EXPECT_EQ(pairs_short.flattened(), pairs_plain.flattened());
   EXPECT_LT(pairs_plain.total_entries(), plain.total_entries());
 }
+
+// Runs without pair lists drop x_pair (particle_set.hpp): no visitor passes it, a set that
+// keeps it takes x in its place, and a checkpoint still sees the full layout.
+TEST(Neighbours, DroppedPairPositionsAreNeitherHeldNorMoved) {
+  ParticleSet<3> full, dropped;
+  for (int i = 0; i < 5; ++i) {
+    full.push_back(i, Kind::Material, {0.1 * i, 0.2, 0.3}, 1.0, 1.0, 0.0);
+    dropped.push_back(i, Kind::Material, {0.1 * i, 0.2, 0.3}, 1.0, 1.0, 0.0);
+  }
+  for (std::size_t i = 0; i < 5; ++i) full.x_pair[0][i] = -1.0;  // distinct from x
+  dropped.drop_pair_positions();
+  dropped.shrink_to_fit();
+  full.shrink_to_fit();
+  EXPECT_EQ(full.bytes() - dropped.bytes(), 5u * 3u * sizeof(double));
+  int arrays_full = 0, arrays_dropped = 0, stored = 0;
+  full.for_each_field([&](auto&) { ++arrays_full; });
+  dropped.for_each_field([&](auto&) { ++arrays_dropped; });
+  dropped.for_each_stored_field([&](const auto&) { ++stored; });
+  EXPECT_EQ(arrays_full - arrays_dropped, 3);
+  EXPECT_EQ(stored, arrays_full);
+  // Moved between the two kinds of set, and reordered, each keeps what it holds.
+  ParticleSet<3> keeps;
+  keeps.push_back_from(dropped, 2);
+  keeps.push_back_from(full, 3);
+  EXPECT_EQ(keeps.x_pair[0], (std::vector<double>{0.2, -1.0}));
+  dropped.push_back_from(full, 4);
+  dropped.permute(0, {5, 0, 1, 2, 3, 4});
+  EXPECT_TRUE(dropped.x_pair[0].empty());
+  EXPECT_EQ(dropped.gid[0], 4);
+  EXPECT_DOUBLE_EQ(dropped.x[0][0], 0.4);
+}

@@ -163,8 +163,7 @@ void write_checkpoint(const std::string& path, const Settings& s, const Scene<D>
     attr("scene_state", extras.scene_state);
 
     std::size_t k = 0;
-    auto& mps = const_cast<ParticleSet<D>&>(ps);  // for_each_field only visits here
-    mps.for_each_field([&](auto& field) {
+    ps.for_each_stored_field([&](const auto& field) {
       using T = typename std::decay_t<decltype(field)>::value_type;
       ok &= h5::write_block(f, names[k], h5::native_type<T>(), field.data(), n, offset, total);
       const std::uint64_t sum = h5::field_checksum(ps.gid, field, n, comm);

@@ -100,6 +100,7 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   // The scene's walls and material inside the refinement zones split here, before the
   // partition, so the ranks share the refined particles.
   refine_particles();
+  if (settings_.pair_skin() <= 0.0) ps_.drop_pair_positions();
   ps_.shrink_to_fit();
   if (periodic_.active())
     for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.keep_reference_inside(ps_, i);

@@ -43,7 +43,7 @@ typename Simulation<Geo, Kernel>::Moved Simulation<Geo, Kernel>::moved_beyond_sk
     if (ps_.kind[i] != Kind::Material) continue;
     double r2 = 0.0, p2 = 0.0;
     for (int d = 0; d < D; ++d) {
-      const double dx = ps_.x[d][i] - ps_.x_ref[d][i], dp = ps_.x[d][i] - ps_.x_pair[d][i];
+      const double dx = ps_.x[d][i] - ps_.x_ref[d][i], dp = pairs ? ps_.x[d][i] - ps_.x_pair[d][i] : 0.0;
       r2 += dx * dx;
       p2 += dp * dp;
     }

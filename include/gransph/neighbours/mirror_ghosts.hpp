@@ -141,7 +141,7 @@ class MirrorGhosts {
       if ((mask >> a) & 1) {
         ps.x[a][to] = -ps.x[a][to];
         ps.x_ref[a][to] = -ps.x_ref[a][to];
-        ps.x_pair[a][to] = -ps.x_pair[a][to];
+        if (ps.pair_positions) ps.x_pair[a][to] = -ps.x_pair[a][to];
         ps.v[a][to] = -ps.v[a][to];
         ps.n[a][to] = -ps.n[a][to];
       }

@@ -170,7 +170,7 @@ class PeriodicImages {
       if (s[a] == 0) continue;
       const double L = period_.length[a];
       ps.x[a][to] += s[a] * L;
-      ps.x_pair[a][to] += s[a] * L;
+      if (ps.pair_positions) ps.x_pair[a][to] += s[a] * L;
       // In a margin cell whatever the rounding: beyond L, or below 0.
       ps.x_ref[a][to] = s[a] > 0 ? std::max(ps.x_ref[a][to] + L, L + hair(a)) : std::min(ps.x_ref[a][to] - L, -hair(a));
     }

@@ -33,6 +33,11 @@ struct ParticleSet {
   std::vector<std::uint8_t> level;       // refinement level: spacing dx 2^-level, smoothing length h 2^-level
   std::vector<std::uint8_t> time_bin;    // multi-rate steps: the particle's time bin (time_bins.hpp), else 0
 
+  /// Whether x_pair is kept: only runs with pair lists read it (Settings::pair_skin()), so the
+  /// others drop it (drop_pair_positions) and every visitor below passes it by. A checkpoint
+  /// stores x in its place (for_each_stored_field), so every checkpoint has the one layout.
+  bool pair_positions = true;
+
   std::size_t size() const { return gid.size(); }
   std::size_t n_ghost() const { return size() - n_owned; }
   bool is_wall(std::size_t i) const { return kind[i] == Kind::Wall; }
@@ -41,12 +46,39 @@ struct ParticleSet {
   /// reordering and checkpoints must carry).
   template <class F>
   void for_each_field(F&& f) {
-    for_each_member([&](auto member) { visit_arrays(this->*member, f); });
+    for_each_member([&](auto member) {
+      if (!pair_positions && is_pair_positions(member)) return;
+      visit_arrays(this->*member, f);
+    });
   }
 
-  /// Copy particle j of `other` to the end of this set.
+  /// Every array of the full layout, in for_each_field's order with x_pair included; x stands
+  /// for x_pair where it was dropped (what a compaction would take it to be).
+  template <class F>
+  void for_each_stored_field(F&& f) const {
+    for_each_member([&](auto member) {
+      if (!pair_positions && is_pair_positions(member))
+        visit_arrays(x, f);
+      else
+        visit_arrays(this->*member, f);
+    });
+  }
+
+  /// Release x_pair (a run without pair lists).
+  void drop_pair_positions() {
+    pair_positions = false;
+    for (auto& c : x_pair) std::vector<double>().swap(c);
+  }
+
+  /// Copy particle j of `other` to the end of this set (x for its x_pair if it has none).
   void push_back_from(const ParticleSet& other, std::size_t j) {
     for_each_member([&](auto member) {
+      if (is_pair_positions(member)) {
+        if (!pair_positions) return;
+        const auto& from = other.pair_positions ? other.x_pair : other.x;
+        for (int d = 0; d < D; ++d) x_pair[d].push_back(from[d][j]);
+        return;
+      }
       auto& mine = this->*member;
       const auto& theirs = other.*member;
       if constexpr (is_vector<std::decay_t<decltype(mine)>>::value) {
@@ -58,6 +90,13 @@ struct ParticleSet {
   }
 
  private:
+  template <class M>
+  static bool is_pair_positions(M member) {
+    if constexpr (std::is_same_v<M, decltype(&ParticleSet::x_pair)>)
+      return member == &ParticleSet::x_pair;
+    else
+      return false;
+  }
   template <class T>
   struct is_vector : std::false_type {};
   template <class T>
@@ -122,7 +161,9 @@ struct ParticleSet {
     resize(i + 1);
     gid[i] = id;
     kind[i] = k;
-    for (int d = 0; d < D; ++d) x[d][i] = x_ref[d][i] = x_pair[d][i] = pos[d];
+    for (int d = 0; d < D; ++d) x[d][i] = x_ref[d][i] = pos[d];
+    if (pair_positions)
+      for (int d = 0; d < D; ++d) x_pair[d][i] = pos[d];
     mass[i] = m;
     rho[i] = density;
     marker[i] = mark;
