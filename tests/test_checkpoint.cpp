@@ -3,11 +3,14 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "gransph/core/error.hpp"
 #include "gransph/geometry/dimension.hpp"
@@ -175,6 +178,38 @@ TEST(Checkpoint, RestartContinuesBitIdentically3D) { check_restart_3d(0.0); }
 // of those positions; the collapse is too slow in 15 steps for a recompaction to matter. In the
 // multi-rate test below it does: compacting from the restart's positions fails that test.
 TEST(Checkpoint, RestartWithPairListsContinuesBitIdentically3D) { check_restart_3d(0.002); }
+
+// A checkpoint has one layout with pair lists or without (x stands in for x_pair where a run
+// keeps none, particle_set.hpp): a run restarts from it with the pair lists switched on or off
+// and goes on as the uninterrupted run does, to round-off (the pair lists change only the
+// order of the lanes' sums).
+TEST(Checkpoint, RestartsWithPairListsSwitchedOnOrOff) {
+  for (const auto& [before, after] : {std::pair{0.0, 0.002}, std::pair{0.002, 0.0}}) {
+    TempDir dir;
+    Settings s = test::small_column(3);
+    s.wall = WallCondition::Coulomb;
+    s.wall_friction = 0.4;
+    s.neighbour_pair_skin = before;
+    const int n = 15;
+    const auto reference = straight_run<Sim3>(s, MPI_COMM_WORLD, 2 * n);
+    const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
+    Settings switched = s;
+    switched.neighbour_pair_skin = after;
+    const auto state = restart_and_run<Sim3>(switched, MPI_COMM_WORLD, path, n);
+    if (rank_of(MPI_COMM_WORLD) == 0) {
+      ASSERT_EQ(state.size(), reference.size());
+      constexpr std::size_t cols = 17;  // gathered_state in 3D: gid, x, v, rho, s, strain, mass, level
+      double moved = 0.0, off = 0.0;
+      for (std::size_t r = 0; r + cols <= state.size(); r += cols)
+        for (std::size_t d = 1; d <= 3; ++d) {
+          off = std::max(off, std::abs(state[r + d] - reference[r + d]));
+          moved = std::max(moved, std::abs(reference[r + 3 + d] - 0.0));  // the run is in motion
+        }
+      EXPECT_LT(off, 1e-12) << "pair skin " << before << " then " << after;
+      EXPECT_GT(moved, 0.0);
+    }
+  }
+}
 
 // A flowing chute: the periodic images and the wrapped positions come back from the checkpoint
 // as the uninterrupted run had them (reference positions included), on any rank count.

@@ -121,6 +121,7 @@ class NeighbourList {
   void end() {
     start_.back() = static_cast<std::uint32_t>(slots_.size());
     slots_.insert(slots_.end(), 2 * kLanes, 0u);
+    scratch_.resize(static_cast<std::size_t>(max_count_) + kLanes);
   }
 
   std::size_t size() const { return first_wall_.size(); }
@@ -217,15 +218,13 @@ class NeighbourList {
   int slots_in(std::uint32_t b, std::uint32_t e, std::size_t i) const {
     return static_cast<int>(wide(i) ? (e - b) / 2 : e - b);
   }
-  std::uint32_t* buffer() const {
-    thread_local std::vector<std::uint32_t> b;
-    if (b.size() < static_cast<std::size_t>(max_count_) + kLanes) b.resize(static_cast<std::size_t>(max_count_) + kLanes);
-    return b.data();
-  }
+  // The one-list scratch of for_each and the like (a rank runs one thread).
+  std::uint32_t* buffer() const { return scratch_.data(); }
 
   std::vector<std::uint32_t> start_, first_wall_;  // slot of each list and of its wall part
   std::vector<std::uint32_t> base_;                // two per list: narrow lists' bases; kWide first for a wide one
   std::vector<std::uint16_t> slots_;
+  mutable std::vector<std::uint32_t> scratch_;
   std::size_t wide_ = 0, entries_ = 0;
   int max_count_ = 0;
 };

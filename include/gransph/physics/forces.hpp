@@ -125,6 +125,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   const double hourglass_c = visc.hourglass * visc.sound_speed;
   thread_local std::vector<std::uint32_t> list_buffer;  // each particle's list, decoded
   list_buffer.resize(static_cast<std::size_t>(nl.max_count()) + kLanes);
+  std::uint32_t* const decode_to = list_buffer.data();  // the thread_local looked up once
   for (std::size_t q = 0, nq = part.size(n); q < nq; ++q) {
     const std::size_t i = part[q];
     if (ps.kind[i] != Kind::Material) continue;
@@ -145,7 +146,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     // Material neighbours, then wall neighbours: the wall-only sums (a_wall, n_wall) stay out
     // of the long first part.
     double acc[D][kLanes] = {}, accw[D][kLanes] = {}, nw[D][kLanes] = {};
-    const std::uint32_t* const decoded = nl.decode(i, list_buffer.data());
+    const std::uint32_t* const decoded = nl.decode(i, decode_to);
     auto pairs = [&](auto wall_part, int begin, int end) {
       constexpr bool wall = decltype(wall_part)::value;
       const std::uint32_t* list = decoded + begin;
