@@ -152,18 +152,24 @@ TEST(Checkpoint, RestartContinuesBitIdentically2D) {
 
 namespace {
 
-/// The Coulomb-walled 3D column: 15 steps, a checkpoint, 15 more after a restart, against 30
-/// straight steps, all on the world.
-void check_restart_3d(double pair_skin) {
+/// The Coulomb-walled 3D column: 15 steps with pair skin `before`, a checkpoint, 15 more after a
+/// restart with pair skin `after`, and 30 straight steps with `before`, all on the world.
+/// Returns the restarted run's state and the straight run's.
+std::pair<std::vector<double>, std::vector<double>> restart_3d(double before, double after) {
   TempDir dir;
   Settings s = test::small_column(3);
   s.wall = WallCondition::Coulomb;
   s.wall_friction = 0.4;
-  s.neighbour_pair_skin = pair_skin;
+  s.neighbour_pair_skin = before;
   const int n = 15;
   const auto reference = straight_run<Sim3>(s, MPI_COMM_WORLD, 2 * n);
   const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
-  const auto state = restart_and_run<Sim3>(s, MPI_COMM_WORLD, path, n);
+  s.neighbour_pair_skin = after;
+  return {restart_and_run<Sim3>(s, MPI_COMM_WORLD, path, n), reference};
+}
+
+void check_restart_3d(double pair_skin) {
+  const auto [state, reference] = restart_3d(pair_skin, pair_skin);
   if (rank_of(MPI_COMM_WORLD) == 0) {
     EXPECT_TRUE(test::bitwise_equal(state, reference));
   }
@@ -185,17 +191,7 @@ TEST(Checkpoint, RestartWithPairListsContinuesBitIdentically3D) { check_restart_
 // order of the lanes' sums).
 TEST(Checkpoint, RestartsWithPairListsSwitchedOnOrOff) {
   for (const auto& [before, after] : {std::pair{0.0, 0.002}, std::pair{0.002, 0.0}}) {
-    TempDir dir;
-    Settings s = test::small_column(3);
-    s.wall = WallCondition::Coulomb;
-    s.wall_friction = 0.4;
-    s.neighbour_pair_skin = before;
-    const int n = 15;
-    const auto reference = straight_run<Sim3>(s, MPI_COMM_WORLD, 2 * n);
-    const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
-    Settings switched = s;
-    switched.neighbour_pair_skin = after;
-    const auto state = restart_and_run<Sim3>(switched, MPI_COMM_WORLD, path, n);
+    const auto [state, reference] = restart_3d(before, after);
     if (rank_of(MPI_COMM_WORLD) == 0) {
       ASSERT_EQ(state.size(), reference.size());
       constexpr std::size_t cols = 17;  // gathered_state in 3D: gid, x, v, rho, s, strain, mass, level
@@ -203,7 +199,7 @@ TEST(Checkpoint, RestartsWithPairListsSwitchedOnOrOff) {
       for (std::size_t r = 0; r + cols <= state.size(); r += cols)
         for (std::size_t d = 1; d <= 3; ++d) {
           off = std::max(off, std::abs(state[r + d] - reference[r + d]));
-          moved = std::max(moved, std::abs(reference[r + 3 + d] - 0.0));  // the run is in motion
+          moved = std::max(moved, std::abs(reference[r + 3 + d]));  // the run is in motion
         }
       EXPECT_LT(off, 1e-12) << "pair skin " << before << " then " << after;
       EXPECT_GT(moved, 0.0);
