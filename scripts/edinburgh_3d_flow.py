@@ -12,10 +12,10 @@ and the same with the continuity density in place of the input's summation densi
 Prints the table and writes it into doc/silo.md between <!-- edinburgh_3d_flow:begin --> and
 <!-- edinburgh_3d_flow:end -->, and after it the packing table (<!-- edinburgh_packing -->): how
 full the regions about the outlet are by the particles' own volumes, sum(m/rho) over the region's
-volume, in every particle file each run wrote. Run it on an idle machine (about 2.5 hours for the default 45.3 s,
+volume, in every particle file each run wrote. Run it on an idle machine (about 3.3 hours for the default 60.3 s,
 190 s per simulated second of the 3D run).
 
-  python3 scripts/edinburgh_3d_flow.py [--until 45.3] [--run out/edinburgh-3d-flow] [--resume]
+  python3 scripts/edinburgh_3d_flow.py [--until 60.3] [--run out/edinburgh-3d-flow] [--resume]
                                        [--axi-run DIR] [--axi-continuity-run DIR] [--binary build/gransph]
                                        [--analyse-only]
 """
@@ -41,7 +41,7 @@ REGIONS = ((0.0, 0.2, 0.3, 1.0), (0.0, 0.4, 0.3, 3.0), (0.4, 1.0, 0.3, 3.0), (0.
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--binary", default=os.path.join(ROOT, "build", "gransph"))
-    ap.add_argument("--until", type=float, default=45.3, help="simulated s to run both inputs to")
+    ap.add_argument("--until", type=float, default=60.3, help="simulated s to run both inputs to")
     ap.add_argument("--run", default=os.path.join(ROOT, "out", "edinburgh-3d-flow"))
     ap.add_argument("--axi-run", default=os.path.join(ROOT, "out", "edinburgh-axi-early"))
     ap.add_argument("--axi-continuity-run", default=os.path.join(ROOT, "out", "edinburgh-axi-early-continuity"),

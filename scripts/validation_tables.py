@@ -42,7 +42,7 @@ TABLES = {
     "edinburgh-axi-zones": (["edinburgh_axi_zones.py"], ["edinburgh_axi_zones"], "silo.md", 10),
     "edinburgh-axi-sensitivity": (["edinburgh_axi_sensitivity.py"], ["edinburgh_axi_sensitivity"], "silo.md", 40),
     "edinburgh-3d-cost": (["edinburgh_3d_cost.py"], ["edinburgh_3d_cost"], "silo.md", 15),
-    "edinburgh-3d-flow": (["edinburgh_3d_flow.py"], ["edinburgh_3d_flow", "edinburgh_packing"], "silo.md", 150),
+    "edinburgh-3d-flow": (["edinburgh_3d_flow.py"], ["edinburgh_3d_flow", "edinburgh_packing"], "silo.md", 200),
     "zones-by-model": (["zones_by_model.py"], ["zones_by_model"], "silo.md", 70),
     # Against a baseline binary: build the commit to compare with into build-baseline/ first.
     "bench": (["bench.py", "--baseline", "build-baseline", "--doc", "doc/performance.md"], ["bench"],

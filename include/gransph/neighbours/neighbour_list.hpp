@@ -35,7 +35,7 @@ class NeighbourList {
  public:
   static constexpr std::uint32_t kWide = 0xffffffffu;
 
-  /// How a list of c entries would be stored: wide or narrow, with its two bases.
+  /// How a list with these entries would be stored: wide, or narrow with its two bases.
   struct Form {
     bool wide;
     std::uint32_t base[2];
