@@ -4,7 +4,10 @@
 Prints, per case: material particles, mean neighbours, particle-steps per second per core,
 the share of time per phase (PETSc -log_view events), and memory per particle: the peak
 resident size over the particles held, the same less the process's size before the scene
-(libraries, MPI, PETSc), and what the main structures hold.
+(libraries, MPI, PETSc), and what the main structures hold. The runs write no checkpoint at
+their end (-checkpoint_at_end 0): its first write maps HDF5's and MPI-IO's code and state,
+about 4.5 MB whatever the size (4.2 MB at 100k particles, 4.8 MB at 284k), which is not memory
+per particle and is not a step.
 Run it on an otherwise idle machine; compare figures from one run, not across machines.
 
     scripts/bench.py [--ranks N] [--quick] [--build build]
@@ -58,7 +61,7 @@ def run_case(exe, ranks, opts, steps, work):
                OMPI_MCA_rmaps_base_oversubscribe="1")
     cmd = ["mpiexec", "-n", str(ranks), exe, "-scene_type", "column", "-wall_condition", "free_slip",
            "-time_max_steps", str(steps), "-output_dir", work, "-output_progress_every", "100000",
-           "-output_series_every", "100000", "-log_view"] + opts
+           "-output_series_every", "100000", "-checkpoint_at_end", "0", "-log_view"] + opts
     out = subprocess.run(cmd, env=env, capture_output=True, text=True)
     if out.returncode != 0:
         sys.exit("case failed:\n" + out.stdout[-2000:] + out.stderr[-2000:])

@@ -49,6 +49,8 @@ TABLES = {
               "performance.md", 5),
     "bench-lists": (["bench.py", "--baseline", "build-baseline", "--doc", "doc/performance.md", "--marker",
                      "bench_lists"], ["bench_lists"], "performance.md", 5),
+    "bench-memory": (["bench.py", "--baseline", "build-baseline", "--rounds", "3", "--doc", "doc/performance.md",
+                      "--marker", "bench_memory"], ["bench_memory"], "performance.md", 5),
     "chute-flow": (["chute_flow.py"], ["chute_flow", "chute_stability"], "chute.md", 7),
     "pair-lists": (["pair_lists.py"], ["pair_lists"], "performance.md", 15),
     "zone-skins": (["zone_skins.py"], ["zone_skins"], "performance.md", 8),

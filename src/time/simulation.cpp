@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <vector>
+#if defined(__GLIBC__)
+#include <malloc.h>  // malloc_trim
+#endif
 
 #include "gransph/core/error.hpp"
 #include "gransph/core/log_events.hpp"
@@ -108,6 +111,11 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   LogScope ls(log_events().rebalance);
   decomp_.partition(grid_, ps_, false);
   halo_.migrate(ps_, grid_, decomp_);
+  // The scene was built by growing arrays, and rank 0 held all of it before the partition: give
+  // the freed pages back, or the run's peak keeps them (12 bytes per particle in the default case).
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
 }
 
 template <class Geo, class Kernel>

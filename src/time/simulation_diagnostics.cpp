@@ -118,7 +118,7 @@ MemoryUse Simulation<Geo, Kernel>::memory_use() const {
   m.wide_lists = static_cast<double>(neighbours_.wide_lists());
   const auto& f = pair_forces_.forces();
   m.pair_passes = stress_update_.bytes() + bytes_of(f.a) + bytes_of(f.a_wall) + bytes_of(f.n_wall) +
-                  bytes_of(f.s_over_rho2) + bytes_of(f.r_art) + bytes_of(shepard_.s) + bytes_of(shepard_.completeness);
+                  bytes_of(f.r_art) + bytes_of(shepard_.s) + bytes_of(shepard_.completeness);
   return m;
 }
 

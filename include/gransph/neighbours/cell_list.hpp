@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -26,13 +27,11 @@ class CellList {
   void build(const CellGrid<D>& grid, const ParticleSet<D>& ps) {
     sub_k_ = 1;  // a sub-cell index belongs to one build (index_sub_cells)
     const std::size_t n = ps.size();
-    cell_.resize(n * D);
     lo_.fill(0);
     hi_.fill(-1);
     for (std::size_t i = 0; i < n; ++i)
       for (int d = 0; d < D; ++d) {
         const int c = grid.coord(d, ps.x_ref[d][i]);
-        cell_[i * D + d] = c;
         if (i == 0 || c < lo_[d]) lo_[d] = c;
         if (i == 0 || c > hi_[d]) hi_[d] = c;
       }
@@ -41,10 +40,18 @@ class CellList {
       ext_[d] = n ? hi_[d] - lo_[d] + 1 : 0;
       cells *= static_cast<std::size_t>(ext_[d]);
     }
+    // One 32-bit window index per particle, not D coordinates: the coordinates are decoded
+    // once per query (cell_coords), and the index is a third of the memory.
+    if (cells > std::numeric_limits<std::uint32_t>::max())
+      throw std::length_error("cell list: more than 2^32 cells in one rank's window");
     begin_.assign(cells, 0);
     end_.assign(cells, 0);
+    cell_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t w = window_index(&cell_[i * D]);
+      int c[D];
+      for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][i]);
+      const std::size_t w = window_index(c);
+      cell_[i] = static_cast<std::uint32_t>(w);
       if (begin_[w] == end_[w]) begin_[w] = static_cast<std::uint32_t>(i);
       end_[w] = static_cast<std::uint32_t>(i + 1);
     }
@@ -63,7 +70,7 @@ class CellList {
   /// particles, in the fixed order.
   template <class F>
   void for_each_candidate_cell(std::size_t i, F&& f) const {
-    const int* c = &cell_[i * D];
+    const std::array<int, D> c = cell_coords(cell_[i]);
     if constexpr (D == 2) {
       for (int dy = -1; dy <= 1; ++dy) {
         const int y = c[1] + dy - lo_[1];
@@ -105,7 +112,7 @@ class CellList {
     grid_ = &grid;
     int kd = 1;
     for (int d = 0; d < D; ++d) kd *= k;
-    const std::size_t cells = begin_.size(), n = cell_.size() / D;
+    const std::size_t cells = begin_.size(), n = cell_.size();
     cell_max_scale_.assign(cells, 0.0);
     cell_min_scale_.assign(cells, std::numeric_limits<double>::infinity());
     sub_begin_.assign(cells * kd, 0);
@@ -116,13 +123,13 @@ class CellList {
     sub_hi_.assign(cells * kd * D, -std::numeric_limits<double>::infinity());
     groups_in_order_ = true;
     for (std::size_t i = 0; i < n; ++i) {
-      const std::size_t w = window_index(&cell_[i * D]);
-      std::array<int, D> cc;
+      const std::size_t w = cell_[i];
+      const std::array<int, D> cc = cell_coords(w);
       std::array<double, D> p;
-      for (int d = 0; d < D; ++d) cc[d] = cell_[i * D + d], p[d] = ps.x_ref[d][i];
+      for (int d = 0; d < D; ++d) p[d] = ps.x_ref[d][i];
       const std::size_t c = w * kd + grid.sub_cell(cc, p);
       // Sorted by sub-cell within each cell (sort_by_cell): the groups follow in index order.
-      if (i > 0 && c < sub_of_[i - 1] && window_index(&cell_[(i - 1) * D]) == w) groups_in_order_ = false;
+      if (i > 0 && c < sub_of_[i - 1] && cell_[i - 1] == w) groups_in_order_ = false;
       sub_of_[i] = static_cast<std::uint32_t>(c);
       ++sub_end_[c];  // a count for now
       cell_max_scale_[w] = std::max(cell_max_scale_[w], scale[i]);
@@ -218,7 +225,7 @@ class CellList {
 
   /// Bytes held by the index.
   std::size_t bytes() const {
-    return cell_.capacity() * sizeof(int) + (begin_.capacity() + end_.capacity()) * sizeof(std::uint32_t) +
+    return cell_.capacity() * sizeof(std::uint32_t) + (begin_.capacity() + end_.capacity()) * sizeof(std::uint32_t) +
            (sub_begin_.capacity() + sub_end_.capacity() + sub_of_.capacity() + sub_index_.capacity()) *
                sizeof(std::uint32_t) +
            (cell_max_scale_.capacity() + cell_min_scale_.capacity() + sub_max_scale_.capacity() + sub_lo_.capacity() + sub_hi_.capacity()) *
@@ -231,7 +238,15 @@ class CellList {
     for (int d = D - 2; d >= 0; --d) w = w * ext_[d] + (c[d] - lo_[d]);
     return w;
   }
-  std::vector<int> cell_;
+  std::array<int, D> cell_coords(std::size_t w) const {
+    std::array<int, D> c;
+    for (int d = 0; d < D; ++d) {
+      c[d] = static_cast<int>(w % ext_[d]) + lo_[d];
+      w /= ext_[d];
+    }
+    return c;
+  }
+  std::vector<std::uint32_t> cell_;  // each particle's window index
   std::array<int, D> lo_{}, hi_{}, ext_{};
   std::vector<std::uint32_t> begin_, end_;
   // Sub-cells (index_sub_cells): the cells' and sub-cells' largest scales, each sub-cell's

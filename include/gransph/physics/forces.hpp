@@ -60,7 +60,6 @@ struct Forces {
   // For Coulomb walls only (otherwise left empty):
   std::array<std::vector<double>, D> a_wall;  // contribution of wall particles
   std::array<std::vector<double>, D> n_wall;  // kernel-weighted wall normal seen by a particle
-  std::array<std::vector<double>, D * (D + 1) / 2> s_over_rho2;  // sigma/rho^2 of every particle
   std::array<std::vector<double>, D * (D + 1) / 2> r_art;        // artificial stress, if on
 };
 
@@ -80,8 +79,8 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
       out.n_wall[d].assign(wall_sums ? n : 0, 0.0);
     }
   const std::size_t prepare_to = part.prepare_to(ps.size());
-  // In-plane stress components over rho^2, once per particle (owned and ghosts): the pair loop
-  // then reads D(D+1)/2 numbers per neighbour instead of dividing.
+  // sigma/rho^2 is formed per pair from the stress and density the loop gathers (one division
+  // for the D(D+1)/2 components), not stored: that array was D(D+1)/2 doubles per particle.
   constexpr int nc = D * (D + 1) / 2;
   int comp[nc];
   int c = 0;
@@ -91,19 +90,13 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     const int lo = a < b ? a : b, hi = a < b ? b : a;
     return lo * D - lo * (lo - 1) / 2 + (hi - lo);
   };
-  for (int k = 0; k < nc; ++k) {
-    auto& dst = out.s_over_rho2[k];
-    dst.resize(ps.size());
-    const auto& src = ps.s[comp[k]];
-    for (std::size_t j = part.prepare_begin; j < prepare_to; ++j)
-      dst[j] = src[j] / (ps.rho[j] * ps.rho[j] * geo.ring(ps.x[0][j]));
-  }
+  auto inv_rho2 = [&geo, &ps](std::size_t j) { return 1.0 / (ps.rho[j] * ps.rho[j] * geo.ring(ps.x[0][j])); };
   const double inv_w_dx = kArtificialStress ? 1.0 / kernel.W(art.spacing) : 0.0;
   if constexpr (kArtificialStress) {
     for (auto& r : out.r_art) r.resize(ps.size());
     for (std::size_t j = part.prepare_begin; j < prepare_to; ++j) {
       double sj[nc], rj[nc];
-      for (int k = 0; k < nc; ++k) sj[k] = out.s_over_rho2[k][j];
+      for (int k = 0; k < nc; ++k) sj[k] = ps.s[comp[k]][j] * inv_rho2(j);
       artificial_stress_tensor<D>(sj, art.epsilon, rj);
       for (int k = 0; k < nc; ++k) out.r_art[k][j] = rj[k];
     }
@@ -113,11 +106,11 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   const Kernel kern = kernel;  // local copies: their constants stay in registers in the lane loop
   const Geo geom = geo;
   // Raw pointers for the lane loop (the compiler cannot vectorise loads through std::vector).
-  const double *X[D], *V[D], *N[D], *S[nc], *R[nc], *G[nc];
+  const double *X[D], *V[D], *N[D], *S[nc], *R[nc], *G[nc];  // S: the in-plane stress components
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data(), N[d] = ps.n[d].data();
   for (int k = 0; k < nc; ++k) G[k] = kHourglass ? (*hourglass.strain_rate)[k].data() : nullptr;
   const double* hg_weight = hourglass.weight;
-  for (int k = 0; k < nc; ++k) S[k] = out.s_over_rho2[k].data(), R[k] = kArtificialStress ? out.r_art[k].data() : nullptr;
+  for (int k = 0; k < nc; ++k) S[k] = ps.s[comp[k]].data(), R[k] = kArtificialStress ? out.r_art[k].data() : nullptr;
   const double *mass = ps.mass.data(), *rho = ps.rho.data();
   double use_factor[8];
   for (int e = 0; e < 8; ++e) use_factor[e] = e < art.exponent ? 1.0 : 0.0;
@@ -137,7 +130,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
       for (int k = 0; k < nc; ++k) Ei[k] = G[k][i];
       hg_i = hourglass_c * hg_weight[i];
     }
-    for (int k = 0; k < nc; ++k) si[k] = S[k][i];
+    for (int k = 0; k < nc; ++k) si[k] = S[k][i] * inv_rho2(i);
     if constexpr (kArtificialStress)
       for (int k = 0; k < nc; ++k) ri[k] = R[k][i];
     const double rho_i = ps.rho[i], r_i = ps.x[0][i];
@@ -176,9 +169,10 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
           const double eps_ij = kRefined ? eps_h2 * s_ij * s_ij : eps_h2;
           const double mu = h_ij * vdotx / (r2 + eps_ij);
           // Viscous term with the pair's mean ring; the stress term with the particles' own
-          // masses (rings in axisymmetry: sigma/rho^2 was divided by 2 pi r above), so every pair
-          // acts equally and oppositely.
+          // masses (rings in axisymmetry: sigma/rho^2 is divided by 2 pi r), so every pair acts
+          // equally and oppositely.
           const double rho_j = rho[j], r_j = X[0][j];  // loaded in every lane: no masked gathers
+          const double inv_rho2_j = 1.0 / (rho_j * rho_j * geom.ring(r_j));
           double pi_ij = vdotx < 0.0 ? (-alpha_c * mu + beta * mu * mu) /
                                            (0.5 * (rho_i + rho_j) * geom.pair_ring(r_i, r_j))
                                      : 0.0;
@@ -230,7 +224,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
             double t = -pi_ij * xij[a];
             for (int b = 0; b < D; ++b) {
               const int k = tidx(a, b);
-              t += (s_own[k] + S[k][j]) * xij[b];
+              t += (s_own[k] + S[k][j] * inv_rho2_j) * xij[b];
               if constexpr (kArtificialStress) t += fn * (ri[k] + R[k][j]) * xij[b];
             }
             acc[a][l] += mF * t;
