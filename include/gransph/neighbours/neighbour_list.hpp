@@ -150,6 +150,9 @@ class NeighbourList {
     for (int k = c; k < c + kLanes; ++k) out[k] = pad;
     return out;
   }
+  /// Particle i's list decoded (as decode) into the list's own buffer: valid until the list
+  /// decodes again (any of decoded, for_each, for_each_wall, any_of, entries).
+  const std::uint32_t* decoded(std::size_t i) const { return decode(i, buffer()); }
   /// f(j) for each neighbour of i, in order; for_each_wall: its wall neighbours only.
   template <class F>
   void for_each(std::size_t i, F&& f) const {
@@ -342,8 +345,7 @@ void compact_in_range(const ParticleSet<D>& ps, const NeighbourList& lists, doub
   out.begin(n, out.slots() ? out.slots() + out.slots() / 32 : lists.slots() / 2);
   const double* X[D];
   for (int d = 0; d < D; ++d) X[d] = ps.x_pair[d].data();
-  thread_local std::vector<std::uint32_t> kept[2], decoded;
-  decoded.resize(static_cast<std::size_t>(lists.max_count()) + kLanes);
+  thread_local std::vector<std::uint32_t> kept[2];
   // Each part's in-range entries: the distances for a block of lanes at once, then the indices
   // written without a branch (each written, the count advanced by the outcome).
   auto part = [&](auto refined_tag, std::size_t i, const std::uint32_t* list, int count,
@@ -380,7 +382,7 @@ void compact_in_range(const ParticleSet<D>& ps, const NeighbourList& lists, doub
       out.copy_list(i, *previous);
       continue;
     }
-    const std::uint32_t* list = lists.decode(i, decoded.data());
+    const std::uint32_t* list = lists.decoded(i);
     const int m = lists.material_count(i), c = lists.count(i);
     auto both = [&](auto refined_tag) {
       part(refined_tag, i, list, m, kept[0]);

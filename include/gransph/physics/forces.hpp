@@ -116,9 +116,6 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   for (int e = 0; e < 8; ++e) use_factor[e] = e < art.exponent ? 1.0 : 0.0;
   const double alpha_c = visc.alpha * visc.sound_speed, beta = visc.beta, eps_h2 = 0.01 * h * h;
   const double hourglass_c = visc.hourglass * visc.sound_speed;
-  thread_local std::vector<std::uint32_t> list_buffer;  // each particle's list, decoded
-  list_buffer.resize(static_cast<std::size_t>(nl.max_count()) + kLanes);
-  std::uint32_t* const decode_to = list_buffer.data();  // the thread_local looked up once
   for (std::size_t q = 0, nq = part.size(n); q < nq; ++q) {
     const std::size_t i = part[q];
     if (ps.kind[i] != Kind::Material) continue;
@@ -139,7 +136,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     // Material neighbours, then wall neighbours: the wall-only sums (a_wall, n_wall) stay out
     // of the long first part.
     double acc[D][kLanes] = {}, accw[D][kLanes] = {}, nw[D][kLanes] = {};
-    const std::uint32_t* const decoded = nl.decode(i, decode_to);
+    const std::uint32_t* const decoded = nl.decoded(i);
     auto pairs = [&](auto wall_part, int begin, int end) {
       constexpr bool wall = decltype(wall_part)::value;
       const std::uint32_t* list = decoded + begin;

@@ -94,9 +94,6 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
   const double *X[D], *V[D];
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data();
   const double *mass = ps.mass.data(), *rho = ps.rho.data(), *weight = weights.data();
-  thread_local std::vector<std::uint32_t> list_buffer;  // each particle's list, decoded
-  list_buffer.resize(static_cast<std::size_t>(nl.max_count()) + kLanes);
-  std::uint32_t* const decode_to = list_buffer.data();  // the thread_local looked up once
   for (std::size_t q = 0, nq = part.size(n); q < nq; ++q) {
     const std::size_t i = part[q];
     if (ps.kind[i] != Kind::Material) continue;
@@ -109,7 +106,7 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
     // One partial sum per lane (core/lanes.hpp); lanes past the list's end contribute nothing.
     double gl[D * D][kLanes] = {}, ml[D * D][kLanes] = {};
     double rho_l[kLanes] = {}, unity_l[kLanes] = {}, hoop_l[kLanes] = {};
-    const std::uint32_t* list = nl.decode(i, decode_to);
+    const std::uint32_t* list = nl.decoded(i);
     const int count = nl.count(i);
     for (int k0 = 0; k0 < count; k0 += kLanes) {
 #pragma omp simd
