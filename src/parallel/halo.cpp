@@ -138,15 +138,19 @@ std::size_t Halo<D>::migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const 
     idx.insert(idx.end(), out[r].begin(), out[r].end());
   }
   const std::size_t sent = idx.size();
-  pack(ps, idx, sendbuf_);
+  // The buffers are the migration's own, not the ghost refreshes': the first migration sends
+  // most of the scene from rank 0, and member buffers would keep that size for the whole run.
+  std::vector<char> sendbuf, recvbuf;
+  pack(ps, idx, sendbuf);
   std::vector<int> rcounts;
-  exchange(decomp.comm(), counts, record_size(ps), sendbuf_, rcounts, recvbuf_);
+  exchange(decomp.comm(), counts, record_size(ps), sendbuf, rcounts, recvbuf);
+  std::vector<char>().swap(sendbuf);
   if (sent > 0) {
     ps.permute(0, keep);
     ps.resize(keep.size());
   }
   ps.n_owned = ps.size();
-  unpack_append(ps, recvbuf_);
+  unpack_append(ps, recvbuf);
   ps.n_owned = ps.size();
   return sent;
 }

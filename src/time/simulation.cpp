@@ -21,6 +21,16 @@ namespace gransph {
 
 namespace {
 
+/// Give the heap's free pages back to the system. Called where a large structure was just
+/// freed: the scene's grown arrays after shrink_to_fit, and on rank 0 the half of the scene
+/// that the first migration sent away. The pages would otherwise stay resident for the whole
+/// run, partly reused: 12 bytes per particle in the default case, on 2 ranks more.
+void trim_heap() {
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
+}
+
 std::vector<int> mirror_axes(const Settings& s) {
   return s.dim == 3 ? choose_model(s).mirror_axes : std::vector<int>{};
 }
@@ -105,17 +115,14 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   refine_particles();
   if (settings_.pair_skin() <= 0.0) ps_.drop_pair_positions();
   ps_.shrink_to_fit();
+  trim_heap();
   if (periodic_.active())
     for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.keep_reference_inside(ps_, i);
   check_state();
   LogScope ls(log_events().rebalance);
   decomp_.partition(grid_, ps_, false);
   halo_.migrate(ps_, grid_, decomp_);
-  // The scene was built by growing arrays, and rank 0 held all of it before the partition: give
-  // the freed pages back, or the run's peak keeps them (12 bytes per particle in the default case).
-#if defined(__GLIBC__)
-  malloc_trim(0);
-#endif
+  trim_heap();
 }
 
 template <class Geo, class Kernel>

@@ -156,8 +156,10 @@ struct ParticleSet {
   void push_back(std::int64_t id, Kind k, const std::array<double, D>& pos, double m, double density,
                  double mark) {
     const std::size_t i = size();
-    if (i == gid.capacity())  // geometric growth while a scene is built
-      for_each_field([i](auto& field) { field.reserve(std::max<std::size_t>(64, 2 * i)); });
+    // Geometric growth while a scene is built, by a quarter: rank 0 builds the whole scene, and
+    // doubling left it up to twice the scene's arrays at its peak.
+    if (i == gid.capacity())
+      for_each_field([i](auto& field) { field.reserve(std::max<std::size_t>(64, i + i / 4)); });
     resize(i + 1);
     gid[i] = id;
     kind[i] = k;
