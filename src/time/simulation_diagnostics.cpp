@@ -60,25 +60,22 @@ Diagnostics Simulation<Geo, Kernel>::diagnostics() const {
   g.dt = dt_;
   g.step = step_;
   // Per material particle: KE, momentum x3, mass; summed exactly, so the totals (series.csv, the
-  // at-rest rule's peak) are the same bits on any number of ranks.
+  // at-rest rule's peak) are the same bits on any number of ranks. The sums visit the particles
+  // twice: the count starts afresh on each visit, and the largest speed is the same on both.
   double vmax = 0.0;
   std::int64_t counts[2] = {0, static_cast<std::int64_t>(ps_.n_owned)};
-  for (std::size_t i = 0; i < ps_.n_owned; ++i) {
-    if (ps_.kind[i] != Kind::Material) continue;
-    ++counts[0];
-    double v2 = 0.0;
-    for (int d = 0; d < D; ++d) v2 += ps_.v[d][i] * ps_.v[d][i];
-    vmax = std::max(vmax, std::sqrt(v2));
-  }
   const auto sums = exact_global_sums<5>(
       [&](auto&& term) {
+        counts[0] = 0;
         for (std::size_t i = 0; i < ps_.n_owned; ++i) {
           if (ps_.kind[i] != Kind::Material) continue;
+          ++counts[0];
           double v2 = 0.0, p[3] = {0.0, 0.0, 0.0};
           for (int d = 0; d < D; ++d) {
             v2 += ps_.v[d][i] * ps_.v[d][i];
             p[d] = ps_.mass[i] * ps_.v[d][i];
           }
+          vmax = std::max(vmax, std::sqrt(v2));
           term(std::array<double, 5>{0.5 * ps_.mass[i] * v2, p[0], p[1], p[2], ps_.mass[i]});
         }
       },
