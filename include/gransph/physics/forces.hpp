@@ -90,21 +90,24 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     const int lo = a < b ? a : b, hi = a < b ? b : a;
     return lo * D - lo * (lo - 1) / 2 + (hi - lo);
   };
-  auto inv_rho2 = [&geo, &ps](std::size_t j) { return 1.0 / (ps.rho[j] * ps.rho[j] * geo.ring(ps.x[0][j])); };
+  const Kernel kern = kernel;  // local copies: their constants stay in registers in the lane loop
+  const Geo geom = geo;
+  // The one expression of 1/rho^2 (over 2 pi r in axisymmetry) for owned particles, ghosts and
+  // neighbours alike: a pair's two terms must round the same way for the pair to act equally
+  // and oppositely.
+  const auto inv_rho2 = [geom](double rho, double r) { return 1.0 / (rho * rho * geom.ring(r)); };
   const double inv_w_dx = kArtificialStress ? 1.0 / kernel.W(art.spacing) : 0.0;
   if constexpr (kArtificialStress) {
     for (auto& r : out.r_art) r.resize(ps.size());
     for (std::size_t j = part.prepare_begin; j < prepare_to; ++j) {
       double sj[nc], rj[nc];
-      for (int k = 0; k < nc; ++k) sj[k] = ps.s[comp[k]][j] * inv_rho2(j);
+      for (int k = 0; k < nc; ++k) sj[k] = ps.s[comp[k]][j] * inv_rho2(ps.rho[j], ps.x[0][j]);
       artificial_stress_tensor<D>(sj, art.epsilon, rj);
       for (int k = 0; k < nc; ++k) out.r_art[k][j] = rj[k];
     }
   }
   const double h = kernel.h;
   const double r2max = Kernel::support * h * Kernel::support * h;
-  const Kernel kern = kernel;  // local copies: their constants stay in registers in the lane loop
-  const Geo geom = geo;
   // Raw pointers for the lane loop (the compiler cannot vectorise loads through std::vector).
   const double *X[D], *V[D], *N[D], *S[nc], *R[nc], *G[nc];  // S: the in-plane stress components
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data(), N[d] = ps.n[d].data();
@@ -127,7 +130,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
       for (int k = 0; k < nc; ++k) Ei[k] = G[k][i];
       hg_i = hourglass_c * hg_weight[i];
     }
-    for (int k = 0; k < nc; ++k) si[k] = S[k][i] * inv_rho2(i);
+    for (int k = 0; k < nc; ++k) si[k] = S[k][i] * inv_rho2(ps.rho[i], ps.x[0][i]);
     if constexpr (kArtificialStress)
       for (int k = 0; k < nc; ++k) ri[k] = R[k][i];
     const double rho_i = ps.rho[i], r_i = ps.x[0][i];
@@ -169,7 +172,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
           // masses (rings in axisymmetry: sigma/rho^2 is divided by 2 pi r), so every pair acts
           // equally and oppositely.
           const double rho_j = rho[j], r_j = X[0][j];  // loaded in every lane: no masked gathers
-          const double inv_rho2_j = 1.0 / (rho_j * rho_j * geom.ring(r_j));
+          const double inv_rho2_j = inv_rho2(rho_j, r_j);
           double pi_ij = vdotx < 0.0 ? (-alpha_c * mu + beta * mu * mu) /
                                            (0.5 * (rho_i + rho_j) * geom.pair_ring(r_i, r_j))
                                      : 0.0;
