@@ -10,7 +10,7 @@ about 4.5 MB whatever the size (4.2 MB at 100k particles, 4.8 MB at 284k), which
 per particle and is not a step.
 Run it on an otherwise idle machine; compare figures from one run, not across machines.
 
-    scripts/bench.py [--ranks N] [--quick] [--build build]
+    scripts/bench.py [--ranks N] [--quick] [--build build] [--doc doc/performance.md --marker bench_now]
     scripts/bench.py --baseline OLD_BUILD [--rounds 2] [--doc doc/performance.md [--marker bench]]
 
 With --baseline the two binaries run alternately, --rounds times each, case by case, and a table
@@ -165,14 +165,12 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--baseline", help="a second build folder to compare with, run alternately")
     ap.add_argument("--rounds", type=int, default=2, help="runs of each binary per case with --baseline")
-    ap.add_argument("--doc", help="with --baseline: write the comparison table into this file")
+    ap.add_argument("--doc", help="write the table (with --baseline: the comparison) into this file")
     ap.add_argument("--baseline-name", help="what to call the baseline (default: the commit its -version prints)")
     ap.add_argument("--marker", default="bench",
                     help="with --doc: the table goes between <!-- MARKER:begin --> and <!-- MARKER:end -->")
     a = ap.parse_args()
     exe = os.path.join(a.build, "gransph")
-    if a.doc and not a.baseline:
-        sys.exit("--doc writes the comparison table: give --baseline too")
     print(f"gransph benchmark, {a.ranks} rank(s)")
     if a.baseline:
         baseline = os.path.join(a.baseline, "gransph")
@@ -183,17 +181,30 @@ def main():
     print(f"{'case':58s} {'particles':>9s} {'neigh':>6s} {'p-steps/s/core':>15s} {'B/particle':>10s} "
           f"{'marginal':>8s}  phase shares")
     breakdowns = []
+    rows = ["| case | material particles | mean neighbours | particle-steps/s/core | bytes/particle: peak, marginal | "
+            "phases |", "|---|---|---|---|---|---|"]
     for name, opts, steps, quick in CASES:
         with tempfile.TemporaryDirectory() as work:
             s, times, total = run_case(exe, a.ranks, opts, quick if a.quick else steps, work)
+        peak, marginal = (float(s.get(k, "nan")) for k in ("peak_memory_bytes_per_particle",
+                                                            "marginal_memory_bytes_per_particle"))
         print(f"{name:58s} {int(s['n_material']):9d} {float(s['mean_neighbours']):6.1f} "
-              f"{float(s['particle_steps_per_core_second']):15.4g} {float(s['peak_memory_bytes_per_particle']):10.0f} "
-              f"{float(s.get('marginal_memory_bytes_per_particle', 'nan')):8.0f}  {shares_text(times)}", flush=True)
+              f"{float(s['particle_steps_per_core_second']):15.4g} {peak:10.0f} {marginal:8.0f}  {shares_text(times)}",
+              flush=True)
+        rows.append(f"| {name} | {int(s['n_material']):,} | {float(s['mean_neighbours']):.1f} | "
+                    f"{float(s['particle_steps_per_core_second']):.3g} | {peak:,.0f}, {marginal:,.0f} | {shares_text(times)} |")
         parts = {k: float(s.get("memory_bytes_per_particle_" + k, "nan")) for k in ("state", "neighbour_lists", "cells", "pair_passes")}
         breakdowns.append((name, parts))
     print("\nbytes per particle held in the main structures:")
+    rows += ["", "| case, bytes per particle held | particle state | neighbour lists | cell index | pair passes |",
+             "|---|---|---|---|---|"]
     for name, parts in breakdowns:
         print(f"{name:58s} " + " ".join(f"{k}={v:.0f}" for k, v in parts.items()))
+        rows.append(f"| {name} | " + " | ".join(f"{v:.1f}" for v in parts.values()) + " |")
+    if a.doc:
+        when = datetime.date.today().isoformat()
+        write_doc(a.doc, "\n".join(rows) + "\n\n" + f"Build {version(exe)}. Measured {when} on {a.ranks} rank(s) by "
+                  f"`scripts/bench.py` ({machine_text(exe)}).\n", a.marker)
 
 
 if __name__ == "__main__":

@@ -45,6 +45,8 @@ TABLES = {
     "edinburgh-3d-flow": (["edinburgh_3d_flow.py"], ["edinburgh_3d_flow", "edinburgh_packing"], "silo.md", 200),
     "zones-by-model": (["zones_by_model.py"], ["zones_by_model"], "silo.md", 70),
     # Against a baseline binary: build the commit to compare with into build-baseline/ first.
+    "bench-now": (["bench.py", "--doc", "doc/performance.md", "--marker", "bench_now"], ["bench_now"],
+                  "performance.md", 1),
     "bench": (["bench.py", "--baseline", "build-baseline", "--doc", "doc/performance.md"], ["bench"],
               "performance.md", 5),
     "bench-lists": (["bench.py", "--baseline", "build-baseline", "--doc", "doc/performance.md", "--marker",
