@@ -8,6 +8,7 @@
 
 #include "gransph/neighbours/cell_list.hpp"
 #include "gransph/core/settings.hpp"
+#include "gransph/neighbours/mirror_ghosts.hpp"
 #include "gransph/neighbours/neighbour_list.hpp"
 
 using namespace gransph;
@@ -236,6 +237,62 @@ void check_pair_lists(unsigned seed, bool refined) {
 TEST(Neighbours, PairListsAreTheListsEntriesInRange2D) { check_pair_lists<2>(6, false); }
 TEST(Neighbours, PairListsAreTheListsEntriesInRange3D) { check_pair_lists<3>(7, false); }
 TEST(Neighbours, PairListsAreTheListsEntriesInRangeRefined2D) { check_pair_lists<2>(8, true); }
+
+// A particle a few 1e-18 m off a mirror plane (a split daughter of a particle on it, in the
+// flowing 3D Edinburgh quarter) has its image as close on the other side. p - origin rounds
+// both onto the cell boundary, so the image fell into its source's cell, whose particles then
+// were no longer consecutive: each search through that cell visited every particle stored
+// between the two (tens of thousands), and the sub-cell index overlapped the next cell's. The
+// grid now puts a position below a mirror plane in a cell below it, and a cell list refuses a
+// cell whose particles are not consecutive.
+TEST(Neighbours, ParticlesAHairOffAMirrorPlaneAreInOtherCellsThanTheirImages) {
+  const double radius = 0.1;
+  auto scene = [&](bool planes, ParticleSet<3>& ps) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int i = 0; i < 400; ++i) ps.push_back(i, Kind::Material, {u(rng), u(rng), u(rng)}, 1.0, 1.0, 0.0);
+    ps.push_back(400, Kind::Material, {0.27497930642311719, 3.4694370259152007e-18, 0.5}, 1.0, 1.0, 0.0);
+    ps.push_back(401, Kind::Material, {1e-17, 0.5, 0.5}, 1.0, 1.0, 0.0);
+    ps.n_owned = ps.size();
+    CellGrid<3> grid({-radius, -radius, 0.0}, {1.0, 1.0, 1.0}, radius);
+    if (planes) grid.set_mirror_plane(0), grid.set_mirror_plane(1);
+    sort_by_cell(grid, ps, 0, ps.size());
+    MirrorGhosts<3> mirrors({0, 1});
+    mirrors.build(ps, grid, radius);
+    return grid;
+  };
+  {
+    ParticleSet<3> ps;
+    const CellGrid<3> grid = scene(false, ps);
+    EXPECT_EQ(grid.coord(1, -3.4694370259152007e-18), grid.coord(1, 3.4694370259152007e-18));
+    CellList<3> cells;  // the source's cell holds its image, stored after the other particles
+    EXPECT_THROW(cells.build(grid, ps), std::logic_error);
+  }
+  ParticleSet<3> ps;
+  const CellGrid<3> grid = scene(true, ps);
+  EXPECT_EQ(grid.coord(1, -3.4694370259152007e-18), 0);
+  EXPECT_EQ(grid.coord(1, 3.4694370259152007e-18), 1);
+  EXPECT_EQ(grid.coord(1, -0.0), 0);
+  EXPECT_EQ(grid.coord(1, 0.0), 1);
+  EXPECT_GT(ps.size(), ps.n_owned + 50);  // images of both planes and of the corner
+  CellList<3> cells;
+  ASSERT_NO_THROW(cells.build(grid, ps));
+  for (std::size_t i = 0; i < ps.n_owned; ++i) {
+    std::vector<std::size_t> fast, brute;
+    cells.for_each_candidate(i, [&](std::size_t j) {
+      double r2 = 0.0;
+      for (int d = 0; d < 3; ++d) r2 += std::pow(ps.x_ref[d][i] - ps.x_ref[d][j], 2);
+      if (r2 < radius * radius) fast.push_back(j);
+    });
+    for (std::size_t j = 0; j < ps.size(); ++j) {
+      double r2 = 0.0;
+      for (int d = 0; d < 3; ++d) r2 += std::pow(ps.x_ref[d][i] - ps.x_ref[d][j], 2);
+      if (r2 < radius * radius) brute.push_back(j);
+    }
+    std::sort(fast.begin(), fast.end());
+    ASSERT_EQ(fast, brute) << "particle " << ps.gid[i];  // each once: no cell visited twice
+  }
+}
 
 TEST(Neighbours, SortKeepsEveryParticleOnce) {
   ParticleSet<3> ps;

@@ -48,7 +48,9 @@ CellGrid<D> make_grid(std::array<double, D> lo, std::array<double, D> hi, double
     return CellGrid<D>(lo, hi, edges);
   }
   for (int a : axes) lo[a] = -std::ceil(std::max(-lo[a], cell) / cell) * cell;
-  return CellGrid<D>(lo, hi, cell);
+  CellGrid<D> grid(lo, hi, cell);
+  for (int a : axes) grid.set_mirror_plane(a);
+  return grid;
 }
 
 }  // namespace

@@ -11,6 +11,11 @@ namespace gransph {
 
 template <int D>
 struct CellGrid {
+  static std::array<int, D> filled(int v) {
+    std::array<int, D> a;
+    a.fill(v);
+    return a;
+  }
   std::array<double, D> origin{};
   std::array<int, D> dims{};
   std::array<double, D> edge{};  // cell edge along each axis (all equal but along a periodic axis)
@@ -19,6 +24,8 @@ struct CellGrid {
   // Refined runs: sub-cells per axis of each cell (CellList::index_sub_cells). Particles are
   // ordered by sub-cell within their cell (sort_by_cell), so a sub-cell's particles are one run.
   int sub_divisions = 1;
+  // Mirror planes x_d = 0 (set_mirror_plane): the index of the first cell above the plane, or -1.
+  std::array<int, D> plane_cell = filled(-1);
 
   CellGrid() = default;
   CellGrid(const std::array<double, D>& lo, const std::array<double, D>& hi, double min_cell) {
@@ -50,9 +57,15 @@ struct CellGrid {
     }
     return true;
   }
+  /// The plane x_axis = 0 is a mirror plane and a cell boundary (origin a whole number of
+  /// cells below it): a position below the plane, however close, then lies in a cell below it.
+  /// Arithmetic alone would round p - origin for |p| below half an ulp of the origin onto the
+  /// boundary, and put a particle a few 1e-18 m off the plane in the same cell as its image.
+  void set_mirror_plane(int axis) { plane_cell[axis] = static_cast<int>(std::lround(-origin[axis] * inv_edge[axis])); }
   /// Cell coordinate along axis d, clamped into the grid.
   int coord(int d, double p) const {
-    const int c = static_cast<int>(std::floor((p - origin[d]) * inv_edge[d]));
+    int c = static_cast<int>(std::floor((p - origin[d]) * inv_edge[d]));
+    if (plane_cell[d] >= 0) c = std::signbit(p) ? std::min(c, plane_cell[d] - 1) : std::max(c, plane_cell[d]);
     return std::clamp(c, 0, dims[d] - 1);
   }
   /// Sub-cell coordinate (of sub_divisions) of position p along axis d within the cell of

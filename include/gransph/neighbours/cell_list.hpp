@@ -52,6 +52,10 @@ class CellList {
       for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][i]);
       const std::size_t w = window_index(c);
       cell_[i] = static_cast<std::uint32_t>(w);
+      // A cell's particles must be consecutive: a run that resumed later would span, and
+      // visit, every particle in between (and the sub-cell index would overlap the next cell's).
+      if (begin_[w] != end_[w] && end_[w] != i)
+        throw std::logic_error("cell list: the particles of a cell are not consecutive (not sorted by cell)");
       if (begin_[w] == end_[w]) begin_[w] = static_cast<std::uint32_t>(i);
       end_[w] = static_cast<std::uint32_t>(i + 1);
     }
