@@ -151,7 +151,7 @@ class NeighbourList {
     return out;
   }
   /// Particle i's list decoded (as decode) into the list's own buffer: valid until the list
-  /// decodes again (any of decoded, for_each, for_each_wall, any_of, entries).
+  /// decodes again (any of decoded, for_each, for_each_wall, entries).
   const std::uint32_t* decoded(std::size_t i) const { return decode(i, buffer()); }
   /// f(j) for each neighbour of i, in order; for_each_wall: its wall neighbours only.
   template <class F>
@@ -164,12 +164,21 @@ class NeighbourList {
     const std::uint32_t* e = decode(i, buffer());
     for (int k = material_count(i), c = count(i); k < c; ++k) f(static_cast<std::size_t>(e[k]));
   }
-  /// Whether any neighbour of i meets `test` (stops at the first).
+  /// Whether any neighbour of i meets `test` (stops at the first). Read from the slots as it
+  /// goes: a decode would write the whole list first.
   template <class F>
   bool any_of(std::size_t i, F&& test) const {
-    const std::uint32_t* e = decode(i, buffer());
-    for (int k = 0, c = count(i); k < c; ++k)
-      if (test(static_cast<std::size_t>(e[k]))) return true;
+    const int c = count(i);
+    if (wide(i)) {
+      const AliasedU32* e = reinterpret_cast<const AliasedU32*>(slots_.data() + entries_at(i));
+      for (int k = 0; k < c; ++k)
+        if (test(static_cast<std::size_t>(e[k]))) return true;
+      return false;
+    }
+    const std::uint16_t* o = slots_.data() + start_[i];
+    const std::uint32_t b0 = base_[2 * i], b1 = base_[2 * i + 1];
+    for (int k = 0; k < c; ++k)
+      if (test(static_cast<std::size_t>((o[k] & 0x7fffu) + (o[k] & 0x8000u ? b1 : b0)))) return true;
     return false;
   }
   std::vector<std::uint32_t> entries(std::size_t i) const {
