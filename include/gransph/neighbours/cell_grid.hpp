@@ -11,11 +11,6 @@ namespace gransph {
 
 template <int D>
 struct CellGrid {
-  static std::array<int, D> filled(int v) {
-    std::array<int, D> a;
-    a.fill(v);
-    return a;
-  }
   std::array<double, D> origin{};
   std::array<int, D> dims{};
   std::array<double, D> edge{};  // cell edge along each axis (all equal but along a periodic axis)
@@ -25,7 +20,11 @@ struct CellGrid {
   // ordered by sub-cell within their cell (sort_by_cell), so a sub-cell's particles are one run.
   int sub_divisions = 1;
   // Mirror planes x_d = 0 (set_mirror_plane): the index of the first cell above the plane, or -1.
-  std::array<int, D> plane_cell = filled(-1);
+  std::array<int, D> plane_cell = [] {
+    std::array<int, D> none;
+    none.fill(-1);
+    return none;
+  }();
 
   CellGrid() = default;
   CellGrid(const std::array<double, D>& lo, const std::array<double, D>& hi, double min_cell) {

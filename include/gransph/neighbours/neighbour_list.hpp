@@ -144,7 +144,7 @@ class NeighbourList {
     } else {
       const std::uint16_t* o = slots_.data() + start_[i];
       const std::uint32_t b0 = base_[2 * i], b1 = base_[2 * i + 1];
-      for (int k = 0; k < c; ++k) out[k] = (o[k] & 0x7fffu) + (o[k] & 0x8000u ? b1 : b0);
+      for (int k = 0; k < c; ++k) out[k] = narrow_entry(o[k], b0, b1);
     }
     const std::uint32_t pad = c > 0 ? out[0] : 0u;
     for (int k = c; k < c + kLanes; ++k) out[k] = pad;
@@ -178,7 +178,7 @@ class NeighbourList {
     const std::uint16_t* o = slots_.data() + start_[i];
     const std::uint32_t b0 = base_[2 * i], b1 = base_[2 * i + 1];
     for (int k = 0; k < c; ++k)
-      if (test(static_cast<std::size_t>((o[k] & 0x7fffu) + (o[k] & 0x8000u ? b1 : b0)))) return true;
+      if (test(static_cast<std::size_t>(narrow_entry(o[k], b0, b1)))) return true;
     return false;
   }
   std::vector<std::uint32_t> entries(std::size_t i) const {
@@ -225,6 +225,10 @@ class NeighbourList {
   using AliasedU32 = std::uint32_t __attribute__((may_alias));
   static_assert(sizeof(std::uint32_t) == 2 * sizeof(std::uint16_t));
 
+  /// A narrow list's entry: 15 bits of offset from the base its top bit chooses.
+  static std::uint32_t narrow_entry(std::uint16_t slot, std::uint32_t b0, std::uint32_t b1) {
+    return (slot & 0x7fffu) + (slot & 0x8000u ? b1 : b0);
+  }
   /// The slot of i's first entry: a wide list's start may hold one slot of padding before it.
   std::uint32_t entries_at(std::size_t i) const { return start_[i] + (wide(i) ? start_[i] % 2 : 0u); }
   int slots_in(std::uint32_t b, std::uint32_t e, std::size_t i) const {
