@@ -29,6 +29,7 @@ TABLES = {
     "janssen-3d": (["janssen_3d.py"], ["janssen_3d"], "validation.md", 10),
     "cylinder-column": (["validate_cylinder_column.py"], ["cylinder_column"], "validation.md", 15),
     "column-sheet": (["column_sheet.py"], ["column_sheet"], "validation.md", 4),
+    "friction-limit": (["compare_friction_limit.py"], ["friction_limit"], "relaxation.md", 2),
     "silo-pyramid": (["silo_pyramid.py"], ["silo_pyramid"], "silo.md", 20),
     "hopper-regime": (["hopper_regime.py"], ["hopper_regime"], "silo.md", 20),
     "refinement": (["compare_refinement.py", "--cases", "thesis", "slot"],

@@ -137,4 +137,6 @@ check -wall_side_condition -scene_dim 3 -column_shape cylinder -wall_side_condit
 check -wall_side_friction -scene_dim 3 -wall_condition free_slip -wall_side_friction 0.3
 check -wall_side_condition -scene_dim 3 -wall_side_condition glass
 check -wall_pair_shear_free -scene_dim 3 -wall_condition coulomb -wall_side_condition no_slip -wall_pair_shear_free
+check -wall_friction_limit -wall_friction_limit pair                 # the column's walls are no-slip: nothing to bound
+check -wall_friction_limit -wall_friction_limit each_pair
 exit $fail

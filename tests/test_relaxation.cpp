@@ -147,6 +147,9 @@ struct JanssenFit {
   double K = 0.0, worst = 0.0, worst_hydro = 0.0;  // K: measured, or the one fixed in advance
   double K_measured = 0.0;
   std::vector<double> sigma_v;  // mean vertical stress of each compared layer, top down (Pa)
+  // tau_w / sigma_n of each compared layer but the first and last, from the layer balance (as
+  // scripts/plot_janssen.py): tau_w = (A/U)(gamma - dsigma_v/dz), sigma_n = K_layer sigma_v.
+  std::vector<double> wall_friction;
 };
 
 /// The relaxed silo against Janssen: layers one spacing thick by initial height, mass-weighted
@@ -189,6 +192,13 @@ JanssenFit janssen_fit(const Sim& sim, const Settings& s, double mu, bool cylind
   fit.K_measured = fit.K;
   if (K_fixed > 0.0) fit.K = K_fixed;
   const double rho_g = s.material.density * s.gravity, AU = cylinder ? 0.25 * W : 0.5 * W;
+  for (int k = 1; k + 1 < n; ++k) {
+    if (!compared(k - 1) || !compared(k) || !compared(k + 1)) continue;
+    // k grows upward, depth downward: dsigma_v/d(depth) = (sigma_v[k-1] - sigma_v[k+1]) / (2 dx).
+    const double mean = sv[k] / mass[k], K_layer = (sh[k] / mass_w[k]) / mean;
+    const double dsdz = (sv[k - 1] / mass[k - 1] - sv[k + 1] / mass[k + 1]) / (2.0 * dx);
+    fit.wall_friction.push_back(AU * (rho_g - dsdz) / (K_layer * mean));
+  }
   for (int k = 0; k < n; ++k) {
     if (!compared(k)) continue;
     const double z = depth_of(k);
@@ -500,5 +510,43 @@ TEST(Relaxation, NotConvergedIsARunError) {
     std::printf("error: %s\n", e.what());
     EXPECT_NE(what.find("did not converge in 50 iterations"), std::string::npos) << what;
     EXPECT_EQ(what.find('\n'), std::string::npos) << "one line";
+  }
+}
+
+// Coulomb's limit on the walls, measured by the layer balance (independent of the wall model's
+// own sums): a rough cylinder loaded at once on walls at rest, with the default wall pairs.
+// Bounded as a whole (-wall_friction_limit total) the walls carry the pairs' own shear besides
+// the friction, more than mu_w; bounded pair by pair (pair) every layer's tau_w/sigma_n stays
+// within mu_w (+2%), and no contact's wall shear exceeds mu_w times its normal force.
+TEST(WallFrictionLimit, PairBoundKeepsTheWallShearWithinCoulomb) {
+  const double mu = 0.49;
+  double max_total = 0.0;
+  for (const auto limit : {Settings::FrictionLimit::total, Settings::FrictionLimit::pair}) {
+    Settings s = rough_cylinder(Model::Axisymmetric, 0.05);
+    s.wall_pair_shear_free = false;
+    s.relax.wall_slip = 0.0;
+    s.wall_friction_limit = limit;
+    Simulation<Axisymmetric, WendlandC2<2>> sim(s, build_silo<2>(s, 0), MPI_COMM_SELF);
+    const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
+    const JanssenFit fit = janssen_fit(sim, s, mu, true);
+    ASSERT_GT(fit.wall_friction.size(), 5u);
+    double mean = 0.0, most = 0.0;
+    for (double m : fit.wall_friction) mean += m / fit.wall_friction.size(), most = std::max(most, m);
+    const WallFrictionStats& w = r.walls;
+    const bool pair = limit == Settings::FrictionLimit::pair;
+    std::printf("%s bound: layer balance tau_w/sigma_n mean %.3f, max %.3f (mu_w %.2f); %lld contacts, wall shear "
+                "over mu_w x normal force at most %.3f, above 1.02 at %lld, mobilised at %lld; %ld iterations\n",
+                pair ? "pair" : "total", mean, most, mu, w.contacts, w.max_ratio, w.over, w.mobilised, r.iterations);
+    ASSERT_GT(w.contacts, 0);
+    if (!pair) {
+      max_total = most;
+      EXPECT_GT(most, 1.02 * mu) << "the whole-wall bound lets the pairs' shear act besides the friction";
+      EXPECT_GT(w.over, 0);
+    } else {
+      EXPECT_LT(most, 1.02 * mu) << "a layer's wall shear above Coulomb's limit";
+      EXPECT_LT(most, max_total);
+      EXPECT_EQ(w.over, 0);
+      EXPECT_LE(w.max_ratio, 1.0 + 1e-9);
+    }
   }
 }

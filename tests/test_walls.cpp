@@ -2,7 +2,8 @@
 // box's front and back walls (-wall_side_condition, -wall_side_friction) may differ from the
 // other walls. Each wall particle takes its own group's condition when the
 // walls' state is extrapolated; a block sliding on a Coulomb floor keeps the side walls'
-// own friction. Known issue: the Coulomb floor brakes the block harder than mu g.
+// own friction. Known issue: the Coulomb floor brakes the block harder than mu g; bounded pair
+// by pair (-wall_friction_limit pair) and with the contact's swings damped it does not.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -76,10 +77,12 @@ Settings sliding_block(WallCondition walls, double mu_walls, WallCondition floor
 }
 
 double slide_distance(WallCondition walls, double mu_walls, WallCondition floor, double mu_floor, double dx = 0.01,
-                      double alpha = 0.1, double hourglass = 0.0) {
+                      double alpha = 0.1, double hourglass = 0.0,
+                      Settings::FrictionLimit limit = Settings::FrictionLimit::total) {
   Settings s = sliding_block(walls, mu_walls, floor, mu_floor, dx);
   s.viscosity_alpha = alpha;
   s.viscosity_hourglass = hourglass;
+  s.wall_friction_limit = limit;
   return slide(s);
 }
 
@@ -189,6 +192,7 @@ TEST(WallConditions, FrontAndBackWallsKeepTheirOwnFriction) {
 // (the next test): its normal force on the floor swings through zero, and the friction limit,
 // taken where it is positive, rectifies the swings. Damping the swings brings the slide within
 // 12%: 0.151 m with alpha = 1 (89%), 0.150 m with hourglass control 0.2 (88%), measured at 1 cm.
+// Bounded pair by pair, the rigid block's distance (WallFrictionLimit below).
 // This test pins the defect: it fails once the default run comes within 10% of the rigid block.
 TEST(CoulombFloorKnownIssue, SlidingBlockStopsShortOfTheFrictionDistance) {
   const double mu = 0.3, expected = 1.0 / (2.0 * mu * 9.81);
@@ -229,4 +233,27 @@ TEST(CoulombFloorKnownIssue, ElasticBlockOnAFreeSlipFloorIsNotStable) {
       EXPECT_NE(what.find("left the domain"), std::string::npos) << "the remedy should carry it to the channel's end: "
                                                                   << what;
   }
+}
+
+// Coulomb friction bounded pair by pair (-wall_friction_limit pair): the block's wall pairs push
+// along the floor's normal only, and the friction is the only tangential force the floor
+// exerts. With the contact's swings damped (alpha = 1, doc/stability.md case 8) the block stops
+// where a rigid block does, v0^2 / (2 mu g) = 0.170 m; bounded as a whole (total, the default)
+// the pairs' own shear brakes it besides. Measured at 1 cm: pair 0.1705 m, total 0.1511 m at
+// alpha = 1; pair 0.1433 m, total 0.1250 m at alpha = 0.1, where the swings still over-brake.
+TEST(WallFrictionLimit, BlockBoundedPairByPairSlidesTheRigidBlocksDistance) {
+  const double mu = 0.3, expected = 1.0 / (2.0 * mu * 9.81);
+  const auto pair = Settings::FrictionLimit::pair, total = Settings::FrictionLimit::total;
+  auto slide_with = [&](double alpha, Settings::FrictionLimit limit) {
+    return slide_distance(WallCondition::FreeSlip, 0.0, WallCondition::Coulomb, mu, 0.01, alpha, 0.0, limit);
+  };
+  const double pair_damped = slide_with(1.0, pair), total_damped = slide_with(1.0, total);
+  const double pair_default = slide_with(0.1, pair), total_default = slide_with(0.1, total);
+  std::printf("block on a mu = 0.3 floor, rigid block %.4f m: alpha = 1: pair bound %.4f m (%.1f%%), total bound "
+              "%.4f m (%.1f%%); alpha = 0.1: pair %.4f m (%.1f%%), total %.4f m (%.1f%%)\n",
+              expected, pair_damped, 100.0 * pair_damped / expected, total_damped, 100.0 * total_damped / expected,
+              pair_default, 100.0 * pair_default / expected, total_default, 100.0 * total_default / expected);
+  EXPECT_NEAR(pair_damped / expected, 1.0, 0.03);
+  EXPECT_GT(pair_damped, total_damped);
+  EXPECT_GT(pair_default, total_default);
 }

@@ -68,6 +68,12 @@ OptionSection wall_options() {
            s.wall_side_friction);
     r.flag("-wall_pair_shear_free", "Free-slip and Coulomb wall pairs carry no shear on the wall plane",
            s.wall_pair_shear_free);
+    r.choice("-wall_friction_limit",
+             "What Coulomb friction bounds: total (mu_w times the net wall normal force brakes the tangential "
+             "velocity; the wall pairs' own tangential force acts besides) | pair (each wall pair pushes along its "
+             "wall particle's normal only, and its friction is at most mu_w times that push; no-slip walls keep "
+             "their whole pair force, free-slip walls carry no tangential force)",
+             {"total", "pair"}, s.wall_friction_limit);
     long layers = s.wall_layers;
     r.integer("-wall_layers", "Wall particle layers (0: kernel support depth)", layers);
     s.wall_layers = static_cast<int>(layers);
@@ -94,6 +100,10 @@ OptionSection wall_options() {
       option_error("-wall_pair_shear_free",
                    "takes the shear out of every wall pair: with a no-slip floor, front and back, or no-slip walls "
                    "beside sliding ones it would take it from the no-slip ones too");
+    if (s.wall_friction_limit == Settings::FrictionLimit::pair && s.wall != WallCondition::Coulomb &&
+        s.floor_wall_condition() != WallCondition::Coulomb && s.side_wall_condition() != WallCondition::Coulomb)
+      option_error("-wall_friction_limit",
+                   "pair acts on Coulomb walls only (-wall_condition coulomb, or a Coulomb floor or front and back)");
     if (s.wall_layers < 0) option_error("-wall_layers", "must be >= 0");
   };
   return section;

@@ -158,6 +158,7 @@ int Simulation<Geo, Kernel>::multirate_levels() const {
 template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::step() {
   const int levels = multirate_levels();
+  walls_.reset_friction_stats();
   if (levels == 0) {
     update_neighbours();
     dt_ = stable_dt(0);

@@ -92,6 +92,16 @@ Diagnostics Simulation<Geo, Kernel>::diagnostics() const {
   return g;
 }
 
+template <class Geo, class Kernel>
+WallFrictionStats Simulation<Geo, Kernel>::wall_friction_stats() const {
+  WallFrictionStats g = walls_.friction_stats();
+  long long counts[3] = {g.contacts, g.over, g.mobilised};
+  MPI_Allreduce(MPI_IN_PLACE, counts, 3, MPI_LONG_LONG, MPI_SUM, comm_);
+  MPI_Allreduce(MPI_IN_PLACE, &g.max_ratio, 1, MPI_DOUBLE, MPI_MAX, comm_);
+  g.contacts = counts[0], g.over = counts[1], g.mobilised = counts[2];
+  return g;
+}
+
 namespace {
 template <class T>
 double bytes_of(const std::vector<T>& v) {

@@ -10,12 +10,12 @@
 #include <vector>
 
 #include "gransph/core/options.hpp"
+#include "gransph/core/wall_condition.hpp"
 
 namespace gransph {
 
 enum class KernelType { WendlandC2, CubicSpline, Quintic };
 enum class DensityMethod { Continuity, Summation, NormalisedSummation };
-enum class WallCondition { NoSlip, FreeSlip, Coulomb };
 /// The parameters of a constitutive law, by the name its own file gives them (e.g. "dp_c1");
 /// a law reads what it declared and falls back to its own defaults for what is not set.
 struct LawParameters {
@@ -193,6 +193,10 @@ struct Settings {
   /// Whether the front and back walls' condition or friction differs from the other walls'.
   bool sides_differ() const { return side_wall_condition() != wall || side_wall_friction() != wall_friction; }
   bool wall_pair_shear_free = false;      // free-slip/Coulomb wall pairs carry no shear (experimental)
+  // What Coulomb friction bounds (physics/walls.hpp): the net wall force's (the wall pairs' own
+  // tangential force kept on top), or each wall pair's, whose tangential force is then friction only.
+  enum class FrictionLimit { total, pair };
+  FrictionLimit wall_friction_limit = FrictionLimit::total;
   int wall_layers = 0;                    // 0: as deep as the kernel support
   double time_end = 1.0;                  // s
   double cfl = 0.3;

@@ -4,6 +4,7 @@
 // hourglass control and Monaghan artificial stress (physics/artificial_stress.hpp). The part contributed
 // by wall particles is also returned separately: the wall's normal force sets the Coulomb
 // friction limit.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <type_traits>
@@ -17,6 +18,7 @@
 #include "gransph/particles/pass_part.hpp"
 #include "gransph/particles/time_bins.hpp"
 #include "gransph/physics/rates.hpp"
+#include "gransph/physics/wall_groups.hpp"
 
 namespace gransph {
 
@@ -43,9 +45,18 @@ struct HourglassFields {
 /// transmits no shear on the wall plane, so Coulomb friction (walls.hpp, bounded by mu_w times
 /// the normal force) is the only tangential wall force. Off, the particle's own shear stress
 /// also acts across the wall (doc/relaxation.md).
+///
+/// With coulomb_pairs (-wall_friction_limit pair) a wall pair keeps only its force's component
+/// along its wall particle's normal n_w, f_n = F.n_w; the friction that replaces the tangential
+/// rest is bounded pair by pair, by mu_w f_n with each wall particle's own mu_w (`groups`; 0 on
+/// free-slip walls, which then carry no tangential force; no-slip walls keep the whole force). The
+/// pass then sums, per material particle, that bound (c_wall) and the normal the friction acts
+/// across (n_wall, weighted by mu_w f_n where f_n > 0).
 struct WallPairParams {
   bool shear_free = false;
   bool friction = false;  // Coulomb walls: the wall sums a_wall and n_wall are wanted
+  bool coulomb_pairs = false;
+  WallGroups groups;      // each wall particle's friction, for coulomb_pairs
 };
 
 struct ArtificialStressParams {
@@ -58,8 +69,10 @@ template <int D>
 struct Forces {
   std::array<std::vector<double>, D> a;       // total pair acceleration
   // For Coulomb walls only (otherwise left empty):
-  std::array<std::vector<double>, D> a_wall;  // contribution of wall particles
+  std::array<std::vector<double>, D> a_wall;  // contribution of wall particles (not with coulomb_pairs)
   std::array<std::vector<double>, D> n_wall;  // kernel-weighted wall normal seen by a particle
+                                              // (coulomb_pairs: weighted by mu_w f_n, f_n > 0)
+  std::vector<double> c_wall;                 // coulomb_pairs: sum of mu_w f_n over wall pairs
   std::array<std::vector<double>, D * (D + 1) / 2> r_art;        // artificial stress, if on
 };
 
@@ -68,16 +81,19 @@ struct Forces {
 template <bool kArtificialStress, bool kShearFreeWalls, bool kHourglass, bool kRefined, class Geo, class Kernel,
           int D = Geo::dim>
 void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
-                         const ViscosityParams& visc, const ArtificialStressParams& art, bool wall_sums,
+                         const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
                          const HourglassFields<D>& hourglass, const double* scale, Forces<D>& out,
                          const ActiveSet* active, const PassPart& part) {
   const std::size_t n = ps.n_owned;
-  if (part.first)
+  const bool wall_sums = walls.friction, coulomb_pairs = walls.friction && walls.coulomb_pairs;
+  if (part.first) {
     for (int d = 0; d < D; ++d) {
       out.a[d].assign(n, 0.0);
-      out.a_wall[d].assign(wall_sums ? n : 0, 0.0);
+      out.a_wall[d].assign(wall_sums && !coulomb_pairs ? n : 0, 0.0);
       out.n_wall[d].assign(wall_sums ? n : 0, 0.0);
     }
+    out.c_wall.assign(coulomb_pairs ? n : 0, 0.0);
+  }
   const std::size_t prepare_to = part.prepare_to(ps.size());
   // sigma/rho^2 is formed per pair from the stress and density the loop gathers (one division
   // for the D(D+1)/2 components), not stored: that array was D(D+1)/2 doubles per particle.
@@ -119,6 +135,14 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   for (int e = 0; e < 8; ++e) use_factor[e] = e < art.exponent ? 1.0 : 0.0;
   const double alpha_c = visc.alpha * visc.sound_speed, beta = visc.beta, eps_h2 = 0.01 * h * h;
   const double hourglass_c = visc.hourglass * visc.sound_speed;
+  // Each wall group's friction and whether its pairs keep their whole force (no-slip), as
+  // numbers the lanes blend by 0/1 weights: a select on the group would keep them scalar.
+  double group_mu[3], group_whole[3];
+  for (int g = 0; g < 3; ++g) {
+    group_mu[g] = walls.groups.friction[g];
+    group_whole[g] = walls.groups.condition[g] == WallCondition::NoSlip ? 1.0 : 0.0;
+  }
+  const double sides_apart = D == 3 && walls.groups.sides ? 1.0 : 0.0;
   for (std::size_t q = 0, nq = part.size(n); q < nq; ++q) {
     const std::size_t i = part[q];
     if (ps.kind[i] != Kind::Material) continue;
@@ -138,10 +162,12 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
     // One partial sum per lane (core/lanes.hpp); lanes past the list's end contribute nothing.
     // Material neighbours, then wall neighbours: the wall-only sums (a_wall, n_wall) stay out
     // of the long first part.
-    double acc[D][kLanes] = {}, accw[D][kLanes] = {}, nw[D][kLanes] = {};
+    double acc[D][kLanes] = {}, accw[D][kLanes] = {}, nw[D][kLanes] = {}, cw[kLanes] = {};
     const std::uint32_t* const decoded = nl.decoded(i);
+    // wall_part: 0 material pairs, 1 wall pairs, 2 wall pairs whose friction is bounded pair by pair.
     auto pairs = [&](auto wall_part, int begin, int end) {
-      constexpr bool wall = decltype(wall_part)::value;
+      constexpr bool wall = decltype(wall_part)::value != 0;
+      constexpr bool coulomb = decltype(wall_part)::value == 2;
       const std::uint32_t* list = decoded + begin;
       const int count = end - begin;
       for (int k0 = 0; k0 < count; k0 += kLanes) {
@@ -220,17 +246,42 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
             fn = 1.0;
             for (int e = 0; e < 8; ++e) fn *= use_factor[e] * f + (1.0 - use_factor[e]);
           }
+          double t[D];
           for (int a = 0; a < D; ++a) {
-            double t = -pi_ij * xij[a];
+            t[a] = -pi_ij * xij[a];
             for (int b = 0; b < D; ++b) {
               const int k = tidx(a, b);
-              t += (s_own[k] + S[k][j] * inv_rho2_j) * xij[b];
-              if constexpr (kArtificialStress) t += fn * (ri[k] + R[k][j]) * xij[b];
+              t[a] += (s_own[k] + S[k][j] * inv_rho2_j) * xij[b];
+              if constexpr (kArtificialStress) t[a] += fn * (ri[k] + R[k][j]) * xij[b];
             }
-            acc[a][l] += mF * t;
-            if constexpr (wall) accw[a][l] += mF * t;
           }
-          if constexpr (wall) {
+          if constexpr (coulomb) {
+            // Only the push along the wall's normal; the friction that stands for the rest is
+            // bounded by this wall's mu_w times the push (walls.hpp). A no-slip wall's pair keeps
+            // its whole force (0/1 weights, so the lanes share the arithmetic).
+            const double floor = is_floor_normal(N[D - 1][j]) ? 1.0 : 0.0;
+            const double side = (1.0 - floor) * sides_apart * (is_side_normal(N[D == 3 ? 1 : 0][j]) ? 1.0 : 0.0);
+            const double other = 1.0 - floor - side;
+            const double whole = floor * group_whole[WallGroups::kFloor] + side * group_whole[WallGroups::kSides] +
+                                 other * group_whole[WallGroups::kWalls];
+            const double mu_w = floor * group_mu[WallGroups::kFloor] + side * group_mu[WallGroups::kSides] +
+                                other * group_mu[WallGroups::kWalls];
+            double f_n = 0.0;
+            for (int a = 0; a < D; ++a) f_n += mF * t[a] * N[a][j];
+            const double bound = (1.0 - whole) * mu_w * f_n;
+            const double push = std::max(bound, 0.0);
+            for (int a = 0; a < D; ++a) {
+              acc[a][l] += whole * mF * t[a] + (1.0 - whole) * f_n * N[a][j];
+              nw[a][l] += push * N[a][j];
+            }
+            cw[l] += bound;
+          } else {
+            for (int a = 0; a < D; ++a) {
+              acc[a][l] += mF * t[a];
+              if constexpr (wall) accw[a][l] += mF * t[a];
+            }
+          }
+          if constexpr (wall && !coulomb) {
             const double w = !in ? 0.0 : kRefined ? kern.W_inside(rs) * kernel_scale_factor<D>(inv_s) : kern.W_inside(r);
             for (int d = 0; d < D; ++d) nw[d][l] += N[d][j] * w;
           }
@@ -238,14 +289,21 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
       }
     };
     const int m = nl.material_count(i), c = nl.count(i);
-    pairs(std::false_type{}, 0, m);
-    pairs(std::true_type{}, m, c);
+    pairs(std::integral_constant<int, 0>{}, 0, m);
+    if (coulomb_pairs)
+      pairs(std::integral_constant<int, 2>{}, m, c);
+    else
+      pairs(std::integral_constant<int, 1>{}, m, c);
     for (int d = 0; d < D; ++d) out.a[d][i] = sum_lanes(acc[d]);
-    if (wall_sums)
+    if (coulomb_pairs) {
+      for (int d = 0; d < D; ++d) out.n_wall[d][i] = sum_lanes(nw[d]);
+      out.c_wall[i] = sum_lanes(cw);
+    } else if (wall_sums) {
       for (int d = 0; d < D; ++d) {
         out.a_wall[d][i] = sum_lanes(accw[d]);
         out.n_wall[d][i] = sum_lanes(nw[d]);
       }
+    }
   }
 }
 
@@ -258,10 +316,9 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
                     const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
                     const HourglassFields<D>& hourglass, Forces<D>& out, const double* scale = nullptr,
                     const ActiveSet* active = nullptr, const PassPart& part = {}) {
-  const bool f = walls.friction;
   auto with_scale = [&](auto art_on, auto shear_free, auto hourglass_on, auto refined) {
     compute_forces_with<decltype(art_on)::value, decltype(shear_free)::value, decltype(hourglass_on)::value,
-                        decltype(refined)::value>(ps, nl, kernel, geo, visc, art, f, hourglass, scale, out,
+                        decltype(refined)::value>(ps, nl, kernel, geo, visc, art, walls, hourglass, scale, out,
                                                                        active, part);
   };
   auto with = [&](auto art_on, auto shear_free, auto hourglass_on) {

@@ -15,9 +15,10 @@ namespace gransph {
 class WallModel {
  public:
   explicit WallModel(const Settings& s)
-      : groups_(WallGroups::of(s)), gravity_(s.gravity_normal()), along_slope_(s.gravity_along_slope()),
+      : groups_(wall_groups_of(s)), gravity_(s.gravity_normal()), along_slope_(s.gravity_along_slope()),
         rho0_(s.material.density), bulk_modulus_(s.material.bulk_modulus()),
-        pairs_{s.wall_pair_shear_free && s.wall != WallCondition::NoSlip, groups_.any(WallCondition::Coulomb)} {}
+        pairs_{s.wall_pair_shear_free && s.wall != WallCondition::NoSlip, groups_.any(WallCondition::Coulomb),
+               s.wall_friction_limit == Settings::FrictionLimit::pair, groups_} {}
 
   /// Wall particles take the kernel-weighted stress and velocity of the material around them.
   /// `scale`: the particles' smoothing-length scales in a refined run, else null. Where the wall
@@ -27,7 +28,8 @@ class WallModel {
   void extrapolate(ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
                    const double* scale = nullptr) const {
     extrapolate_to_walls(ps, nl, kernel, groups_, gravity_, rho0_, bulk_modulus_, scale, along_slope_);
-    if (groups_.differ && pairs_.friction) wall_friction_of(ps, nl, kernel, groups_, scale, mu_of_);
+    if (groups_.differ && pairs_.friction && !pairs_.coulomb_pairs)
+      wall_friction_of(ps, nl, kernel, groups_, scale, mu_of_);
   }
 
   /// How the force pass treats wall pairs.
@@ -35,21 +37,28 @@ class WallModel {
 
   /// Coulomb walls: limit the tangential velocity relative to the walls (which relaxation may
   /// slide up at wall_rise m/s) by mu_w times the wall's normal force. Nothing for other walls.
-  /// `steps`: the particles this (sub-)step advances and by how much each.
+  /// `steps`: the particles this (sub-)step advances and by how much each. What the friction
+  /// came to is added to friction_stats().
   template <int D>
   void apply_friction(const ParticleSet<D>& ps, Forces<D>& f, const ActiveSet& steps, double wall_rise) const {
     if (!pairs_.friction) return;
-    if (groups_.differ)
-      apply_wall_friction(ps, f, 0.0, steps, wall_rise, mu_of_.data());  // refreshed by extrapolate this sub-step
+    if (groups_.differ && !pairs_.coulomb_pairs)
+      apply_wall_friction(ps, f, 0.0, steps, wall_rise, mu_of_.data(), &stats_);  // refreshed by extrapolate
     else
-      apply_wall_friction(ps, f, groups_.friction[0], steps, wall_rise);
+      apply_wall_friction(ps, f, groups_.friction[0], steps, wall_rise, nullptr, &stats_);
   }
+
+  /// What the friction came to on this rank since the last reset (the simulation resets it at
+  /// each step, so it covers the last step's sub-steps).
+  const WallFrictionStats& friction_stats() const { return stats_; }
+  void reset_friction_stats() const { stats_ = {}; }
 
  private:
   WallGroups groups_;
   double gravity_, along_slope_, rho0_, bulk_modulus_;
   WallPairParams pairs_;
   mutable std::vector<double> mu_of_;  // per-wall friction: each owned material particle's mu
+  mutable WallFrictionStats stats_;
 };
 
 }  // namespace gransph

@@ -7,6 +7,7 @@
 //    shear traction on its plane;
 //  - Coulomb:  as free-slip, and then apply_wall_friction limits the tangential velocity of the
 //    material by mu_w times the wall's normal force.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -18,55 +19,20 @@
 #include "gransph/particles/time_bins.hpp"
 #include "gransph/physics/forces.hpp"
 #include "gransph/physics/kernels.hpp"
+#include "gransph/physics/wall_groups.hpp"
 
 namespace gransph {
 
-/// A wall particle is part of the floor when its normal points up within 8 degrees: a flat
-/// bottom and a column's floor (n = e_z exactly), the outlet's gate; not the edge and corner
-/// particles where a floor meets a wall (diagonal normals), nor a hopper's walls.
-inline bool is_floor_normal(double n_up) { return n_up >= 0.99; }
-
-/// A wall particle is part of the front or back wall of a 3D box scene when its normal lies
-/// along y within 8 degrees (not the edges where those walls meet the floor or the others).
-inline bool is_side_normal(double n_y) { return std::abs(n_y) >= 0.99; }
-
-/// The wall groups that may each have their own condition and friction (-wall_floor_*,
-/// -wall_side_*): the walls (every wall particle in no other group), the floor and, in a 3D box
-/// scene, the front and back walls.
-struct WallGroups {
-  enum Group : int { kWalls = 0, kFloor = 1, kSides = 2 };
-  std::array<WallCondition, 3> condition{WallCondition::FreeSlip, WallCondition::FreeSlip, WallCondition::FreeSlip};
-  std::array<double, 3> friction{};  // Coulomb coefficient of each group (0 where it is not Coulomb)
-  bool sides = false;                // the front and back walls are a group of their own
-  bool differ = false;               // some group's condition or friction differs from the walls'
-
-  /// One condition and friction for every wall.
-  static WallGroups uniform(WallCondition c, double mu = 0.0) {
-    WallGroups g;
-    g.condition = {c, c, c};
-    g.friction.fill(c == WallCondition::Coulomb ? mu : 0.0);
-    return g;
-  }
-  /// The groups the settings ask for.
-  static WallGroups of(const Settings& s) {
-    WallGroups g;
-    g.condition = {s.wall, s.floor_wall_condition(), s.side_wall_condition()};
-    const double mu[3] = {s.wall_friction, s.floor_wall_friction(), s.side_wall_friction()};
-    for (int k = 0; k < 3; ++k) g.friction[k] = g.condition[k] == WallCondition::Coulomb ? mu[k] : 0.0;
-    g.sides = s.sides_differ();
-    g.differ = s.floor_differs() || s.sides_differ();
-    return g;
-  }
-  bool any(WallCondition c) const { return condition[0] == c || condition[1] == c || condition[2] == c; }
-
-  /// The group of a wall particle with normal `n` (D components, the last one up).
-  template <int D>
-  int group(const double* n) const {
-    if (is_floor_normal(n[D - 1])) return kFloor;
-    if (D == 3 && sides && is_side_normal(n[1])) return kSides;
-    return kWalls;
-  }
-};
+/// The wall groups the settings ask for.
+inline WallGroups wall_groups_of(const Settings& s) {
+  WallGroups g;
+  g.condition = {s.wall, s.floor_wall_condition(), s.side_wall_condition()};
+  const double mu[3] = {s.wall_friction, s.floor_wall_friction(), s.side_wall_friction()};
+  for (int k = 0; k < 3; ++k) g.friction[k] = g.condition[k] == WallCondition::Coulomb ? mu[k] : 0.0;
+  g.sides = s.sides_differ();
+  g.differ = s.floor_differs() || s.sides_differ();
+  return g;
+}
 
 /// The kernel weight W(r_ij) of a wall-material pair, or 0 beyond the support (the pair's mean
 /// smoothing length where `scale` is given).
@@ -142,10 +108,31 @@ void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Ker
   }
 }
 
+/// What the walls' friction came to on a step, over the material particles a wall pushed on
+/// (contacts): the tangential force the walls exerted on each (their pairs' own and the
+/// friction) against mu_w times the normal force. Integer counts and a maximum, so the sums over
+/// ranks do not depend on the decomposition.
+struct WallFrictionStats {
+  long long contacts = 0;   // material particles with a wall pushing on them (and mu_w > 0)
+  long long over = 0;       // of them, tangential force above 1.02 mu_w times the normal force
+  long long mobilised = 0;  // at or above 0.9 mu_w times it
+  double max_ratio = 0.0;   // the largest tangential force over mu_w times the normal force
+  void add(double ratio) {
+    ++contacts;
+    over += ratio > 1.02;
+    mobilised += ratio >= 0.9;
+    max_ratio = std::max(max_ratio, ratio);
+  }
+};
+
 /// Coulomb friction on material particles near a wall: the tangential velocity relative to the
 /// wall is reduced by at most mu_w * (normal wall acceleration) * dt and never reversed. Walls
 /// are at rest, except that relaxation may slide the steep ones (|n_z| < 0.6, within 37 degrees of
 /// vertical; not the floor, on which nothing settles) upward at wall_rise (m/s).
+/// With -wall_friction_limit total (f.c_wall empty) the normal acceleration is the wall pairs'
+/// sum along the kernel-weighted wall normal, and the pairs' own tangential force acts besides.
+/// With pair (f.c_wall filled, forces.hpp) the pairs pushed along their normals only, and the
+/// bound is the sum of each pair's mu_w f_n: the wall's tangential force is the friction alone.
 template <int D>
 void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu, double dt, double wall_rise = 0.0) {
   apply_wall_friction(ps, f, mu, ActiveSet::single_rate(dt), wall_rise);
@@ -153,25 +140,34 @@ void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu, doub
 
 /// The same for the active particles of a multi-rate sub-step, each over its own step.
 /// `mu_of` (per-wall friction, else null): each material particle's own mu, the friction of the
-/// walls around it (wall_friction_of).
+/// walls around it (wall_friction_of; not read with pair bounds, which carry each wall's own).
+/// `stats` (else null): what the friction came to, added to.
 template <int D>
 void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu_all, const ActiveSet& steps,
-                         double wall_rise = 0.0, const double* mu_of = nullptr) {
+                         double wall_rise = 0.0, const double* mu_of = nullptr, WallFrictionStats* stats = nullptr) {
+  const bool pair_bounds = !f.c_wall.empty();
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     if (ps.kind[i] != Kind::Material || !steps.active(i)) continue;
-    const double mu = mu_of ? mu_of[i] : mu_all;
     const double dt = steps.step(i);
     double nn = 0.0;
     for (int d = 0; d < D; ++d) nn += f.n_wall[d][i] * f.n_wall[d][i];
     if (nn <= 0.0) continue;
     const double inv = 1.0 / std::sqrt(nn);
     std::array<double, D> nrm;
-    double an = 0.0;
-    for (int d = 0; d < D; ++d) {
-      nrm[d] = f.n_wall[d][i] * inv;
-      an += f.a_wall[d][i] * nrm[d];
+    for (int d = 0; d < D; ++d) nrm[d] = f.n_wall[d][i] * inv;
+    double bound = 0.0;  // the largest tangential wall acceleration Coulomb allows
+    std::array<double, D> pair_shear{};  // the wall pairs' own tangential acceleration (total)
+    if (pair_bounds) {
+      bound = f.c_wall[i];
+    } else {
+      const double mu = mu_of ? mu_of[i] : mu_all;
+      double an = 0.0;
+      for (int d = 0; d < D; ++d) an += f.a_wall[d][i] * nrm[d];
+      bound = an > 0.0 ? mu * an : 0.0;  // nothing where the wall does not press on the particle
+      if (stats && bound > 0.0)
+        for (int d = 0; d < D; ++d) pair_shear[d] = f.a_wall[d][i] - an * nrm[d];
     }
-    if (an <= 0.0) continue;  // wall not pressing on the particle
+    if (bound <= 0.0) continue;
     std::array<double, D> vt;
     double vn = 0.0, vt2 = 0.0;
     for (int d = 0; d < D; ++d) vn += (ps.v[d][i] + f.a[d][i] * dt) * nrm[d];
@@ -187,10 +183,19 @@ void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu_all, 
         for (int d = 0; d < D; ++d) vt[d] -= wall_rise * up[d] / std::sqrt(u2);
     }
     for (int d = 0; d < D; ++d) vt2 += vt[d] * vt[d];
-    if (vt2 <= 0.0) continue;
-    const double vtm = std::sqrt(vt2);
-    const double dv = std::min(mu * an * dt, vtm);
-    for (int d = 0; d < D; ++d) f.a[d][i] -= dv * vt[d] / (vtm * dt);
+    double dv = 0.0;
+    if (vt2 > 0.0) {
+      const double vtm = std::sqrt(vt2);
+      dv = std::min(bound * dt, vtm);
+      for (int d = 0; d < D; ++d) f.a[d][i] -= dv * vt[d] / (vtm * dt);
+      if (stats)
+        for (int d = 0; d < D; ++d) pair_shear[d] -= dv * vt[d] / (vtm * dt);
+    }
+    if (stats) {
+      double t2 = 0.0;
+      for (int d = 0; d < D; ++d) t2 += pair_shear[d] * pair_shear[d];
+      stats->add(std::sqrt(t2) / bound);
+    }
   }
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "gransph/core/settings.hpp"
+#include "gransph/physics/walls.hpp"
 
 namespace gransph {
 
@@ -36,6 +37,7 @@ struct RelaxationResult {
   double slip_distance = 0.0;    // how far the side walls slid up (-relax_wall_slip), m
   double slip_time = 0.0;        // over this much pseudo-time, s
   double energy_scale = 0.0;     // M g H, J
+  WallFrictionStats walls;       // the Coulomb walls' friction at the last iteration
   std::vector<RelaxationStep> history;
 };
 

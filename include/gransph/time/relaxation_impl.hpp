@@ -252,6 +252,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm, const Relaxat
   res.kinetic_energy = ke;
   res.ke_ratio = ke / energy_scale;
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  res.walls = sim.wall_friction_stats();
 
   if (on_end) on_end(res);  // the outputs, also of a relaxation that did not converge
   char buf[512];
@@ -268,6 +269,11 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm, const Relaxat
               res.iterations, rs.fill_layers > 1 ? (" (" + std::to_string(rs.fill_layers) + " lifts)").c_str() : "",
               res.pseudo_time, res.wall_seconds, res.force_ratio, res.kinetic_energy, res.ke_ratio,
               kinetic ? (", " + std::to_string(resets) + " kinetic-energy resets").c_str() : "");
+  if (const WallFrictionStats& w = res.walls; w.contacts > 0)
+    PetscPrintf(comm, "  relaxation: Coulomb walls push on %lld particles: wall shear / (mu_w x normal force) at most "
+                "%.3f, above 1.02 at %.1f%%, at or above 0.9 (mobilised) at %.1f%%\n",
+                w.contacts, w.max_ratio, 100.0 * static_cast<double>(w.over) / static_cast<double>(w.contacts),
+                100.0 * static_cast<double>(w.mobilised) / static_cast<double>(w.contacts));
   return res;
 }
 

@@ -59,6 +59,10 @@ class Simulation {
   void step();
 
   Diagnostics diagnostics() const;
+  /// What the Coulomb walls' friction came to on the last step, all ranks (collective): at each
+  /// material particle a wall pushes on, the walls' tangential force against mu_w times the
+  /// normal one (physics/walls.hpp). Empty (no contacts) without Coulomb walls.
+  WallFrictionStats wall_friction_stats() const;
   const ParticleSet<D>& particles() const { return ps_; }
   ParticleSet<D>& particles() { return ps_; }
   const Decomposition& decomposition() const { return decomp_; }
