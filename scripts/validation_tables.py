@@ -32,6 +32,7 @@ TABLES = {
     "friction-limit": (["compare_friction_limit.py"], ["friction_limit"], "relaxation.md", 2),
     "silo-pyramid": (["silo_pyramid.py"], ["silo_pyramid"], "silo.md", 20),
     "hopper-regime": (["hopper_regime.py"], ["hopper_regime"], "silo.md", 20),
+    "hopper-walls": (["hopper_walls.py"], ["hopper_walls"], "silo.md", 4),
     "refinement": (["compare_refinement.py", "--cases", "thesis", "slot"],
                    ["compare_refinement_thesis", "compare_refinement_slot"], "adaptive.md", 35),
     "multirate": (["compare_refinement.py", "--cases", "thesis-multirate", "slot-multirate"],

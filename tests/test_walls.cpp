@@ -2,8 +2,9 @@
 // box's front and back walls (-wall_side_condition, -wall_side_friction) may differ from the
 // other walls. Each wall particle takes its own group's condition when the
 // walls' state is extrapolated; a block sliding on a Coulomb floor keeps the side walls'
-// own friction. Known issue: the Coulomb floor brakes the block harder than mu g; bounded pair
-// by pair (-wall_friction_limit pair) and with the contact's swings damped it does not.
+// own friction. A silo's hopper (-wall_hopper_*) is a group of its own: the wall particles below
+// its top, the floor's aside. Known issue: the Coulomb floor brakes the block harder than mu g;
+// bounded pair by pair (-wall_friction_limit pair) and with the contact's swings damped it does not.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -12,6 +13,7 @@
 #include <string>
 
 #include "gransph/geometry/dimension.hpp"
+#include "gransph/physics/forces.hpp"
 #include "gransph/physics/kernels.hpp"
 #include "gransph/physics/walls.hpp"
 #include "gransph/time/simulation.hpp"
@@ -256,4 +258,68 @@ TEST(WallFrictionLimit, BlockBoundedPairByPairSlidesTheRigidBlocksDistance) {
   EXPECT_NEAR(pair_damped / expected, 1.0, 0.03);
   EXPECT_GT(pair_damped, total_damped);
   EXPECT_GT(pair_default, total_default);
+}
+
+namespace {
+
+/// One material particle under isotropic pressure with one wall particle below it along the
+/// wall normal `n` (both at rest): the pair bound c_wall of the force pass bounded pair by pair,
+/// and the wall particle's extrapolated velocity for a material velocity (1, 0.5, 0), for the
+/// groups given (n a unit vector).
+std::array<double, 2> hopper_pair(const WallGroups& groups, std::array<double, 3> n) {
+  ParticleSet<3> ps;
+  const double dx = 0.01, p = 1e4;
+  const std::array<double, 3> xi{0.0, 0.0, 0.5};
+  ps.push_back(0, Kind::Material, xi, 1e-3, 1000.0, 0.0);
+  ps.push_back(1, Kind::Wall, {xi[0] - dx * n[0], xi[1] - dx * n[1], xi[2] - dx * n[2]}, 1e-3, 1000.0, 0.0);
+  for (int d = 0; d < 3; ++d) ps.n[d][1] = n[d];
+  for (std::size_t i = 0; i < 2; ++i)
+    for (int c = 0; c < 3; ++c) ps.s[c][i] = -p;
+  ps.n_owned = ps.size();
+  NeighbourList nl;
+  const std::uint32_t material = 0, wall = 1;
+  nl.begin(ps.n_owned, 2);
+  nl.add(0, nullptr, 0, &wall, 1);
+  nl.add(1, &material, 1, nullptr, 0);
+  nl.end();
+  const WendlandC2<3> kernel(1.3 * dx);
+  Forces<3> f;
+  WallPairParams walls;
+  walls.friction = walls.coulomb_pairs = true;
+  walls.groups = groups;
+  compute_forces(ps, nl, kernel, ThreeD{}, ViscosityParams{}, ArtificialStressParams{}, walls, HourglassFields<3>{}, f);
+  const double f_n = std::hypot(f.a[0][0], f.a[1][0], f.a[2][0]);  // the pair pushes along n only
+  ps.v[0][0] = 1.0, ps.v[1][0] = 0.5;
+  extrapolate_to_walls(ps, nl, kernel, groups, 0.0, 1000.0, 1e6);
+  return {f.c_wall[0] / f_n, ps.v[0][1]};
+}
+
+}  // namespace
+
+// The hopper its own group: walls Coulomb mu = 0.5, the hopper free-slip or Coulomb mu = 0.1
+// with its top at z = 1 m. A wall particle with an inclined normal below the top is the hopper's
+// (bound 0.1 f_n, or none and its velocity mirrored across its normal only); with the top at
+// z = 0.2 m the same particle is the walls' (0.5 f_n); a floor particle stays the floor's.
+TEST(WallConditions, HopperWallsKeepTheirOwnConditionAndFriction) {
+  const std::array<double, 3> inclined{-0.5, 0.0, std::sqrt(0.75)}, up{0.0, 0.0, 1.0};
+  WallGroups g = WallGroups::uniform(WallCondition::Coulomb, 0.5);
+  g.condition[WallGroups::kHopper] = WallCondition::Coulomb;
+  g.friction[WallGroups::kHopper] = 0.1;
+  g.hopper = g.differ = true;
+  g.hopper_top = 1.0;
+  EXPECT_NEAR(hopper_pair(g, inclined)[0], 0.1, 1e-12);
+  EXPECT_NEAR(hopper_pair(g, up)[0], 0.5, 1e-12);  // the floor: the walls' friction here
+  g.hopper_top = 0.2;                               // the particle now lies above the hopper
+  EXPECT_NEAR(hopper_pair(g, inclined)[0], 0.5, 1e-12);
+  g.hopper_top = 1.0;
+  g.condition[WallGroups::kHopper] = WallCondition::FreeSlip;
+  g.friction[WallGroups::kHopper] = 0.0;
+  const auto free_hopper = hopper_pair(g, inclined);
+  EXPECT_EQ(free_hopper[0], 0.0);
+  // Mirrored across the inclined normal: v - 2 (v.n) n, v = (1, 0.5, 0), v.n = -0.5, n_x = -0.5.
+  EXPECT_NEAR(free_hopper[1], 1.0 - 2.0 * (-0.5) * (-0.5), 1e-12);
+  g.condition[WallGroups::kHopper] = WallCondition::NoSlip;
+  EXPECT_NEAR(hopper_pair(g, inclined)[1], -1.0, 1e-12);  // no-slip: the whole velocity mirrored
+  g.hopper = false;                                        // not a group of its own: the walls'
+  EXPECT_NEAR(hopper_pair(g, inclined)[0], 0.5, 1e-12);
 }

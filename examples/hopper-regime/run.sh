@@ -13,3 +13,9 @@ for case in "mass 15" "funnel 55"; do
   "$py" scripts/hopper_regime.py --classify "$out" cone "$2"
   "$py" scripts/plot_silo.py "$out" --times 4 8
 done
+# A third run: the flat hopper again, but lined (the hopper's own walls smooth, phi_w = 5 deg,
+# under the same rough vertical walls): Jenike's limit follows the hopper's friction, 52.5 deg.
+out=out/examples/hopper-regime/lined
+mpiexec -n 2 build/gransph -options_file examples/hopper-regime/input.opts -silo_hopper_half_angle 45 \
+  -wall_friction 0.364 -wall_hopper_condition coulomb -wall_hopper_friction 0.0875 -output_dir "$out"
+"$py" scripts/hopper_regime.py --classify "$out" cone 45

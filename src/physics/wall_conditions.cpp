@@ -66,6 +66,15 @@ OptionSection wall_options() {
     s.wall_side = side - 1;
     r.real("-wall_side_friction", "The front and back walls' Coulomb friction coefficient, < 0 = as -wall_friction (-)",
            s.wall_side_friction);
+    int hopper = s.wall_hopper + 1;
+    r.choice_index("-wall_hopper_condition",
+                   ("A silo hopper's condition (wall particles below the hopper's top, the floor's aside): " +
+                    names("as_walls"))
+                       .c_str(),
+                   choices("as_walls"), hopper);
+    s.wall_hopper = hopper - 1;
+    r.real("-wall_hopper_friction", "A silo hopper's Coulomb friction coefficient, < 0 = as -wall_friction (-)",
+           s.wall_hopper_friction);
     r.flag("-wall_pair_shear_free", "Free-slip and Coulomb wall pairs carry no shear on the wall plane",
            s.wall_pair_shear_free);
     r.choice("-wall_friction_limit",
@@ -94,16 +103,25 @@ OptionSection wall_options() {
         option_error(name, "the front and back walls (normal along y) are those of a 3D box silo or box column "
                            "(-scene_dim 3 with -silo_shape box or -column_shape box)");
     }
+    if (s.wall_hopper_friction >= 0.0 && !info(s.hopper_wall_condition()).friction)
+      option_error("-wall_hopper_friction",
+                   "acts on a Coulomb hopper only (-wall_hopper_condition coulomb, or Coulomb walls)");
+    if ((s.wall_hopper >= 0 || s.wall_hopper_friction >= 0.0) &&
+        (s.scene != "silo" || s.silo.bottom == SiloBottom::Flat))
+      option_error(s.wall_hopper >= 0 ? "-wall_hopper_condition" : "-wall_hopper_friction",
+                   "the hopper is a silo's (-scene_type silo with -silo_bottom hopper or pyramid)");
     const bool no_slip = s.wall == WallCondition::NoSlip;
     if (s.wall_pair_shear_free && ((s.floor_wall_condition() == WallCondition::NoSlip) != no_slip ||
-                                   (s.side_wall_condition() == WallCondition::NoSlip) != no_slip))
+                                   (s.side_wall_condition() == WallCondition::NoSlip) != no_slip ||
+                                   (s.hopper_wall_condition() == WallCondition::NoSlip) != no_slip))
       option_error("-wall_pair_shear_free",
-                   "takes the shear out of every wall pair: with a no-slip floor, front and back, or no-slip walls "
+                   "takes the shear out of every wall pair: with a no-slip floor, front and back, hopper, or no-slip walls "
                    "beside sliding ones it would take it from the no-slip ones too");
     if (s.wall_friction_limit == Settings::FrictionLimit::pair && s.wall != WallCondition::Coulomb &&
-        s.floor_wall_condition() != WallCondition::Coulomb && s.side_wall_condition() != WallCondition::Coulomb)
-      option_error("-wall_friction_limit",
-                   "pair acts on Coulomb walls only (-wall_condition coulomb, or a Coulomb floor or front and back)");
+        s.floor_wall_condition() != WallCondition::Coulomb && s.side_wall_condition() != WallCondition::Coulomb &&
+        s.hopper_wall_condition() != WallCondition::Coulomb)
+      option_error("-wall_friction_limit", "pair acts on Coulomb walls only (-wall_condition coulomb, or a Coulomb "
+                                           "floor, front and back or hopper)");
     if (s.wall_layers < 0) option_error("-wall_layers", "must be >= 0");
   };
   return section;

@@ -20,7 +20,7 @@ SiloGeometry<D>::SiloGeometry(const SiloSettings& s, double spacing, double wall
     const double a = s.hopper_half_angle * std::numbers::pi / 180.0;
     tan_angle_ = std::tan(a);
     cos_angle_ = std::cos(a);
-    hopper_height_ = (half_width_ - outlet_half_) / tan_angle_;
+    hopper_height_ = s.hopper_height();
   }
   if (s.bottom == SiloBottom::Pyramid) {
     // The walls across y rise from the outlet's long edges to the box's y walls over the same height.

@@ -6,6 +6,7 @@
 #include <map>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,13 @@ struct SiloSettings {
   double particles_interval = 0.0; // s: particle files for cross-sections; 0 = none
   SiloBuild build = SiloBuild::Lattice;
   long packing_iterations = 0;     // fitted: iterations evening out the material next to the walls
+  /// Height of the hopper above the outlet level z = 0 (0 for a flat bottom): its walls rise
+  /// from the outlet's edge (half-width along x) to the walls at the half-angle from the vertical.
+  double hopper_height() const {
+    return bottom == SiloBottom::Flat
+               ? 0.0
+               : (0.5 * diameter - 0.5 * outlet_width) / std::tan(hopper_half_angle * std::numbers::pi / 180.0);
+  }
 };
 
 /// Two elastic rings moving at each other (plane strain): the tensile-instability benchmark.
@@ -192,6 +200,16 @@ struct Settings {
   double side_wall_friction() const { return wall_side_friction < 0.0 ? wall_friction : wall_side_friction; }
   /// Whether the front and back walls' condition or friction differs from the other walls'.
   bool sides_differ() const { return side_wall_condition() != wall || side_wall_friction() != wall_friction; }
+  // A silo's hopper walls (the wall particles below the hopper's top, but the floor's) may differ
+  // from the vertical walls: -1 / < 0 take the walls' own.
+  int wall_hopper = -1;                   // a WallCondition, or -1
+  double wall_hopper_friction = -1.0;
+  WallCondition hopper_wall_condition() const {
+    return wall_hopper < 0 ? wall : static_cast<WallCondition>(wall_hopper);
+  }
+  double hopper_wall_friction() const { return wall_hopper_friction < 0.0 ? wall_friction : wall_hopper_friction; }
+  /// Whether the hopper's condition or friction differs from the other walls'.
+  bool hopper_differs() const { return hopper_wall_condition() != wall || hopper_wall_friction() != wall_friction; }
   bool wall_pair_shear_free = false;      // free-slip/Coulomb wall pairs carry no shear (experimental)
   // What Coulomb friction bounds (physics/walls.hpp): the net wall force's (the wall pairs' own
   // tangential force kept on top), or each wall pair's, whose tangential force is then friction only.

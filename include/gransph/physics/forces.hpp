@@ -137,12 +137,13 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   const double hourglass_c = visc.hourglass * visc.sound_speed;
   // Each wall group's friction and whether its pairs keep their whole force (no-slip), as
   // numbers the lanes blend by 0/1 weights: a select on the group would keep them scalar.
-  double group_mu[3], group_whole[3];
-  for (int g = 0; g < 3; ++g) {
+  double group_mu[WallGroups::kGroups], group_whole[WallGroups::kGroups];
+  for (int g = 0; g < WallGroups::kGroups; ++g) {
     group_mu[g] = walls.groups.friction[g];
     group_whole[g] = walls.groups.condition[g] == WallCondition::NoSlip ? 1.0 : 0.0;
   }
   const double sides_apart = D == 3 && walls.groups.sides ? 1.0 : 0.0;
+  const double hopper_apart = walls.groups.hopper ? 1.0 : 0.0, hopper_top = walls.groups.hopper_top;
   for (std::size_t q = 0, nq = part.size(n); q < nq; ++q) {
     const std::size_t i = part[q];
     if (ps.kind[i] != Kind::Material) continue;
@@ -261,11 +262,13 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
             // its whole force (0/1 weights, so the lanes share the arithmetic).
             const double floor = is_floor_normal(N[D - 1][j]) ? 1.0 : 0.0;
             const double side = (1.0 - floor) * sides_apart * (is_side_normal(N[D == 3 ? 1 : 0][j]) ? 1.0 : 0.0);
-            const double other = 1.0 - floor - side;
+            const double hopper =
+                (1.0 - floor - side) * hopper_apart * (is_hopper_height(X[D - 1][j], hopper_top) ? 1.0 : 0.0);
+            const double other = 1.0 - floor - side - hopper;
             const double whole = floor * group_whole[WallGroups::kFloor] + side * group_whole[WallGroups::kSides] +
-                                 other * group_whole[WallGroups::kWalls];
+                                 hopper * group_whole[WallGroups::kHopper] + other * group_whole[WallGroups::kWalls];
             const double mu_w = floor * group_mu[WallGroups::kFloor] + side * group_mu[WallGroups::kSides] +
-                                other * group_mu[WallGroups::kWalls];
+                                hopper * group_mu[WallGroups::kHopper] + other * group_mu[WallGroups::kWalls];
             double f_n = 0.0;
             for (int a = 0; a < D; ++a) f_n += mF * t[a] * N[a][j];
             const double bound = (1.0 - whole) * mu_w * f_n;

@@ -22,7 +22,8 @@ struct WallConditionInfo {
 const std::vector<WallConditionInfo>& wall_conditions();
 
 /// -wall_condition, -wall_friction, -wall_floor_condition, -wall_floor_friction,
-/// -wall_side_condition, -wall_side_friction, -wall_pair_shear_free and -wall_layers, read and checked (InputError naming the option).
+/// -wall_side_condition, -wall_side_friction, -wall_hopper_condition, -wall_hopper_friction,
+/// -wall_friction_limit, -wall_pair_shear_free and -wall_layers, read and checked (InputError naming the option).
 OptionSection wall_options();
 
 }  // namespace gransph

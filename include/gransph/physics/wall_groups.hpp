@@ -17,30 +17,46 @@ inline bool is_floor_normal(double n_up) { return n_up >= 0.99; }
 /// along y within 8 degrees (not the edges where those walls meet the floor or the others).
 inline bool is_side_normal(double n_y) { return std::abs(n_y) >= 0.99; }
 
+/// A wall particle is part of a silo's hopper when it lies below the hopper's top and is not
+/// part of the floor (the outlet's gate): the hopper's inclined walls and their shell, the edge
+/// where they meet the vertical walls below its top.
+inline bool is_hopper_height(double z, double hopper_top) { return z < hopper_top; }
+
 /// The wall groups that may each have their own condition and friction (-wall_floor_*,
-/// -wall_side_*): the walls (every wall particle in no other group), the floor and, in a 3D box
-/// scene, the front and back walls.
+/// -wall_side_*, -wall_hopper_*): the walls (every wall particle in no other group), the floor,
+/// in a 3D box scene the front and back walls and in a silo with a hopper bottom the hopper.
+/// A wall particle in two (a box's front wall below the hopper's top) takes the first of
+/// floor, front and back, hopper.
 struct WallGroups {
-  enum Group : int { kWalls = 0, kFloor = 1, kSides = 2 };
-  std::array<WallCondition, 3> condition{WallCondition::FreeSlip, WallCondition::FreeSlip, WallCondition::FreeSlip};
-  std::array<double, 3> friction{};  // Coulomb coefficient of each group (0 where it is not Coulomb)
+  enum Group : int { kWalls = 0, kFloor = 1, kSides = 2, kHopper = 3 };
+  static constexpr int kGroups = 4;
+  std::array<WallCondition, kGroups> condition{WallCondition::FreeSlip, WallCondition::FreeSlip,
+                                               WallCondition::FreeSlip, WallCondition::FreeSlip};
+  std::array<double, kGroups> friction{};  // Coulomb coefficient of each group (0 where it is not Coulomb)
   bool sides = false;                // the front and back walls are a group of their own
+  bool hopper = false;               // the hopper is a group of its own
+  double hopper_top = 0.0;           // m above the outlet level: the hopper's top (with `hopper`)
   bool differ = false;               // some group's condition or friction differs from the walls'
 
   /// One condition and friction for every wall.
   static WallGroups uniform(WallCondition c, double mu = 0.0) {
     WallGroups g;
-    g.condition = {c, c, c};
+    g.condition.fill(c);
     g.friction.fill(c == WallCondition::Coulomb ? mu : 0.0);
     return g;
   }
-  bool any(WallCondition c) const { return condition[0] == c || condition[1] == c || condition[2] == c; }
+  bool any(WallCondition c) const {
+    for (WallCondition k : condition)
+      if (k == c) return true;
+    return false;
+  }
 
-  /// The group of a wall particle with normal `n` (D components, the last one up).
+  /// The group of a wall particle with normal `n` (D components, the last one up) at height z.
   template <int D>
-  int group(const double* n) const {
+  int group(const double* n, double z) const {
     if (is_floor_normal(n[D - 1])) return kFloor;
     if (D == 3 && sides && is_side_normal(n[1])) return kSides;
+    if (hopper && is_hopper_height(z, hopper_top)) return kHopper;
     return kWalls;
   }
 };

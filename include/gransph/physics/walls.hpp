@@ -26,11 +26,15 @@ namespace gransph {
 /// The wall groups the settings ask for.
 inline WallGroups wall_groups_of(const Settings& s) {
   WallGroups g;
-  g.condition = {s.wall, s.floor_wall_condition(), s.side_wall_condition()};
-  const double mu[3] = {s.wall_friction, s.floor_wall_friction(), s.side_wall_friction()};
-  for (int k = 0; k < 3; ++k) g.friction[k] = g.condition[k] == WallCondition::Coulomb ? mu[k] : 0.0;
+  g.condition = {s.wall, s.floor_wall_condition(), s.side_wall_condition(), s.hopper_wall_condition()};
+  const double mu[WallGroups::kGroups] = {s.wall_friction, s.floor_wall_friction(), s.side_wall_friction(),
+                                          s.hopper_wall_friction()};
+  for (int k = 0; k < WallGroups::kGroups; ++k)
+    g.friction[k] = g.condition[k] == WallCondition::Coulomb ? mu[k] : 0.0;
   g.sides = s.sides_differ();
-  g.differ = s.floor_differs() || s.sides_differ();
+  g.hopper = s.hopper_differs();
+  g.hopper_top = s.silo.hopper_height();
+  g.differ = s.floor_differs() || s.sides_differ() || s.hopper_differs();
   return g;
 }
 
@@ -84,7 +88,7 @@ void extrapolate_to_walls(ParticleSet<D>& ps, const NeighbourList& nl, const Ker
     for (int c = 0; c < 3; ++c) sig[c] -= dp;
     std::array<double, D> nrm;
     for (int d = 0; d < D; ++d) nrm[d] = ps.n[d][w];
-    const WallCondition condition = groups.condition[groups.differ ? groups.group<D>(nrm.data()) : 0];
+    const WallCondition condition = groups.condition[groups.differ ? groups.group<D>(nrm.data(), ps.x[D - 1][w]) : 0];
     if (condition == WallCondition::NoSlip) {
       for (int d = 0; d < D; ++d) vel[d] = -vel[d];
     } else {
@@ -216,7 +220,7 @@ void wall_friction_of(const ParticleSet<D>& ps, const NeighbourList& nl, const K
       sum_w += W;
       double n[D];
       for (int d = 0; d < D; ++d) n[d] = ps.n[d][j];
-      sum_mu += W * groups.friction[groups.group<D>(n)];
+      sum_mu += W * groups.friction[groups.group<D>(n, ps.x[D - 1][j])];
     });
     mu[i] = sum_w > 0.0 ? sum_mu / sum_w : 0.0;
   }
