@@ -15,6 +15,7 @@
 #include "gransph/physics/kernels.hpp"
 #include "gransph/scene/chute.hpp"
 #include "gransph/scene/column.hpp"
+#include "gransph/scene/silo.hpp"
 #include "gransph/time/simulation.hpp"
 #include "test_support.hpp"
 
@@ -367,4 +368,53 @@ TEST(Parallel, HaloOverlapChangesNothing) {
   quarter.wall = WallCondition::Coulomb;
   quarter.wall_friction = 0.4;
   check_overlap_changes_nothing<ThreeD, WendlandC2<3>>(quarter, 40);
+}
+
+namespace {
+
+/// The state after `steps` steps of a scene laid by `build` (the rank's share, or all on rank 0),
+/// gathered on rank 0; `most` is the largest number of the scene's `total` particles one rank laid.
+template <class Geo, class Kernel, class Build>
+std::vector<double> run_laid(const Settings& s, int steps, Build build, double& most, double& total) {
+  Scene<Geo::dim> scene = build();
+  total = static_cast<double>(scene.n_material + scene.n_wall);
+  most = static_cast<double>(scene.particles.size());
+  MPI_Allreduce(MPI_IN_PLACE, &most, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  Simulation<Geo, Kernel> sim(s, std::move(scene), MPI_COMM_WORLD);
+  for (int k = 0; k < steps; ++k) sim.step();
+  return test::gathered_state(sim.particles(), MPI_COMM_WORLD);
+}
+
+template <class Geo, class Kernel, class Build>
+void check_laid_in_shares(const Settings& s, int steps, Build build) {
+  const SceneShare shared{world_rank(), world_size()}, on_rank_0{world_rank(), 1};
+  double most_shared = 0.0, most_single = 0.0, total = 0.0;
+  const auto reference = run_laid<Geo, Kernel>(s, steps, [&] { return build(on_rank_0); }, most_single, total);
+  const auto state = run_laid<Geo, Kernel>(s, steps, [&] { return build(shared); }, most_shared, total);
+  // Blocks of kBlock ids dealt out in turn: a rank lays at most ceil(blocks / ranks) of them.
+  const double blocks = std::ceil(total / SceneShare::kBlock);
+  const double bound = std::ceil(blocks / world_size()) * SceneShare::kBlock;
+  if (world_rank() == 0) {
+    std::printf("%s, %.0f particles: the most one rank laid %.0f (%.3f of the scene; on rank 0 alone %.0f)\n",
+                Geo::name, total, most_shared, most_shared / total, most_single);
+    EXPECT_TRUE(test::bitwise_equal(state, reference));
+  }
+  EXPECT_EQ(most_single, total);
+  EXPECT_LE(most_shared, bound);
+  EXPECT_LT(most_shared, total);
+}
+
+}  // namespace
+
+// Each rank lays its share of a scene (SceneShare: the whole lattice walked on every rank, every
+// ranks-th block of ids kept), so no rank holds it all; the run is bitwise the one from the
+// scene laid on rank 0 (which is what made rank 0's memory peak, doc/performance.md).
+TEST(Parallel, SceneLaidInSharesRunsAsTheSceneOnRankZero) {
+  Settings column = test::small_column(3);
+  column.spacing = 0.004;
+  check_laid_in_shares<ThreeD, WendlandC2<3>>(column, 20,
+                                             [&](const SceneShare& sh) { return build_column<3>(column, sh); });
+  Settings silo = test::closed_cylinder(1.0, 1.1, 1.0, 0.025);
+  silo.model = Model::Quarter;
+  check_laid_in_shares<ThreeD, WendlandC2<3>>(silo, 20, [&](const SceneShare& sh) { return build_silo<3>(silo, sh); });
 }

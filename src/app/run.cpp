@@ -52,12 +52,17 @@ double resident_bytes() {
   return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
 }
 
+/// The scene, each rank laying its share of the silos and columns (SceneShare), so that no rank
+/// holds the whole of it; the small benchmark scenes (rings, chute) on rank 0.
 template <int D>
-Scene<D> build_scene(const Settings& s, int rank) {
-  if (s.scene == "silo") return build_silo<D>(s, rank);
+Scene<D> build_scene(const Settings& s, MPI_Comm comm) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(comm, &rank);
+  MPI_Comm_size(comm, &ranks);
+  if (s.scene == "silo") return build_silo<D>(s, SceneShare{rank, ranks});
   if (s.scene == "rings") return build_rings<D>(s, rank);
   if (s.is_chute()) return build_chute<D>(s, rank);
-  return build_column<D>(s, rank);
+  return build_column<D>(s, SceneShare{rank, ranks});
 }
 
 /// One run, in three parts: setup (scene or checkpoint, output directory, header, relaxation,
@@ -73,7 +78,7 @@ class RunDriver {
         // A restart reads and checks its checkpoint before anything in the output directory is touched.
         restart_file_(s.restart.empty() ? "" : resolve_restart(s.restart, s.output_dir)),
         restarting_(!restart_file_.empty()),
-        sim_(s, restarting_ ? read_checkpoint<D>(restart_file_, s, comm, resumed_) : build_scene<D>(s, rank_of(comm)),
+        sim_(s, restarting_ ? read_checkpoint<D>(restart_file_, s, comm, resumed_) : build_scene<D>(s, comm),
              comm) {
     MPI_Comm_rank(comm, &rank_);
     MPI_Comm_size(comm, &size_);

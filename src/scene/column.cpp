@@ -15,7 +15,7 @@ namespace {
 /// particle a ring of mass rho0 2 pi r dx^2); D = 3 keeps x_a > 0 for each mirror plane of the
 /// model (quarter, half or none).
 template <int D>
-Scene<D> build_cylinder_column(const Settings& s, int rank) {
+Scene<D> build_cylinder_column(const Settings& s, const SceneShare& share) {
   Scene<D> scene;
   const double dx = s.spacing;
   const int layers = s.effective_wall_layers();
@@ -40,21 +40,24 @@ Scene<D> build_cylinder_column(const Settings& s, int rank) {
   const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
   auto& ps = scene.particles;
   std::int64_t id = 0;
-  if (rank == 0)
-    for_each_lattice_point<D>(nlo, nhi, dx, [&](const std::array<double, D>& p) {
-      double r = std::abs(p[0]);
-      if constexpr (D == 3) r = std::hypot(p[0], p[1]);
-      const double m = axisymmetric ? mass * 2.0 * std::numbers::pi * p[0] : mass;
-      if (p[up] > 0.0 && p[up] < c.height && r < c.radius) {
-        ps.push_back(id++, Kind::Material, p, m, rho0, p[up]);
+  for_each_lattice_point<D>(nlo, nhi, dx, [&](const std::array<double, D>& p) {
+    double r = std::abs(p[0]);
+    if constexpr (D == 3) r = std::hypot(p[0], p[1]);
+    const double m = axisymmetric ? mass * 2.0 * std::numbers::pi * p[0] : mass;
+    if (p[up] > 0.0 && p[up] < c.height && r < c.radius) {
+      if (share.keeps(id)) {
+        ps.push_back(id, Kind::Material, p, m, rho0, p[up]);
         if (s.geostatic) set_geostatic_stress(ps, ps.size() - 1, rho0, s.gravity, c.height, k0);
-        ++scene.n_material;
-      } else if (p[up] < 0.0 && r < c.domain_radius) {
-        ps.push_back(id++, Kind::Wall, p, m, rho0, 0.0);
-        ps.n[up].back() = 1.0;
-        ++scene.n_wall;
       }
-    });
+      ++id, ++scene.n_material;
+    } else if (p[up] < 0.0 && r < c.domain_radius) {
+      if (share.keeps(id)) {
+        ps.push_back(id, Kind::Wall, p, m, rho0, 0.0);
+        ps.n[up].back() = 1.0;
+      }
+      ++id, ++scene.n_wall;
+    }
+  });
   // The box: the floor with a margin of two wall depths, and room above the column.
   for (int d = 0; d < up; ++d) {
     scene.lo[d] = -c.domain_radius - 2.0 * depth;
@@ -68,7 +71,7 @@ Scene<D> build_cylinder_column(const Settings& s, int rank) {
 
 /// The box column: a rectangular block against a back wall (and between side walls in 3D).
 template <int D>
-Scene<D> build_box_column(const Settings& s, int rank) {
+Scene<D> build_box_column(const Settings& s, const SceneShare& share) {
   Scene<D> scene;
   const double dx = s.spacing;
   const int layers = s.effective_wall_layers();
@@ -103,33 +106,36 @@ Scene<D> build_box_column(const Settings& s, int rank) {
   const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
   std::int64_t id = 0;
   auto& ps = scene.particles;
-  if (rank == 0)
-    for_each_lattice_point<D>(nlo, nhi, dx, [&](const std::array<double, D>& p) {
-      bool material = true, interior = true, valid = true;
-      std::array<double, D> normal{};
-      for (int d = 0; d < D; ++d) {
-        if (p[d] > mat_hi[d] || p[d] < 0.0) material = false;
-        if (p[d] < in_lo[d]) {
-          interior = false;
-          normal[d] += 1.0;
-        } else if (p[d] > in_hi[d]) {
-          interior = false;
-          normal[d] -= 1.0;
-        }
-        if (p[d] > in_hi[d] && !wall_hi[d]) valid = false;
+  for_each_lattice_point<D>(nlo, nhi, dx, [&](const std::array<double, D>& p) {
+    bool material = true, interior = true, valid = true;
+    std::array<double, D> normal{};
+    for (int d = 0; d < D; ++d) {
+      if (p[d] > mat_hi[d] || p[d] < 0.0) material = false;
+      if (p[d] < in_lo[d]) {
+        interior = false;
+        normal[d] += 1.0;
+      } else if (p[d] > in_hi[d]) {
+        interior = false;
+        normal[d] -= 1.0;
       }
-      if (valid && material) {
-        ps.push_back(id++, Kind::Material, p, mass, rho0, p[up]);
+      if (p[d] > in_hi[d] && !wall_hi[d]) valid = false;
+    }
+    if (valid && material) {
+      if (share.keeps(id)) {
+        ps.push_back(id, Kind::Material, p, mass, rho0, p[up]);
         if (s.geostatic) set_geostatic_stress(ps, ps.size() - 1, rho0, s.gravity, c.height, k0);
-        ++scene.n_material;
-      } else if (valid && !interior) {
-        ps.push_back(id++, Kind::Wall, p, mass, rho0, 0.0);
+      }
+      ++id, ++scene.n_material;
+    } else if (valid && !interior) {
+      if (share.keeps(id)) {
+        ps.push_back(id, Kind::Wall, p, mass, rho0, 0.0);
         double nn = 0.0;
         for (int d = 0; d < D; ++d) nn += normal[d] * normal[d];
         for (int d = 0; d < D; ++d) ps.n[d][ps.size() - 1] = normal[d] / std::sqrt(nn);
-        ++scene.n_wall;
       }
-    });
+      ++id, ++scene.n_wall;
+    }
+  });
   // The box: the container with its walls plus a margin of one wall depth.
   for (int d = 0; d < D; ++d) {
     scene.lo[d] = in_lo[d] - depth - depth;
@@ -142,11 +148,11 @@ Scene<D> build_box_column(const Settings& s, int rank) {
 }  // namespace
 
 template <int D>
-Scene<D> build_column(const Settings& s, int rank) {
-  return s.column.cylinder() ? build_cylinder_column<D>(s, rank) : build_box_column<D>(s, rank);
+Scene<D> build_column(const Settings& s, const SceneShare& share) {
+  return s.column.cylinder() ? build_cylinder_column<D>(s, share) : build_box_column<D>(s, share);
 }
 
-template Scene<2> build_column<2>(const Settings&, int);
-template Scene<3> build_column<3>(const Settings&, int);
+template Scene<2> build_column<2>(const Settings&, const SceneShare&);
+template Scene<3> build_column<3>(const Settings&, const SceneShare&);
 
 }  // namespace gransph

@@ -164,10 +164,11 @@ std::array<double, D> SiloGeometry<D>::inward_normal(const std::array<double, D>
 namespace {
 
 /// The material cut from a Cartesian lattice by the container's signed distance, and with
-/// `walls` the wall shell cut from the same lattice.
+/// `walls` the wall shell cut from the same lattice; this rank's share of it.
 template <int D>
 void lay_lattice_silo(Scene<D>& scene, const Settings& s, const SiloLayout<D>& layout,
-                      const std::array<double, D>& lo, const std::array<double, D>& hi, bool walls) {
+                      const std::array<double, D>& lo, const std::array<double, D>& hi, bool walls,
+                      const SceneShare& share) {
   const double dx = s.spacing, depth = layout.wall_depth;
   const auto& geo = layout.geometry;
   const auto& o = s.silo;
@@ -181,7 +182,7 @@ void lay_lattice_silo(Scene<D>& scene, const Settings& s, const SiloLayout<D>& l
   const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
   const double probe = 0.25 * dx;  // step for the wall normal (gradient of the distance)
   auto& ps = scene.particles;
-  std::int64_t id = static_cast<std::int64_t>(ps.size());
+  std::int64_t id = 0;
   for_each_lattice_point<D>(nlo, nhi, dx, [&](const std::array<double, D>& p) {
     const double phi = geo.distance(p);
     bool kept = true;
@@ -190,16 +191,20 @@ void lay_lattice_silo(Scene<D>& scene, const Settings& s, const SiloLayout<D>& l
     const double m = layout.axisymmetric ? mass * 2.0 * std::numbers::pi * p[0] : mass;
     if (!kept) {
     } else if (phi < 0.0 && p[up] < o.fill_height) {
-      ps.push_back(id++, Kind::Material, p, m, rho0, p[up]);
-      if (s.geostatic) set_geostatic_stress(ps, ps.size() - 1, rho0, s.gravity, o.fill_height, k0);
-      ++scene.n_material;
+      if (share.keeps(id)) {
+        ps.push_back(id, Kind::Material, p, m, rho0, p[up]);
+        if (s.geostatic) set_geostatic_stress(ps, ps.size() - 1, rho0, s.gravity, o.fill_height, k0);
+      }
+      ++id, ++scene.n_material;
     } else if (walls && phi >= 0.0 && phi < depth) {
       // Wall shell, including the gate across the outlet (removed when it opens) and the
       // slide-valve plate over the part of the outlet that stays closed.
-      ps.push_back(id++, Kind::Wall, p, m, rho0, 0.0);
-      const auto n = geo.inward_normal(p, probe);
-      for (int d = 0; d < D; ++d) ps.n[d].back() = n[d];
-      ++scene.n_wall;
+      if (share.keeps(id)) {
+        ps.push_back(id, Kind::Wall, p, m, rho0, 0.0);
+        const auto n = geo.inward_normal(p, probe);
+        for (int d = 0; d < D; ++d) ps.n[d].back() = n[d];
+      }
+      ++id, ++scene.n_wall;
     }
   });
 }
@@ -207,7 +212,7 @@ void lay_lattice_silo(Scene<D>& scene, const Settings& s, const SiloLayout<D>& l
 }  // namespace
 
 template <int D>
-Scene<D> build_silo(const Settings& s, int rank) {
+Scene<D> build_silo(const Settings& s, const SceneShare& share) {
   Scene<D> scene;
   const double dx = s.spacing;
   const int layers = s.effective_wall_layers();
@@ -230,13 +235,15 @@ Scene<D> build_silo(const Settings& s, int rank) {
   }
   lo[up] = -depth;
   hi[up] = o.height;
-  if (rank == 0) {
-    const bool fitted = o.build == SiloBuild::Fitted;
-    lay_lattice_silo<D>(scene, s, layout, lo, hi, !fitted);
-    if (fitted) {
+  if (o.build == SiloBuild::Fitted) {
+    // The fitted walls and the packing next to them see the whole scene: all on rank 0.
+    if (share.rank == 0) {
+      lay_lattice_silo<D>(scene, s, layout, lo, hi, false, SceneShare{});
       lay_fitted_walls(scene, s, layout);
       pack_near_walls(scene, s, layout);
     }
+  } else {
+    lay_lattice_silo<D>(scene, s, layout, lo, hi, true, share);
   }
   for (int d = 0; d < D; ++d) {
     scene.lo[d] = lo[d] - depth;
@@ -250,7 +257,7 @@ Scene<D> build_silo(const Settings& s, int rank) {
 
 template class SiloGeometry<2>;
 template class SiloGeometry<3>;
-template Scene<2> build_silo<2>(const Settings&, int);
-template Scene<3> build_silo<3>(const Settings&, int);
+template Scene<2> build_silo<2>(const Settings&, const SceneShare&);
+template Scene<3> build_silo<3>(const Settings&, const SceneShare&);
 
 }  // namespace gransph

@@ -1,6 +1,7 @@
 #pragma once
-// The wall groups: the floor, a 3D box's front and back walls and the other walls, each told
-// apart by its wall particles' normals, may each have their own condition and friction.
+// The wall groups: the floor, a 3D box's front and back walls, a silo's hopper and the other
+// walls, told apart by each wall particle's normal (and, for the hopper, its height), may each
+// have their own condition and friction.
 #include <array>
 #include <cmath>
 

@@ -9,8 +9,15 @@
 
 namespace gransph {
 
-/// Build the column on rank 0 (other ranks get an empty particle set and the same box).
+/// Build the column: each rank its share of the particles (SceneShare), and the same box and
+/// counts on every rank.
 template <int D>
-Scene<D> build_column(const Settings& s, int rank);
+Scene<D> build_column(const Settings& s, const SceneShare& share);
+
+/// The whole column on rank 0 (the other ranks: no particles, the same box and counts).
+template <int D>
+Scene<D> build_column(const Settings& s, int rank) {
+  return build_column<D>(s, SceneShare{rank, 1});
+}
 
 }  // namespace gransph

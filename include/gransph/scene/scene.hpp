@@ -1,6 +1,6 @@
 #pragma once
-// What a scene builder hands to the solver: the initial particles (on the rank that built
-// them) and the fixed domain box; particles that leave the box end the run with an error.
+// What a scene builder hands to the solver: the initial particles (each rank its share, or all
+// on rank 0) and the fixed domain box; particles that leave the box end the run with an error.
 #include <array>
 #include <cstdint>
 
@@ -14,6 +14,16 @@ struct Scene {
   std::array<double, D> lo{}, hi{};
   std::int64_t n_material = 0, n_wall = 0;
   double fill_height = 0.0;  // initial height of the material's free surface (m)
+};
+
+/// The share of a lattice scene a rank lays. Every rank walks the whole lattice, so the
+/// particles' ids and the scene's counts come out the same on every rank, and keeps the
+/// particles of every ranks-th block of kBlock ids: no rank holds the whole scene (its peak
+/// memory would otherwise be rank 0's), and the partition then sends each particle to its owner.
+struct SceneShare {
+  static constexpr std::int64_t kBlock = 4096;
+  int rank = 0, ranks = 1;
+  bool keeps(std::int64_t id) const { return (id / kBlock) % ranks == rank; }
 };
 
 /// Call f(p) for every point p = (k + 1/2) dx of the lattice nlo <= k < nhi, the first axis

@@ -67,10 +67,16 @@ class SiloGeometry {
   double wall_depth_;
 };
 
-/// Build the filled silo on rank 0 (other ranks get an empty set and the same box), laid as
-/// -silo_build asks.
+/// Build the filled silo, laid as -silo_build asks: each rank its share of the particles
+/// (SceneShare; the fitted build all on rank 0), the same box on every rank.
 template <int D>
-Scene<D> build_silo(const Settings& s, int rank);
+Scene<D> build_silo(const Settings& s, const SceneShare& share);
+
+/// The whole silo on rank 0 (the other ranks: no particles, the same box).
+template <int D>
+Scene<D> build_silo(const Settings& s, int rank) {
+  return build_silo<D>(s, SceneShare{rank, 1});
+}
 
 /// What a silo layout needs to know besides the settings.
 template <int D>
