@@ -105,7 +105,8 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   }
   scene_.lo = scene.lo;
   scene_.hi = scene.hi;
-  // A scene is built on rank 0 (a restart's counts come to every rank): all ranks take them.
+  // The scene's counts: on every rank when it was laid in shares, on rank 0 alone for a scene
+  // laid there (a restart's come to every rank): all ranks take the largest.
   std::int64_t counts[2] = {scene.n_material, scene.n_wall};
   MPI_Allreduce(MPI_IN_PLACE, counts, 2, MPI_INT64_T, MPI_MAX, comm_);
   scene_.n_material = counts[0];
