@@ -136,7 +136,9 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   const double alpha_c = visc.alpha * visc.sound_speed, beta = visc.beta, eps_h2 = 0.01 * h * h;
   const double hourglass_c = visc.hourglass * visc.sound_speed;
   // Each wall group's friction and whether its pairs keep their whole force (no-slip), as
-  // numbers the lanes blend by 0/1 weights: a select on the group would keep them scalar.
+  // numbers the lanes blend by 0/1 weights: a select on the group would keep them scalar. The
+  // weights follow WallGroups::group's precedence (floor, front and back, hopper, walls); a
+  // helper shared with it left the lanes scalar, so a change to the groups changes both.
   double group_mu[WallGroups::kGroups], group_whole[WallGroups::kGroups];
   for (int g = 0; g < WallGroups::kGroups; ++g) {
     group_mu[g] = walls.groups.friction[g];

@@ -53,6 +53,7 @@ struct WallGroups {
   }
 
   /// The group of a wall particle with normal `n` (D components, the last one up) at height z.
+  /// The force pass's pair bound (forces.hpp) blends the groups in the same precedence.
   template <int D>
   int group(const double* n, double z) const {
     if (is_floor_normal(n[D - 1])) return kFloor;
