@@ -201,12 +201,63 @@ void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const
     send_count_[r] = static_cast<int>(out[r].size());
     send_index_.insert(send_index_.end(), out[r].begin(), out[r].end());
   }
-  pack(ps, send_index_, sendbuf_);
-  exchange(decomp.comm(), send_count_, record_size(ps), sendbuf_, recv_count_, recvbuf_);
-  unpack_append(ps, recvbuf_);
+  std::vector<std::vector<std::size_t>>().swap(out);
+  send_fields_in_batches(ps, decomp);
   const auto order = sort_by_cell(grid, ps, ps.n_owned, ps.size());
   ghost_slot_.resize(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) ghost_slot_[order[k]] = ps.n_owned + k;
+}
+
+template <int D>
+void Halo<D>::send_fields_in_batches(ParticleSet<D>& ps, const Decomposition& decomp) {
+  const int size = decomp.size();
+  recv_count_.assign(size, 0);
+  MPI_Alltoall(send_count_.data(), 1, MPI_INT, recv_count_.data(), 1, MPI_INT, decomp.comm());
+  std::size_t received = 0;
+  for (int c : recv_count_) received += static_cast<std::size_t>(c);
+  const std::size_t first = ps.size();
+  ps.resize(first + received);
+  // The fields' sizes in for_each_field's order, and batches of consecutive fields whose record
+  // fits kBatchBytes (a field larger than that goes alone).
+  std::vector<std::size_t> widths;
+  ps.for_each_field([&](auto& f) { widths.push_back(sizeof(typename std::decay_t<decltype(f)>::value_type)); });
+  std::vector<int> sc(size), sd(size), rc(size), rd(size);
+  for (std::size_t b0 = 0; b0 < widths.size();) {
+    std::size_t b1 = b0, rec = 0;
+    while (b1 < widths.size() && (b1 == b0 || rec + widths[b1] <= kBatchBytes)) rec += widths[b1++];
+    // Record-major within the batch: particle k's fields at k * rec + their offset.
+    sendbuf_.resize(send_index_.size() * rec);
+    recvbuf_.resize(received * rec);
+    std::size_t field = 0, offset = 0;
+    ps.for_each_field([&](auto& f) {
+      const std::size_t w = sizeof(f[0]);
+      if (field >= b0 && field < b1) {
+        char* out = sendbuf_.data() + offset;
+        for (std::size_t k = 0; k < send_index_.size(); ++k, out += rec) std::memcpy(out, &f[send_index_[k]], w);
+        offset += w;
+      }
+      ++field;
+    });
+    int so = 0, ro = 0;
+    for (int r = 0; r < size; ++r) {
+      sc[r] = static_cast<int>(send_count_[r] * rec), rc[r] = static_cast<int>(recv_count_[r] * rec);
+      sd[r] = so, rd[r] = ro;
+      so += sc[r], ro += rc[r];
+    }
+    MPI_Alltoallv(sendbuf_.data(), sc.data(), sd.data(), MPI_BYTE, recvbuf_.data(), rc.data(), rd.data(), MPI_BYTE,
+                  decomp.comm());
+    field = 0, offset = 0;
+    ps.for_each_field([&](auto& f) {
+      const std::size_t w = sizeof(f[0]);
+      if (field >= b0 && field < b1) {
+        const char* in = recvbuf_.data() + offset;
+        for (std::size_t k = 0; k < received; ++k, in += rec) std::memcpy(&f[first + k], in, w);
+        offset += w;
+      }
+      ++field;
+    });
+    b0 = b1;
+  }
 }
 
 template <int D>

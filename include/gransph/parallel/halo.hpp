@@ -55,6 +55,10 @@ class Halo {
   std::size_t ghosts_sent() const { return send_index_.size(); }
 
  private:
+  /// Send the owned particles of send_index_ (send_count_ per rank) as ghosts and append those
+  /// received, a few fields at a time: whole records would make the buffers, kept for the
+  /// refreshes, about twice the size the refreshes need, for the whole run (kBatchBytes).
+  void send_fields_in_batches(ParticleSet<D>& ps, const Decomposition& decomp);
   void exchange_cell_scales(const CellGrid<D>& grid, const Decomposition& decomp, const CellScales<D>& owned);
 
   CellScales<D> neighbour_scales_;          // largest scale in other ranks' cells next to mine
@@ -62,7 +66,10 @@ class Halo {
   std::vector<std::size_t> send_index_;     // owned indices, grouped by destination rank
   std::vector<int> recv_count_;             // ghosts from each rank
   std::vector<std::size_t> ghost_slot_;     // k-th received ghost -> its index after sorting
-  std::vector<char> sendbuf_, recvbuf_;
+  std::vector<char> sendbuf_, recvbuf_;   // the refreshes' and the ghost exchange's records
+  /// The most bytes per record a ghost exchange sends at once: the largest refresh (velocity,
+  /// stress and density, 10 doubles in 3D), so the buffers grow no further than refreshes make them.
+  static constexpr std::size_t kBatchBytes = 10 * sizeof(double);
   std::vector<MPI_Request> requests_;       // of an update in flight (begin_update)
 };
 
