@@ -2,18 +2,20 @@
 """Ghosts only as far as pairs reach, and work from list lengths (doc/parallel.md): what they save.
 
 Runs the two Edinburgh inputs with refinement zones on 2 ranks, alternately and --rounds times
-each, with one binary, in three configurations:
+each, with one binary, in four configurations (the first three with whole cells partitioned):
   - whole cells of ghosts and 12 units per material particle (the earlier builds:
     -decomp_halo cells -decomp_load_model kinds);
   - ghosts as far as pairs reach, work still by kind (-decomp_load_model kinds);
-  - both (the defaults).
+  - both (the defaults);
+  - both, and the partition over the cells' sub-cells (-decomp_subcells, which the
+    axisymmetric input sets).
 The cases: inputs/edinburgh-axi.opts from the start to t = --axi-end s, and the quarter model
 inputs/edinburgh-3d.opts for --steps steps from its start. Reports wall time, the ghosts held
 after a rebuild (all ranks, mean over rebuilds), and -log_view's halo exchange and pair passes
 (the slower rank's). Results do not depend on these options (every configuration's particles
 are compared, less their rank column, and must be equal). Prints the table and writes it into
 doc/parallel.md between <!-- halo_balance:begin --> and <!-- halo_balance:end -->. Run it on an
-idle machine (about 10 minutes on 2 cores).
+idle machine (about 13 minutes on 2 cores).
 
   python3 scripts/halo_balance.py [--build build] [--rounds 2] [--axi-end 4] [--steps 60]
 """
@@ -30,9 +32,12 @@ from compare_laws import ROOT, mpi_env, write_tables  # noqa: E402
 from pair_lists import events  # noqa: E402
 import run_output  # noqa: E402
 
-CONFIGS = [("whole cells, work by kind", ["-decomp_halo", "cells", "-decomp_load_model", "kinds"]),
-           ("reach, work by kind", ["-decomp_halo", "reach", "-decomp_load_model", "kinds"]),
-           ("reach, work from lists (default)", ["-decomp_halo", "reach", "-decomp_load_model", "lists"])]
+WHOLE = ["-decomp_subcells", "false"]
+CONFIGS = [("whole cells, work by kind", ["-decomp_halo", "cells", "-decomp_load_model", "kinds"] + WHOLE),
+           ("reach, work by kind", ["-decomp_halo", "reach", "-decomp_load_model", "kinds"] + WHOLE),
+           ("reach, work from lists (default)", ["-decomp_halo", "reach", "-decomp_load_model", "lists"] + WHOLE),
+           ("reach, lists, partition by sub-cells", ["-decomp_halo", "reach", "-decomp_load_model", "lists",
+                                                     "-decomp_subcells", "true"])]
 
 
 def particles_without_rank(run_dir):

@@ -191,7 +191,7 @@ std::array<std::int64_t, 2> check_halo(const Settings& s) {
   Simulation<Geo, Kernel> sim(s, build_column<D>(s, world_rank()), MPI_COMM_WORLD);
   sim.step();  // builds ghosts
   const auto& ps = sim.particles();
-  const auto& grid = sim.grid();
+  const auto& parts = sim.partition_grid();
   const auto& dec = sim.decomposition();
   const auto& scales = sim.particle_scales();
   const double radius = sim.list_radius();
@@ -212,22 +212,16 @@ std::array<std::int64_t, 2> check_halo(const Settings& s) {
   MPI_Allgatherv(mine.data(), n, MPI_DOUBLE, all.data(), counts.data(), displs.data(), MPI_DOUBLE, MPI_COMM_WORLD);
   auto cell_of = [&](const double* x) {
     std::array<int, D> c;
-    for (int d = 0; d < D; ++d) c[d] = grid.coord(d, x[d]);
+    for (int d = 0; d < D; ++d) c[d] = parts.coord(d, x[d]);
     return c;
   };
-  auto next_to_mine = [&](const std::array<int, D>& c) {
-    for (int k = 0; k < (D == 2 ? 9 : 27); ++k) {
-      int rem = k;
-      std::array<int, D> nc;
-      bool inside = true;
-      for (int d = 0; d < D; ++d) {
-        nc[d] = c[d] + rem % 3 - 1;
-        rem /= 3;
-        inside = inside && nc[d] >= 0 && nc[d] < grid.dims[d];
-      }
-      if (inside && dec.owner(grid.key(nc)) == world_rank()) return true;
-    }
-    return false;
+  // Whether a partition cell of this rank's lies in the 3^D background cells around x's.
+  auto next_to_mine = [&](const double* x) {
+    std::array<int, D> c;
+    for (int d = 0; d < D; ++d) c[d] = parts.background.coord(d, x[d]);
+    bool mine_near = false;
+    parts.for_each_cell_around(c, [&](const std::array<int, D>& pc) { mine_near = mine_near || dec.owner(parts.key(pc)) == world_rank(); });
+    return mine_near;
   };
   std::multiset<std::int64_t> ghosts;
   for (std::size_t i = ps.n_owned; i < ps.size(); ++i) ghosts.insert(ps.gid[i]);
@@ -236,11 +230,11 @@ std::array<std::int64_t, 2> check_halo(const Settings& s) {
     const double* x = &all[static_cast<std::size_t>(k) * rec];
     const double s_j = x[D];
     const auto gid = static_cast<std::int64_t>(x[D + 1]);
-    if (dec.owner(grid.key(cell_of(x))) == world_rank()) {
+    if (dec.owner(parts.key(cell_of(x))) == world_rank()) {
       EXPECT_EQ(ghosts.count(gid), 0u) << "ghost " << gid << " of an owned cell";
       continue;
     }
-    whole_cells += next_to_mine(cell_of(x));
+    whole_cells += next_to_mine(x);
     bool pairs = false;
     for (std::size_t i = 0; i < ps.n_owned && !pairs; ++i) {
       double r2 = 0.0;
@@ -275,6 +269,41 @@ TEST(Parallel, HaloOfARefinedZoneReachesOnlyItsPairs) {
   EXPECT_LT(static_cast<double>(held[0]), 0.8 * static_cast<double>(held[1]));
 }
 
+// Sub-cells (-decomp_subcells): ranks share the refined zone's few background cells, and the
+// halo still holds every particle that can pair, once, and no more than whole cells would.
+TEST(Parallel, HaloOfPartitionSubCellsHoldsEveryParticleThatCanPairExactlyOnce) {
+  Settings s = test::small_column(2);
+  s.refine.radii = {0.1, 0.05};
+  s.refine.centre = {0.05, 0.0};
+  s.decomp_subcells = true;
+  const auto held = check_halo<PlaneStrain, WendlandC2<2>>(s);
+  EXPECT_LE(held[0], held[1]);
+  // The test shows something only where ranks share a background cell.
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, world_rank()), MPI_COMM_WORLD);
+  const auto& parts = sim.partition_grid();
+  EXPECT_GT(parts.k, 1);
+  std::int64_t shared = 0;
+  for (std::int64_t b = 0; b < sim.grid().num_cells(); ++b) {
+    const auto c = sim.grid().coords(b);
+    std::set<int> owners;
+    for (int q = 0; q < parts.k * parts.k; ++q)
+      owners.insert(sim.decomposition().owner(parts.key({c[0] * parts.k + q % parts.k, c[1] * parts.k + q / parts.k})));
+    shared += owners.size() > 1;
+  }
+  EXPECT_GT(shared, 0) << "no background cell is shared between ranks";
+}
+
+// The partition does not enter the results: with sub-cells the refined, multi-rate collapse
+// is the same bits on any number of ranks.
+TEST(Parallel, PartitionSubCellsRefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
+  Settings s = test::small_column(2);
+  s.refine.radii = {0.06, 0.03};
+  s.refine.centre = {0.12, 0.0};
+  s.time_multirate = true;
+  s.decomp_subcells = true;
+  check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 50);
+}
+
 TEST(Parallel, MigrationKeepsCountAndMass) {
   Settings s = test::small_column(2);
   Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, world_rank()), MPI_COMM_WORLD);
@@ -290,7 +319,8 @@ TEST(Parallel, MigrationKeepsCountAndMass) {
   EXPECT_DOUBLE_EQ(after.mass, before.mass);
   // Every owned particle lies in a cell this rank owns, and ids are unique across ranks.
   for (std::size_t i = 0; i < ps.n_owned; ++i)
-    EXPECT_EQ(sim.decomposition().owner(sim.grid().key({sim.grid().coord(0, ps.x_ref[0][i]), sim.grid().coord(1, ps.x_ref[1][i])})),
+    EXPECT_EQ(sim.decomposition().owner(sim.partition_grid().key(
+                  {sim.partition_grid().coord(0, ps.x_ref[0][i]), sim.partition_grid().coord(1, ps.x_ref[1][i])})),
               world_rank());
   std::int64_t sum_ids = 0, expect_ids = 0;
   for (std::size_t i = 0; i < ps.n_owned; ++i) sum_ids += ps.gid[i];

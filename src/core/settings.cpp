@@ -220,6 +220,8 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
          s.rebalance_threshold);
   r.integer("-decomp_rebalance_every", "Steps between load-imbalance checks",
             s.rebalance_check_every);
+  r.flag("-decomp_subcells", "Refined runs: partition the cells' sub-cells (2 or 4 per axis), not whole cells, so ranks can share a zone that lies in few cells (results unchanged)",
+         s.decomp_subcells);
   r.choice("-decomp_halo", "Ghosts: reach (only as far as each particle's pairs reach) | cells (whole cells next to a rank's, for comparison)",
            {"reach", "cells"}, s.halo);
   r.flag("-decomp_overlap", "Run the pair passes' interior particles while the ghosts' new values are in flight (results unchanged)",
@@ -571,6 +573,7 @@ void validate(const Settings& s) {
   if (s.series_every < 1) bad("-output_series_every", "must be >= 1");
   if (s.progress_every < 1) bad("-output_progress_every", "must be >= 1");
   if (s.output_dir.empty()) bad("-output_dir", "must not be empty");
+  if (s.decomp_subcells && s.refine.levels() == 0) bad("-decomp_subcells", "partitions the sub-cells of refined runs: give refinement zones (-refine_radii*)");
   if (!(s.rebalance_threshold >= 1.0)) bad("-decomp_rebalance_threshold", fmt(s.rebalance_threshold) + " must be >= 1");
   if (s.rebalance_check_every < 1) bad("-decomp_rebalance_every", "must be >= 1");
   if (s.checkpoint_every_steps < 0) bad("-checkpoint_every_steps", "must be >= 0");

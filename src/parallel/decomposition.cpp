@@ -18,7 +18,7 @@ Decomposition::Decomposition(MPI_Comm comm) : comm_(comm) {
 namespace {
 
 template <int D>
-void for_each_neighbour_cell(const CellGrid<D>& grid, std::int64_t cell, auto&& f) {
+void for_each_neighbour_cell(const PartitionGrid<D>& grid, std::int64_t cell, auto&& f) {
   const auto c = grid.coords(cell);
   std::array<int, D> o{};
   const int total = D == 2 ? 9 : 27;
@@ -40,13 +40,13 @@ void for_each_neighbour_cell(const CellGrid<D>& grid, std::int64_t cell, auto&& 
 }  // namespace
 
 template <int D>
-std::int64_t Decomposition::partition(const CellGrid<D>& grid, const ParticleSet<D>& ps,
+std::int64_t Decomposition::partition(const PartitionGrid<D>& grid, const ParticleSet<D>& ps,
                                       bool keep_close, const std::vector<int>* work) {
   const std::int64_t ncell = grid.num_cells();
-  if (ncell > (std::int64_t{1} << 31)) throw InputError("background grid too large for the partitioner");
+  if (ncell > (std::int64_t{1} << 31)) throw InputError("option -decomp_subcells: the partition grid is too large for the partitioner (fewer sub-cells)");
   // Per cell, the weight of each balance constraint (one in a single-rate run).
   const int ncon = balance_constraints(ps, comm_);
-  if (ncell * ncon > (std::int64_t{1} << 31)) throw InputError("background grid too large for the partitioner");
+  if (ncell * ncon > (std::int64_t{1} << 31)) throw InputError("option -decomp_subcells: the partition grid is too large for the partitioner (fewer sub-cells)");
   std::vector<int> weight(static_cast<std::size_t>(ncell * ncon), 0), totals;
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     std::array<int, D> c{};
@@ -145,7 +145,7 @@ std::int64_t Decomposition::partition(const CellGrid<D>& grid, const ParticleSet
   return moved;
 }
 
-template std::int64_t Decomposition::partition<2>(const CellGrid<2>&, const ParticleSet<2>&, bool, const std::vector<int>*);
-template std::int64_t Decomposition::partition<3>(const CellGrid<3>&, const ParticleSet<3>&, bool, const std::vector<int>*);
+template std::int64_t Decomposition::partition<2>(const PartitionGrid<2>&, const ParticleSet<2>&, bool, const std::vector<int>*);
+template std::int64_t Decomposition::partition<3>(const PartitionGrid<3>&, const ParticleSet<3>&, bool, const std::vector<int>*);
 
 }  // namespace gransph

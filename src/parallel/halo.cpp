@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "gransph/neighbours/cell_list.hpp"
+#include "gransph/parallel/partition_grid.hpp"
 
 namespace gransph {
 
@@ -65,41 +66,74 @@ void exchange(MPI_Comm comm, const std::vector<int>& send_records, std::size_t r
 }
 
 template <int D>
-std::int64_t cell_key(const CellGrid<D>& grid, const ParticleSet<D>& ps, std::size_t i) {
+std::int64_t cell_key(const PartitionGrid<D>& parts, const ParticleSet<D>& ps, std::size_t i) {
   std::array<int, D> c{};
-  for (int d = 0; d < D; ++d) c[d] = grid.coord(d, ps.x_ref[d][i]);
-  return grid.key(c);
+  for (int d = 0; d < D; ++d) c[d] = parts.coord(d, ps.x_ref[d][i]);
+  return parts.key(c);
 }
 
-
-/// Squared distance from p to the box of cell c; a cell on the grid's edge reaches on beyond it
-/// (the grid clamps positions outside it into its edge cells).
+/// Squared distance from p to the box of partition cell c; a cell on the grid's edge reaches on
+/// beyond it (the grid clamps positions outside it into its edge cells).
 template <int D>
-double distance_squared_to_cell(const CellGrid<D>& grid, const std::array<int, D>& c, const std::array<double, D>& p) {
+double distance_squared_to_cell(const PartitionGrid<D>& parts, const std::array<int, D>& c, const std::array<double, D>& p) {
   double d2 = 0.0;
   for (int d = 0; d < D; ++d) {
-    const double lo = grid.origin[d] + c[d] * grid.edge[d], hi = lo + grid.edge[d];
+    const double lo = parts.lo(d, c[d]), hi = parts.hi(d, c[d]);
     if (p[d] < lo && c[d] > 0) d2 += (lo - p[d]) * (lo - p[d]);
-    else if (p[d] > hi && c[d] < grid.dims[d] - 1) d2 += (p[d] - hi) * (p[d] - hi);
+    else if (p[d] > hi && c[d] < parts.dims[d] - 1) d2 += (p[d] - hi) * (p[d] - hi);
   }
   return d2;
 }
 
+/// The partition cells around one background cell that other ranks own (with their owners and
+/// the background cell each lies in), remembered for the last background cell asked about: the
+/// owned particles come sorted by cell.
+template <int D>
+class ForeignCellsAround {
+ public:
+  struct Cell {
+    std::array<int, D> coords;
+    int owner;
+    std::int64_t background_key;
+  };
+  ForeignCellsAround(const CellGrid<D>& grid, const PartitionGrid<D>& parts, const Decomposition& decomp)
+      : grid_(grid), parts_(parts), decomp_(decomp) {}
+  const std::vector<Cell>& of(const std::array<int, D>& c) {
+    const std::int64_t key = grid_.key(c);
+    if (key == key_) return cells_;
+    key_ = key;
+    cells_.clear();
+    parts_.for_each_cell_around(c, [&](const std::array<int, D>& pc) {
+      const int o = decomp_.owner(parts_.key(pc));
+      if (o != decomp_.rank()) cells_.push_back(Cell{pc, o, grid_.key(parts_.background_cell(pc))});
+    });
+    return cells_;
+  }
+
+ private:
+  const CellGrid<D>& grid_;
+  const PartitionGrid<D>& parts_;
+  const Decomposition& decomp_;
+  std::int64_t key_ = -1;
+  std::vector<Cell> cells_;
+};
+
 }  // namespace
 
 template <int D>
-void Halo<D>::exchange_cell_scales(const CellGrid<D>& grid, const Decomposition& decomp, const CellScales<D>& owned) {
-  // Each occupied cell's largest scale to every other rank that owns a cell next to it.
-  const int size = decomp.size(), me = decomp.rank();
+void Halo<D>::exchange_cell_scales(const CellGrid<D>& grid, const PartitionGrid<D>& parts, const Decomposition& decomp,
+                                   const CellScales<D>& owned) {
+  // Each occupied cell's largest scale to every other rank that owns a partition cell in the
+  // cells next to it.
+  const int size = decomp.size();
   using Entry = typename CellScales<D>::Entry;
   std::vector<std::vector<Entry>> out(size);
   std::vector<int> dest;
+  ForeignCellsAround<D> foreign(grid, parts, decomp);
   for (const Entry& e : owned.entries()) {
     dest.clear();
-    for_each_cell_around<D>(grid, grid.coords(e.key), [&](const std::array<int, D>& nc) {
-      const int o = decomp.owner(grid.key(nc));
-      if (o != me && std::find(dest.begin(), dest.end(), o) == dest.end()) dest.push_back(o);
-    });
+    for (const auto& fc : foreign.of(grid.coords(e.key)))
+      if (std::find(dest.begin(), dest.end(), fc.owner) == dest.end()) dest.push_back(fc.owner);
     for (int o : dest) out[o].push_back(e);
   }
   std::vector<int> counts(size, 0);
@@ -115,11 +149,11 @@ void Halo<D>::exchange_cell_scales(const CellGrid<D>& grid, const Decomposition&
   exchange(decomp.comm(), counts, sizeof(Entry), buf, rcounts, rbuf);
   std::vector<Entry> received(rbuf.size() / sizeof(Entry));
   if (!rbuf.empty()) std::memcpy(received.data(), rbuf.data(), rbuf.size());
-  neighbour_scales_.assign(std::move(received));
+  neighbour_scales_.assign_largest(std::move(received));
 }
 
 template <int D>
-std::size_t Halo<D>::migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp) {
+std::size_t Halo<D>::migrate(ParticleSet<D>& ps, const PartitionGrid<D>& parts, const Decomposition& decomp) {
   ps.resize(ps.n_owned);
   if (decomp.size() == 1) return 0;
   const int size = decomp.size(), me = decomp.rank();
@@ -127,7 +161,7 @@ std::size_t Halo<D>::migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const 
   std::vector<std::size_t> keep;
   keep.reserve(ps.n_owned);
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
-    const int o = decomp.owner(cell_key(grid, ps, i));
+    const int o = decomp.owner(cell_key(parts, ps, i));
     if (o == me) keep.push_back(i);
     else out[o].push_back(i);
   }
@@ -156,33 +190,33 @@ std::size_t Halo<D>::migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const 
 }
 
 template <int D>
-void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp,
-                              const PeriodicImages<D>* periodic, double radius, bool reach,
-                              const double* scale, const CellScales<D>* owned) {
+void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const PartitionGrid<D>& parts,
+                              const Decomposition& decomp, const PeriodicImages<D>* periodic, double radius,
+                              bool reach, const double* scale, const CellScales<D>* owned) {
   ps.resize(ps.n_owned);
   if (decomp.size() == 1) {
     send_index_.clear();
     ghost_slot_.clear();
     return;
   }
-  const int size = decomp.size(), me = decomp.rank();
-  if (scale) exchange_cell_scales(grid, decomp, *owned);
+  const int size = decomp.size();
+  if (scale) exchange_cell_scales(grid, parts, decomp, *owned);
   std::vector<std::vector<std::size_t>> out(size);
   std::vector<int> dest;
-  // The ranks owning a cell next to position p's cell (other than this one) whose box lies
-  // within reach of p: a particle there may pair with this one (halo.hpp), into dest.
+  ForeignCellsAround<D> foreign(grid, parts, decomp);
+  // The ranks owning a partition cell in the cells next to position p's cell (other than this
+  // one) whose box lies within reach of p: a particle there may pair with this one (halo.hpp),
+  // into dest.
   auto add_owners_within_reach = [&](const std::array<double, D>& p, double s_i) {
     std::array<int, D> c;
     for (int d = 0; d < D; ++d) c[d] = grid.coord(d, p[d]);
-    for_each_cell_around<D>(grid, c, [&](const std::array<int, D>& nc) {
-      const std::int64_t key = grid.key(nc);
-      const int o = decomp.owner(key);
-      if (o == me || std::find(dest.begin(), dest.end(), o) != dest.end()) return;
+    for (const auto& fc : foreign.of(c)) {
+      if (std::find(dest.begin(), dest.end(), fc.owner) != dest.end()) continue;
       // A cell no rank has reported (empty, or next to this rank only across a periodic end):
       // the largest scale there is, 1.
-      const double r = radius * (scale ? 0.5 * (s_i + neighbour_scales_.at(key, 1.0)) : 1.0) * (1.0 + 1e-9);
-      if (!reach || distance_squared_to_cell<D>(grid, nc, p) < r * r) dest.push_back(o);
-    });
+      const double r = radius * (scale ? 0.5 * (s_i + neighbour_scales_.at(fc.background_key, 1.0)) : 1.0) * (1.0 + 1e-9);
+      if (!reach || distance_squared_to_cell<D>(parts, fc.coords, p) < r * r) dest.push_back(fc.owner);
+    }
   };
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     dest.clear();

@@ -76,6 +76,8 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   // Refined runs: each cell split into sub-cells about the finest level's list range (at most 4
   // per axis), and the particles ordered by sub-cell within a cell (cell_list.hpp).
   if (zones_.active()) grid_.sub_divisions = std::clamp(1 << zones_.levels(), 1, 4);
+  // The partition's cells: the background cells, or (-decomp_subcells) the sub-cells above.
+  partition_grid_ = PartitionGrid<D>(grid_, settings.decomp_subcells && zones_.active() ? grid_.sub_divisions : 1);
   // Zones' skins all the bulk's: the plain lists, exactly.
   for (double k : settings.refine.neighbour_skin) per_level_skin_ = per_level_skin_ || k != settings.neighbour_skin;
   per_level_skin_ = per_level_skin_ && zones_.active();
@@ -123,8 +125,8 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
     for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.keep_reference_inside(ps_, i);
   check_state();
   LogScope ls(log_events().rebalance);
-  decomp_.partition(grid_, ps_, false);
-  halo_.migrate(ps_, grid_, decomp_);
+  decomp_.partition(partition_grid_, ps_, false);
+  halo_.migrate(ps_, partition_grid_, decomp_);
   trim_heap();
 }
 

@@ -184,7 +184,7 @@ std::int64_t Simulation<Geo, Kernel>::rebalance_if_needed(double* measured) {
   LogScope ls(log_events().rebalance);
   const std::vector<int> works = particle_works();
   ps_.resize(ps_.n_owned);
-  const std::int64_t moved = decomp_.partition(grid_, ps_, true, &works);
+  const std::int64_t moved = decomp_.partition(partition_grid_, ps_, true, &works);
   // Particles move to their new owners at a rebuild from the same reference positions.
   lists_valid_ = false;
   keep_reference_ = true;

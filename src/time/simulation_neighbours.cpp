@@ -135,7 +135,7 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   }
   {
     LogScope ls(ev.migrate);
-    halo_.migrate(ps_, grid_, decomp_);
+    halo_.migrate(ps_, partition_grid_, decomp_);
   }
   {
     LogScope ls(ev.neighbours);
@@ -150,8 +150,8 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   }
   {
     LogScope ls(ev.halo);
-    halo_.exchange_ghosts(ps_, grid_, decomp_, &periodic_, list_radius, settings_.halo == Settings::Halo::reach,
-                          reach ? reach_scales() : nullptr, reach ? &owned_scales_ : nullptr);
+    halo_.exchange_ghosts(ps_, grid_, partition_grid_, decomp_, &periodic_, list_radius,
+                          settings_.halo == Settings::Halo::reach, reach ? reach_scales() : nullptr, reach ? &owned_scales_ : nullptr);
   }
   {
     LogScope ls(ev.neighbours);
@@ -159,7 +159,7 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
     const std::size_t scaled = ps_.size();  // the images are appended (and sorted) after these
     mirrors_.build(ps_, grid_, list_radius, reach ? reach_scales() : nullptr, reach ? &owned_scales_ : nullptr);
     periodic_.build(ps_, grid_, list_radius);
-    cells_.build(grid_, ps_);
+    cells_.build(grid_, ps_, partition_grid_.k > 1);
     if (refined) {
       fill_scales(scaled);
       min_scale_ = 1.0;

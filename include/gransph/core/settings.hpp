@@ -233,6 +233,7 @@ struct Settings {
   bool write_output = true;
   double rebalance_threshold = 1.2;       // repartition when max/mean rank work exceeds this
   long rebalance_check_every = 50;        // steps
+  bool decomp_subcells = false;           // refined runs: partition the cells' sub-cells (partition_grid.hpp)
   enum class Halo { reach, cells };       // ghosts as far as pairs reach | whole cells (for comparison)
   Halo halo = Halo::reach;
   bool halo_overlap = false;              // pair passes' interior particles while the ghosts' values travel

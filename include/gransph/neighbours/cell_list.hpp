@@ -23,8 +23,11 @@ namespace gransph {
 template <int D>
 class CellList {
  public:
-  /// Index particles of `ps` (already sorted by cell) on `grid`.
-  void build(const CellGrid<D>& grid, const ParticleSet<D>& ps) {
+  /// Index particles of `ps` (already sorted by cell) on `grid`. With `cells_may_split` (a
+  /// partition by sub-cells, partition_grid.hpp) a cell may hold owned particles and ghosts,
+  /// two runs or more: such a cell is visited only by its sub-cells (index_sub_cells), each one
+  /// run in the order sort_by_cell gave it.
+  void build(const CellGrid<D>& grid, const ParticleSet<D>& ps, bool cells_may_split = false) {
     sub_k_ = 1;  // a sub-cell index belongs to one build (index_sub_cells)
     const std::size_t n = ps.size();
     lo_.fill(0);
@@ -46,6 +49,8 @@ class CellList {
       throw std::length_error("cell list: more than 2^32 cells in one rank's window");
     begin_.assign(cells, 0);
     end_.assign(cells, 0);
+    split_.assign(cells, 0);
+    any_split_ = false;
     cell_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
       int c[D];
@@ -54,8 +59,12 @@ class CellList {
       cell_[i] = static_cast<std::uint32_t>(w);
       // A cell's particles must be consecutive: a run that resumed later would span, and
       // visit, every particle in between (and the sub-cell index would overlap the next cell's).
-      if (begin_[w] != end_[w] && end_[w] != i)
-        throw std::logic_error("cell list: the particles of a cell are not consecutive (not sorted by cell)");
+      if (begin_[w] != end_[w] && end_[w] != i) {
+        if (!cells_may_split)
+          throw std::logic_error("cell list: the particles of a cell are not consecutive (not sorted by cell)");
+        split_[w] = 1;
+        any_split_ = true;
+      }
       if (begin_[w] == end_[w]) begin_[w] = static_cast<std::uint32_t>(i);
       end_[w] = static_cast<std::uint32_t>(i + 1);
     }
@@ -112,7 +121,10 @@ class CellList {
   void index_sub_cells(const CellGrid<D>& grid, const ParticleSet<D>& ps, const double* scale) {
     const int k = grid.sub_divisions;
     sub_k_ = k;
-    if (k <= 1) return;
+    if (k <= 1) {
+      if (any_split_) throw std::logic_error("cell list: cells split between ranks need sub-cells");
+      return;
+    }
     grid_ = &grid;
     int kd = 1;
     for (int d = 0; d < D; ++d) kd *= k;
@@ -144,8 +156,10 @@ class CellList {
         sub_hi_[c * D + d] = std::max(sub_hi_[c * D + d], ps.x_ref[d][i]);
       }
     }
+    // The groups one after another in cell order (a split cell's particles are not one run
+    // from begin_, so the groups cannot start there).
+    std::uint32_t at = 0;
     for (std::size_t w = 0; w < cells; ++w) {
-      std::uint32_t at = begin_[w];
       for (int q = 0; q < kd; ++q) {
         const std::size_t c = w * kd + q;
         sub_begin_[c] = at;
@@ -157,6 +171,8 @@ class CellList {
     for (std::size_t i = 0; i < n; ++i) sub_index_[sub_end_[sub_of_[i]]++] = static_cast<std::uint32_t>(i);
   }
   bool has_sub_cells() const { return sub_k_ > 1; }
+  /// Whether a cell holds particles in more than one run (build's cells_may_split).
+  bool has_split_cells() const { return any_split_; }
 
   /// With sub-cells: for each of the 3^D cells around particle i, in the order of
   /// for_each_candidate, call f(j) for the particles of the sub-cells that meet the box
@@ -192,7 +208,7 @@ class CellList {
           whole = whole && grid_->sub_coord(d, cw[d], x[d] - r_min) == 0 &&
                   grid_->sub_coord(d, cw[d], x[d] + r_min) == sub_k_ - 1;
       }
-      if (whole) {
+      if (whole && !split_[w]) {
         for (std::uint32_t j = begin_[w]; j < end_[w]; ++j) f(j);
         cell_done(true);
         return;
@@ -223,7 +239,9 @@ class CellList {
           for (int b = lo[1]; b <= hi[1]; ++b)
             for (int a = lo[0]; a <= hi[0]; ++a) group((c * sub_k_ + b) * sub_k_ + a);
       }
-      cell_done(groups_in_order_);
+      // A split cell's groups are in sort_by_cell's order (sub-cell, then global id) whatever
+      // their indices: that is the order of the cell on one rank.
+      cell_done(groups_in_order_ || split_[w]);
     });
   }
 
@@ -253,6 +271,8 @@ class CellList {
   std::vector<std::uint32_t> cell_;  // each particle's window index
   std::array<int, D> lo_{}, hi_{}, ext_{};
   std::vector<std::uint32_t> begin_, end_;
+  std::vector<std::uint8_t> split_;  // the cell's particles are more than one run (build)
+  bool any_split_ = false;
   // Sub-cells (index_sub_cells): the cells' and sub-cells' largest scales, each sub-cell's
   // bounding box of reference positions (lo, hi: D per sub-cell), each (cell, sub-cell)'s range
   // in sub_index_, and each particle's (cell, sub-cell).

@@ -35,10 +35,19 @@ class CellScales {
     }
     sort_by_key();
   }
-  /// Entries received from elsewhere (one per cell), put in key order.
-  void assign(std::vector<Entry> entries) {
+  /// Entries received from elsewhere, put in key order, one per cell: the largest where several
+  /// ranks hold particles of one cell (a cell split into partition cells, partition_grid.hpp).
+  void assign_largest(std::vector<Entry> entries) {
     entries_ = std::move(entries);
     sort_by_key();
+    std::size_t kept = 0;
+    for (std::size_t q = 0; q < entries_.size(); ++q) {
+      if (kept > 0 && entries_[kept - 1].key == entries_[q].key)
+        entries_[kept - 1].s_max = std::max(entries_[kept - 1].s_max, entries_[q].s_max);
+      else
+        entries_[kept++] = entries_[q];
+    }
+    entries_.resize(kept);
   }
   const std::vector<Entry>& entries() const { return entries_; }
 

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -294,6 +295,7 @@ void for_each_neighbour_in_range(const ParticleSet<D>& ps, const CellList<D>& ce
         });
     return;
   }
+  if (cells.has_split_cells()) throw std::logic_error("neighbour search: cells split between ranks need the sub-cell search");
   cells.for_each_candidate(i, take);
   for (std::size_t k = 0; k < count; ++k) f(found[k]);
 }

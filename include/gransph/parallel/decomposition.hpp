@@ -1,5 +1,6 @@
 #pragma once
-// Assignment of background cells to ranks. Cells (not particles) are partitioned so that a
+// Assignment of cells to ranks: the background cells, or each split into sub-cells
+// (-decomp_subcells, partition_grid.hpp). Cells (not particles) are partitioned so that a
 // particle's owner follows from its position alone, and a rank's ghosts come from the cells
 // adjacent to the cells it owns (only those particles that can pair with its own: halo.hpp).
 //
@@ -20,7 +21,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "gransph/neighbours/cell_grid.hpp"
+#include "gransph/parallel/partition_grid.hpp"
 #include "gransph/particles/particle_set.hpp"
 
 namespace gransph {
@@ -34,7 +35,7 @@ class Decomposition {
   /// Returns the number of particles (global) whose owner changes.
   /// `work`: each owned particle's work (particle_work), or null before any lists exist.
   template <int D>
-  std::int64_t partition(const CellGrid<D>& grid, const ParticleSet<D>& ps, bool keep_close,
+  std::int64_t partition(const PartitionGrid<D>& grid, const ParticleSet<D>& ps, bool keep_close,
                          const std::vector<int>* work = nullptr);
 
   int owner(std::int64_t cell) const { return owner_[static_cast<std::size_t>(cell)]; }

@@ -12,6 +12,7 @@
 #include "gransph/neighbours/cell_scales.hpp"
 #include "gransph/neighbours/periodic_images.hpp"
 #include "gransph/parallel/decomposition.hpp"
+#include "gransph/parallel/partition_grid.hpp"
 #include "gransph/particles/particle_set.hpp"
 
 namespace gransph {
@@ -21,12 +22,12 @@ class Halo {
  public:
   /// Drop ghosts, send owned particles whose cell belongs to another rank there, and append
   /// the particles received. Returns the number of particles this rank sent.
-  std::size_t migrate(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp);
+  std::size_t migrate(ParticleSet<D>& ps, const PartitionGrid<D>& parts, const Decomposition& decomp);
 
   /// Build ghosts: owned particles must be sorted (the send lists index them). Received
   /// ghosts are appended and sorted by cell and global id. A particle goes to the owner of a
-  /// cell next to its own (with `reach` false: always, whole cells) when it lies within reach
-  /// of that cell's box: `radius` (the list radius) in a uniform run; with `scale` (each owned
+  /// partition cell (`parts`) in the background cells next to its own (with `reach` false:
+  /// always, whole cells) when it lies within reach of that partition cell's box: `radius` (the list radius) in a uniform run; with `scale` (each owned
   /// particle's scale, refined runs) and `owned` (their largest per cell) radius × (s_i + S) / 2,
   /// S the largest scale among the owner's particles in that cell (sent first, one record per
   /// occupied cell next to another rank). Every particle that can be in a neighbour list of one
@@ -34,9 +35,9 @@ class Halo {
   /// the lists are those that whole cells of ghosts would give. With periodic ends (`periodic`,
   /// images within `radius` of an end) a particle near one end also goes to the ranks that own
   /// the cells around its image at the other: they make the image themselves.
-  void exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const Decomposition& decomp,
-                       const PeriodicImages<D>* periodic, double radius, bool reach = true,
-                       const double* scale = nullptr, const CellScales<D>* owned = nullptr);
+  void exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const PartitionGrid<D>& parts,
+                       const Decomposition& decomp, const PeriodicImages<D>* periodic, double radius,
+                       bool reach = true, const double* scale = nullptr, const CellScales<D>* owned = nullptr);
 
   /// Refresh the given per-particle fields of the ghosts from their owners.
   void update_ghosts(ParticleSet<D>& ps, const std::vector<std::vector<double>*>& fields,
@@ -59,9 +60,10 @@ class Halo {
   /// received, a few fields at a time: whole records would make the buffers, kept for the
   /// refreshes, about twice the size the refreshes need, for the whole run (kBatchBytes).
   void send_fields_in_batches(ParticleSet<D>& ps, const Decomposition& decomp);
-  void exchange_cell_scales(const CellGrid<D>& grid, const Decomposition& decomp, const CellScales<D>& owned);
+  void exchange_cell_scales(const CellGrid<D>& grid, const PartitionGrid<D>& parts, const Decomposition& decomp,
+                            const CellScales<D>& owned);
 
-  CellScales<D> neighbour_scales_;          // largest scale in other ranks' cells next to mine
+  CellScales<D> neighbour_scales_;          // largest scale of other ranks' particles in cells next to mine
   std::vector<int> send_count_;             // particles to each rank
   std::vector<std::size_t> send_index_;     // owned indices, grouped by destination rank
   std::vector<int> recv_count_;             // ghosts from each rank

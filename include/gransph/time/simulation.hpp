@@ -67,6 +67,8 @@ class Simulation {
   ParticleSet<D>& particles() { return ps_; }
   const Decomposition& decomposition() const { return decomp_; }
   const CellGrid<D>& grid() const { return grid_; }
+  /// The cells the decomposition assigns (the background cells, or their sub-cells).
+  const PartitionGrid<D>& partition_grid() const { return partition_grid_; }
   /// The neighbour lists' radius at scale 1 (a pair's: times the mean of its two scales).
   double list_radius() const { return Kernel::support * kernel_.h * (1.0 + settings_.neighbour_skin); }
   /// Refined runs: every particle's scale (owned, ghosts, mirrors) as of the last rebuild;
@@ -364,6 +366,7 @@ class Simulation {
   MPI_Comm comm_;
   Scene<D> scene_;  // box and counts (its particle set is moved into ps_)
   CellGrid<D> grid_;
+  PartitionGrid<D> partition_grid_;
   Decomposition decomp_;
   Halo<D> halo_;
   ParticleSet<D> ps_;
