@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The Edinburgh silo on 2 ranks (about 35 minutes), then the flow-rate, wall-stress and
+# The Edinburgh silo on 2 ranks (about 32 minutes), then the flow-rate, wall-stress and
 # level-marker pictures (six bands, as in the experiment's photographs).
 set -euo pipefail
 # shellcheck source=../env.sh

@@ -9,6 +9,23 @@
 
 namespace gransph {
 
+/// The key of cell coordinates c on a grid of `dims` cells (x fastest), and back.
+template <int D>
+std::int64_t grid_key(const std::array<int, D>& dims, const std::array<int, D>& c) {
+  std::int64_t k = c[D - 1];
+  for (int d = D - 2; d >= 0; --d) k = k * dims[d] + c[d];
+  return k;
+}
+template <int D>
+std::array<int, D> grid_coords(const std::array<int, D>& dims, std::int64_t k) {
+  std::array<int, D> c{};
+  for (int d = 0; d < D; ++d) {
+    c[d] = static_cast<int>(k % dims[d]);
+    k /= dims[d];
+  }
+  return c;
+}
+
 template <int D>
 struct CellGrid {
   std::array<double, D> origin{};
@@ -81,19 +98,8 @@ struct CellGrid {
     for (int d = D - 1; d >= 0; --d) sub = sub * sub_divisions + sub_coord(d, c[d], p[d]);
     return sub;
   }
-  std::int64_t key(const std::array<int, D>& c) const {
-    std::int64_t k = c[D - 1];
-    for (int d = D - 2; d >= 0; --d) k = k * dims[d] + c[d];
-    return k;
-  }
-  std::array<int, D> coords(std::int64_t k) const {
-    std::array<int, D> c{};
-    for (int d = 0; d < D; ++d) {
-      c[d] = static_cast<int>(k % dims[d]);
-      k /= dims[d];
-    }
-    return c;
-  }
+  std::int64_t key(const std::array<int, D>& c) const { return grid_key<D>(dims, c); }
+  std::array<int, D> coords(std::int64_t k) const { return grid_coords<D>(dims, k); }
 };
 
 /// Call f(nc) for each cell nc of the 3^D block around cell c (c itself included) that lies in

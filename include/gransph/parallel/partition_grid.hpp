@@ -41,19 +41,8 @@ struct PartitionGrid {
     const double q = std::floor((p - lo) * (k * background.inv_edge[d]));
     return c * k + (q < 0.0 ? 0 : q > k - 1 ? k - 1 : static_cast<int>(q));
   }
-  std::int64_t key(const std::array<int, D>& c) const {
-    std::int64_t key = c[D - 1];
-    for (int d = D - 2; d >= 0; --d) key = key * dims[d] + c[d];
-    return key;
-  }
-  std::array<int, D> coords(std::int64_t key) const {
-    std::array<int, D> c{};
-    for (int d = 0; d < D; ++d) {
-      c[d] = static_cast<int>(key % dims[d]);
-      key /= dims[d];
-    }
-    return c;
-  }
+  std::int64_t key(const std::array<int, D>& c) const { return grid_key<D>(dims, c); }
+  std::array<int, D> coords(std::int64_t key) const { return grid_coords<D>(dims, key); }
   /// The background cell holding partition cell c.
   std::array<int, D> background_cell(const std::array<int, D>& c) const {
     std::array<int, D> b;

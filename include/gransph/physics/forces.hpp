@@ -136,16 +136,14 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   const double alpha_c = visc.alpha * visc.sound_speed, beta = visc.beta, eps_h2 = 0.01 * h * h;
   const double hourglass_c = visc.hourglass * visc.sound_speed;
   // Each wall group's friction and whether its pairs keep their whole force (no-slip), as
-  // numbers the lanes blend by 0/1 weights: a select on the group would keep them scalar. The
-  // weights follow WallGroups::group's precedence (floor, front and back, hopper, walls); a
-  // helper shared with it left the lanes scalar, so a change to the groups changes both.
+  // numbers the lanes blend by the 0/1 weights of WallGroups::weights: a select on the group
+  // would keep them scalar. A local copy of the groups, so their fields stay in registers.
   double group_mu[WallGroups::kGroups], group_whole[WallGroups::kGroups];
   for (int g = 0; g < WallGroups::kGroups; ++g) {
     group_mu[g] = walls.groups.friction[g];
     group_whole[g] = walls.groups.condition[g] == WallCondition::NoSlip ? 1.0 : 0.0;
   }
-  const double sides_apart = D == 3 && walls.groups.sides ? 1.0 : 0.0;
-  const double hopper_apart = walls.groups.hopper ? 1.0 : 0.0, hopper_top = walls.groups.hopper_top;
+  const WallGroups groups = walls.groups;
   for (std::size_t q = 0, nq = part.size(n); q < nq; ++q) {
     const std::size_t i = part[q];
     if (ps.kind[i] != Kind::Material) continue;
@@ -262,15 +260,11 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
             // Only the push along the wall's normal; the friction that stands for the rest is
             // bounded by this wall's mu_w times the push (walls.hpp). A no-slip wall's pair keeps
             // its whole force (0/1 weights, so the lanes share the arithmetic).
-            const double floor = is_floor_normal(N[D - 1][j]) ? 1.0 : 0.0;
-            const double side = (1.0 - floor) * sides_apart * (is_side_normal(N[D == 3 ? 1 : 0][j]) ? 1.0 : 0.0);
-            const double hopper =
-                (1.0 - floor - side) * hopper_apart * (is_hopper_height(X[D - 1][j], hopper_top) ? 1.0 : 0.0);
-            const double other = 1.0 - floor - side - hopper;
-            const double whole = floor * group_whole[WallGroups::kFloor] + side * group_whole[WallGroups::kSides] +
-                                 hopper * group_whole[WallGroups::kHopper] + other * group_whole[WallGroups::kWalls];
-            const double mu_w = floor * group_mu[WallGroups::kFloor] + side * group_mu[WallGroups::kSides] +
-                                hopper * group_mu[WallGroups::kHopper] + other * group_mu[WallGroups::kWalls];
+            const WallGroups::Weights g = groups.weights<D>(N[D - 1][j], N[D == 3 ? 1 : 0][j], X[D - 1][j]);
+            const double whole = g.floor * group_whole[WallGroups::kFloor] + g.sides * group_whole[WallGroups::kSides] +
+                                 g.hopper * group_whole[WallGroups::kHopper] + g.walls * group_whole[WallGroups::kWalls];
+            const double mu_w = g.floor * group_mu[WallGroups::kFloor] + g.sides * group_mu[WallGroups::kSides] +
+                                g.hopper * group_mu[WallGroups::kHopper] + g.walls * group_mu[WallGroups::kWalls];
             double f_n = 0.0;
             for (int a = 0; a < D; ++a) f_n += mF * t[a] * N[a][j];
             const double bound = (1.0 - whole) * mu_w * f_n;

@@ -52,14 +52,24 @@ struct WallGroups {
     return false;
   }
 
+  /// A wall particle's group as weights, 1 for its group and 0 for the others (normal `n_up`
+  /// and, in 3D, `n_y`; height z): the one statement of the precedence. Arithmetic, not a
+  /// branch, so the force pass's lanes (forces.hpp) blend each group's friction by them.
+  struct Weights {
+    double floor, sides, hopper, walls;
+  };
+  template <int D>
+  Weights weights(double n_up, double n_y, double z) const {
+    const double floor = is_floor_normal(n_up) ? 1.0 : 0.0;
+    const double side = (1.0 - floor) * (D == 3 && sides ? 1.0 : 0.0) * (is_side_normal(n_y) ? 1.0 : 0.0);
+    const double in_hopper = (1.0 - floor - side) * (hopper ? 1.0 : 0.0) * (is_hopper_height(z, hopper_top) ? 1.0 : 0.0);
+    return {floor, side, in_hopper, 1.0 - floor - side - in_hopper};
+  }
   /// The group of a wall particle with normal `n` (D components, the last one up) at height z.
-  /// The force pass's pair bound (forces.hpp) blends the groups in the same precedence.
   template <int D>
   int group(const double* n, double z) const {
-    if (is_floor_normal(n[D - 1])) return kFloor;
-    if (D == 3 && sides && is_side_normal(n[1])) return kSides;
-    if (hopper && is_hopper_height(z, hopper_top)) return kHopper;
-    return kWalls;
+    const Weights w = weights<D>(n[D - 1], n[D == 3 ? 1 : 0], z);
+    return w.floor > 0.0 ? kFloor : w.sides > 0.0 ? kSides : w.hopper > 0.0 ? kHopper : kWalls;
   }
 };
 
