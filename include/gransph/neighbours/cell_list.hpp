@@ -68,7 +68,13 @@ class CellList {
       if (begin_[w] == end_[w]) begin_[w] = static_cast<std::uint32_t>(i);
       end_[w] = static_cast<std::uint32_t>(i + 1);
     }
+    max_span_ = 0;
+    for (std::size_t w = 0; w < cells; ++w) max_span_ = std::max<std::size_t>(max_span_, end_[w] - begin_[w]);
   }
+
+  /// At least the number of candidates any particle's 3^D cells hold (a split cell counted with
+  /// the particles stored between its runs): room enough for one particle's search.
+  std::size_t max_candidates() const { return (D == 2 ? 9 : 27) * max_span_; }
 
   /// Call f(j) for every particle j in the 3^D cells around particle i (i itself included),
   /// in the fixed order described above. Distances are left to the caller.
@@ -272,6 +278,7 @@ class CellList {
   std::array<int, D> lo_{}, hi_{}, ext_{};
   std::vector<std::uint32_t> begin_, end_;
   std::vector<std::uint8_t> split_;  // the cell's particles are more than one run (build)
+  std::size_t max_span_ = 0;         // the most indices one cell's particles span
   bool any_split_ = false;
   // Sub-cells (index_sub_cells): the cells' and sub-cells' largest scales, each sub-cell's
   // bounding box of reference positions (lo, hi: D per sub-cell), each (cell, sub-cell)'s range

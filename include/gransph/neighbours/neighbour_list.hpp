@@ -272,9 +272,10 @@ void for_each_neighbour_in_range(const ParticleSet<D>& ps, const CellList<D>& ce
     const bool near = scale ? r2 < r2max * s * s : r2 < r2max;
     return near & (j != i) & !(wall & (kind[j] != Kind::Material));
   };
-  // Room for every particle: no candidate can overflow it.
+  // Room for every candidate of one particle (not one slot per particle held: 4 bytes per
+  // particle for the whole run).
   thread_local std::vector<std::uint32_t> found_buffer;
-  if (found_buffer.size() < ps.size()) found_buffer.resize(ps.size());
+  if (found_buffer.size() < cells.max_candidates()) found_buffer.resize(cells.max_candidates());
   std::uint32_t* const found = found_buffer.data();
   std::size_t count = 0;
   auto take = [&](std::size_t j) {
