@@ -2,6 +2,9 @@
 """Throughput benchmark: fixed 3D and plane-strain cases for a set number of steps.
 
 Prints, per case: material particles, mean neighbours, particle-steps per second per core,
+pair interactions per second per core (particle-steps times the mean number of neighbours
+within the kernel's support: each pair counted from both of its particles, as the pair passes
+visit it, so a code that visits each pair once does half as many for the same work),
 the share of time per phase (PETSc -log_view events), and memory per particle: the peak
 resident size over the particles held, the same less the process's size before the scene
 (libraries, MPI, PETSc), and what the main structures hold. The runs write no checkpoint at
@@ -178,21 +181,22 @@ def main():
             sys.exit(f"--baseline {a.baseline}: no gransph binary there (build the commit to compare with into it)")
         compare(a, exe, baseline)
         return
-    print(f"{'case':58s} {'particles':>9s} {'neigh':>6s} {'p-steps/s/core':>15s} {'B/particle':>10s} "
-          f"{'marginal':>8s}  phase shares")
+    print(f"{'case':58s} {'particles':>9s} {'neigh':>6s} {'p-steps/s/core':>15s} {'pairs/s/core':>13s} "
+          f"{'B/particle':>10s} {'marginal':>8s}  phase shares")
     breakdowns = []
-    rows = ["| case | material particles | mean neighbours | particle-steps/s/core | bytes/particle: peak, marginal | "
-            "phases |", "|---|---|---|---|---|---|"]
+    rows = ["| case | material particles | mean neighbours | particle-steps/s/core | pair interactions/s/core | "
+            "bytes/particle: peak, marginal | phases |", "|---|---|---|---|---|---|---|"]
     for name, opts, steps, quick in CASES:
         with tempfile.TemporaryDirectory() as work:
             s, times, total = run_case(exe, a.ranks, opts, quick if a.quick else steps, work)
         peak, marginal = (float(s.get(k, "nan")) for k in ("peak_memory_bytes_per_particle",
                                                             "marginal_memory_bytes_per_particle"))
+        rate = float(s['particle_steps_per_core_second'])
+        pairs = rate * float(s['mean_neighbours'])
         print(f"{name:58s} {int(s['n_material']):9d} {float(s['mean_neighbours']):6.1f} "
-              f"{float(s['particle_steps_per_core_second']):15.4g} {peak:10.0f} {marginal:8.0f}  {shares_text(times)}",
-              flush=True)
+              f"{rate:15.4g} {pairs:13.4g} {peak:10.0f} {marginal:8.0f}  {shares_text(times)}", flush=True)
         rows.append(f"| {name} | {int(s['n_material']):,} | {float(s['mean_neighbours']):.1f} | "
-                    f"{float(s['particle_steps_per_core_second']):.3g} | {peak:,.0f}, {marginal:,.0f} | {shares_text(times)} |")
+                    f"{rate:.3g} | {pairs:.3g} | {peak:,.0f}, {marginal:,.0f} | {shares_text(times)} |")
         parts = {k: float(s.get("memory_bytes_per_particle_" + k, "nan")) for k in ("state", "neighbour_lists", "cells", "pair_passes")}
         breakdowns.append((name, parts))
     print("\nbytes per particle held in the main structures:")
