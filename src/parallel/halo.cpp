@@ -43,13 +43,10 @@ void unpack_append(ParticleSet<D>& ps, const std::vector<char>& buf) {
     });
 }
 
-/// All-to-all of byte buffers with per-rank counts given in records of `rec` bytes.
-void exchange(MPI_Comm comm, const std::vector<int>& send_records, std::size_t rec,
-              const std::vector<char>& sendbuf, std::vector<int>& recv_records, std::vector<char>& recvbuf) {
-  int size = 0;
-  MPI_Comm_size(comm, &size);
-  recv_records.assign(size, 0);
-  MPI_Alltoall(send_records.data(), 1, MPI_INT, recv_records.data(), 1, MPI_INT, comm);
+/// All-to-all of byte buffers whose per-rank counts, in records of `rec` bytes, both sides know.
+void alltoall_records(MPI_Comm comm, const std::vector<int>& send_records, const std::vector<int>& recv_records,
+                      std::size_t rec, const std::vector<char>& sendbuf, std::vector<char>& recvbuf) {
+  const int size = static_cast<int>(send_records.size());
   std::vector<int> sc(size), sd(size), rc(size), rd(size);
   int so = 0, ro = 0;
   for (int r = 0; r < size; ++r) {
@@ -63,6 +60,19 @@ void exchange(MPI_Comm comm, const std::vector<int>& send_records, std::size_t r
   recvbuf.resize(static_cast<std::size_t>(ro));
   MPI_Alltoallv(sendbuf.data(), sc.data(), sd.data(), MPI_BYTE, recvbuf.data(), rc.data(), rd.data(),
                 MPI_BYTE, comm);
+}
+
+/// The records each rank receives from each, from what each sends.
+void exchange_counts(MPI_Comm comm, const std::vector<int>& send_records, std::vector<int>& recv_records) {
+  recv_records.assign(send_records.size(), 0);
+  MPI_Alltoall(send_records.data(), 1, MPI_INT, recv_records.data(), 1, MPI_INT, comm);
+}
+
+/// The same, the receive counts first exchanged.
+void exchange(MPI_Comm comm, const std::vector<int>& send_records, std::size_t rec,
+              const std::vector<char>& sendbuf, std::vector<int>& recv_records, std::vector<char>& recvbuf) {
+  exchange_counts(comm, send_records, recv_records);
+  alltoall_records(comm, send_records, recv_records, rec, sendbuf, recvbuf);
 }
 
 template <int D>
@@ -244,9 +254,7 @@ void Halo<D>::exchange_ghosts(ParticleSet<D>& ps, const CellGrid<D>& grid, const
 
 template <int D>
 void Halo<D>::send_fields_in_batches(ParticleSet<D>& ps, const Decomposition& decomp) {
-  const int size = decomp.size();
-  recv_count_.assign(size, 0);
-  MPI_Alltoall(send_count_.data(), 1, MPI_INT, recv_count_.data(), 1, MPI_INT, decomp.comm());
+  exchange_counts(decomp.comm(), send_count_, recv_count_);
   std::size_t received = 0;
   for (int c : recv_count_) received += static_cast<std::size_t>(c);
   const std::size_t first = ps.size();
@@ -255,13 +263,11 @@ void Halo<D>::send_fields_in_batches(ParticleSet<D>& ps, const Decomposition& de
   // fits kBatchBytes (a field larger than that goes alone).
   std::vector<std::size_t> widths;
   ps.for_each_field([&](auto& f) { widths.push_back(sizeof(typename std::decay_t<decltype(f)>::value_type)); });
-  std::vector<int> sc(size), sd(size), rc(size), rd(size);
   for (std::size_t b0 = 0; b0 < widths.size();) {
     std::size_t b1 = b0, rec = 0;
     while (b1 < widths.size() && (b1 == b0 || rec + widths[b1] <= kBatchBytes)) rec += widths[b1++];
     // Record-major within the batch: particle k's fields at k * rec + their offset.
     sendbuf_.resize(send_index_.size() * rec);
-    recvbuf_.resize(received * rec);
     std::size_t field = 0, offset = 0;
     ps.for_each_field([&](auto& f) {
       const std::size_t w = sizeof(f[0]);
@@ -272,14 +278,7 @@ void Halo<D>::send_fields_in_batches(ParticleSet<D>& ps, const Decomposition& de
       }
       ++field;
     });
-    int so = 0, ro = 0;
-    for (int r = 0; r < size; ++r) {
-      sc[r] = static_cast<int>(send_count_[r] * rec), rc[r] = static_cast<int>(recv_count_[r] * rec);
-      sd[r] = so, rd[r] = ro;
-      so += sc[r], ro += rc[r];
-    }
-    MPI_Alltoallv(sendbuf_.data(), sc.data(), sd.data(), MPI_BYTE, recvbuf_.data(), rc.data(), rd.data(), MPI_BYTE,
-                  decomp.comm());
+    alltoall_records(decomp.comm(), send_count_, recv_count_, rec, sendbuf_, recvbuf_);
     field = 0, offset = 0;
     ps.for_each_field([&](auto& f) {
       const std::size_t w = sizeof(f[0]);

@@ -69,8 +69,9 @@ class Halo {
   std::vector<int> recv_count_;             // ghosts from each rank
   std::vector<std::size_t> ghost_slot_;     // k-th received ghost -> its index after sorting
   std::vector<char> sendbuf_, recvbuf_;   // the refreshes' and the ghost exchange's records
-  /// The most bytes per record a ghost exchange sends at once: the largest refresh (velocity,
-  /// stress and density, 10 doubles in 3D), so the buffers grow no further than refreshes make them.
+  /// The most bytes per record a ghost exchange sends at once: the wall refresh's record
+  /// (velocity, stress and density, 10 doubles in 3D), so the exchange grows the buffers no
+  /// further than that refresh does (the stress refresh with hourglass control, 14, grows them itself).
   static constexpr std::size_t kBatchBytes = 10 * sizeof(double);
   std::vector<MPI_Request> requests_;       // of an update in flight (begin_update)
 };
