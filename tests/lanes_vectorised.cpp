@@ -1,8 +1,8 @@
 // Not a test binary: tests/check_vectorised.sh compiles this file and reads the compiler's
 // vectorisation report. It instantiates every variant of the two pair passes the solver runs
 // and of the compaction of their lists to the pairs in range
-// (each geometry; artificial stress, shear-free walls, hourglass control and refinement on and
-// off; summation or continuity density), so the report covers every lane loop.
+// (each geometry; artificial stress, shear-free walls, hourglass control, the force correction
+// and refinement on and off; summation or continuity density), so the report covers every lane loop.
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/forces.hpp"
 #include "gransph/physics/kernels.hpp"

@@ -243,6 +243,22 @@ TEST(Checkpoint, RestartWithHourglassControlMatchesOneRankRun) {
   }
 }
 
+// The force correction is recomputed by every step's rates pass before the forces: no state
+// between steps, so a restart on another rank count is bit-identical too.
+TEST(Checkpoint, RestartWithForceCorrectionMatchesOneRankRun) {
+  TempDir dir;
+  Settings s = test::small_column(3);
+  s.force_correction = true;
+  const int n = 15;
+  std::vector<double> reference;
+  if (rank_of(MPI_COMM_WORLD) == 0) reference = straight_run<Sim3>(s, MPI_COMM_SELF, 2 * n);
+  const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
+  const auto state = restart_and_run<Sim3>(s, MPI_COMM_WORLD, path, n);
+  if (rank_of(MPI_COMM_WORLD) == 0) {
+    EXPECT_TRUE(test::bitwise_equal(state, reference)) << "on " << size_of(MPI_COMM_WORLD) << " rank(s)";
+  }
+}
+
 namespace {
 
 /// The small column collapsing into refinement zones: `n` steps, a checkpoint, `n` more after a

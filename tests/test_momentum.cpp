@@ -1,5 +1,5 @@
 // An isolated elastic body (no walls, no gravity) conserves total momentum to round-off, with
-// and without hourglass control; hourglass control leaves a linear velocity field alone and
+// and without hourglass control and the force correction; hourglass control leaves a linear velocity field alone and
 // damps a particle-scale one.
 #include <gtest/gtest.h>
 
@@ -14,13 +14,14 @@
 using namespace gransph;
 
 template <class Geo, class Kernel>
-void check_momentum(double hourglass = 0.0) {
+void check_momentum(double hourglass = 0.0, bool force_correction = false) {
   constexpr int D = Geo::dim;
   Settings s = test::small_column(D);
   s.gravity = 0.0;
   s.viscosity_alpha = 1.0;
   s.viscosity_beta = 1.0;
   s.viscosity_hourglass = hourglass;
+  s.force_correction = force_correction;
   Scene<D> scene;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.3, 0.3);
@@ -57,6 +58,9 @@ TEST(Momentum, Conserved3D) { check_momentum<ThreeD, WendlandC2<3>>(); }
 TEST(Momentum, ConservedQuintic3D) { check_momentum<ThreeD, QuinticSpline<3>>(); }
 TEST(Momentum, ConservedWithHourglassControl3D) { check_momentum<ThreeD, WendlandC2<3>>(1.0); }
 TEST(Momentum, ConservedWithHourglassControlPlaneStrain) { check_momentum<PlaneStrain, WendlandC2<2>>(1.0); }
+// Each particle's stress term with its own correction: still equal and opposite pair by pair.
+TEST(Momentum, ConservedWithForceCorrection3D) { check_momentum<ThreeD, WendlandC2<3>>(0.0, true); }
+TEST(Momentum, ConservedWithForceCorrectionPlaneStrain) { check_momentum<PlaneStrain, WendlandC2<2>>(0.0, true); }
 
 namespace {
 

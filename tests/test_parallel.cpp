@@ -172,6 +172,22 @@ TEST(Parallel, ChuteFlowBitIdenticalAcrossRankCounts2D) {
   check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 300);
 }
 
+// -kernel_force_correction: every ghost's and periodic image's correction comes with its stress
+// (the refresh after the stress update), on any number of ranks.
+TEST(Parallel, ForceCorrectionBitIdenticalAcrossRankCounts3D) {
+  Settings column = test::small_column(3);
+  column.wall = WallCondition::Coulomb;
+  column.wall_friction = 0.4;
+  column.force_correction = true;
+  check_rank_invariance<ThreeD, WendlandC2<3>>(column, 60);
+  Settings chute = test::bagnold_chute(3, 0.005);
+  chute.chute.length = 0.08;
+  chute.chute.width = 0.04;
+  chute.chute.depth = 0.03;
+  chute.force_correction = true;
+  check_rank_invariance<ThreeD, WendlandC2<3>>(chute, 60);
+}
+
 TEST(Parallel, ChuteFlowBitIdenticalAcrossRankCounts3D) {
   Settings s = test::bagnold_chute(3, 0.005);
   s.chute.length = 0.08;

@@ -72,12 +72,16 @@ std::map<std::int64_t, std::array<double, 6>> stresses(const ParticleSet<D>& ps)
   return out;
 }
 
+/// The frictionless column relaxed at rest; `bound`: on the worst interior particle's sigma_v
+/// against rho g depth and its sigma_h/sigma_v against K0.
 template <class Geo, class Kernel>
-void check_frictionless_column(double spacing, double force_rtol, double ke_rtol) {
+void check_frictionless_column(double spacing, double force_rtol, double ke_rtol, bool force_correction = false,
+                               double bound = 0.05) {
   constexpr int D = Geo::dim;
   Settings s = column_settings(D, spacing);
   s.relax.force_rtol = force_rtol;
   s.relax.ke_rtol = ke_rtol;
+  s.force_correction = force_correction;
   Simulation<Geo, Kernel> sim(s, build_column<D>(s, 0), MPI_COMM_SELF);
   const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
   const auto& ps = sim.particles();
@@ -103,8 +107,8 @@ void check_frictionless_column(double spacing, double force_rtol, double ke_rtol
               "|sigma_v/(rho g depth) - 1| = %.4f, worst |(sigma_h/sigma_v)/K0 - 1| = %.4f\n",
               Geo::name, r.iterations, r.force_ratio, checked, worst_v, worst_k);
   EXPECT_GT(checked, 10);
-  EXPECT_LT(worst_v, 0.05) << "vertical stress vs rho g depth";
-  EXPECT_LT(worst_k, 0.05) << "horizontal/vertical ratio vs nu/(1-nu)";
+  EXPECT_LT(worst_v, bound) << "vertical stress vs rho g depth";
+  EXPECT_LT(worst_k, bound) << "horizontal/vertical ratio vs nu/(1-nu)";
   EXPECT_LT(r.force_ratio, s.relax.force_rtol);
 }
 
@@ -116,6 +120,19 @@ TEST(Relaxation, FrictionlessColumnPlaneStrain) {
 
 TEST(Relaxation, FrictionlessColumnThreeD) {
   check_frictionless_column<ThreeD, WendlandC2<3>>(0.025, 1e-3, 1e-10);
+}
+
+// -kernel_force_correction (physics/forces.hpp): the uncorrected momentum equation reproduces a
+// linear stress field only up to the lattice's discrete gradient normalisation M_zz (0.974 in
+// plane strain, 0.979 in 3D, Wendland C2 at h = 1.3 dx), so the columns above stand 2-3% above
+// their weight throughout (worst 3.4% and 3.5%). Corrected: 1.23% and 1.63% at most, within
+// the 3% the walls issue asks.
+TEST(Relaxation, FrictionlessColumnPlaneStrainForceCorrected) {
+  check_frictionless_column<PlaneStrain, WendlandC2<2>>(0.01, 2e-4, 1e-12, true, 0.03);
+}
+
+TEST(Relaxation, FrictionlessColumnThreeDForceCorrected) {
+  check_frictionless_column<ThreeD, WendlandC2<3>>(0.025, 1e-3, 1e-10, true, 0.03);
 }
 
 TEST(Relaxation, ConvergedStateDoesNotDependOnDampingOrViscosity) {
@@ -437,7 +454,8 @@ TEST(Relaxation, JanssenQuarterCylinderWallSlip) {
 /// outlet, free-slip walls) relaxed from a stress-free start: worst |sigma_v/(rho g depth) - 1| and
 /// |sigma_h/sigma_v / K0 - 1| over the particles more than two supports from floor and surface
 /// and one from the curved wall, for the silo's lattice or fitted walls.
-std::array<double, 2> frictionless_cylinder(SiloBuild build, long packing_iterations = 0) {
+std::array<double, 2> frictionless_cylinder(SiloBuild build, long packing_iterations = 0,
+                                            bool force_correction = false) {
   Settings s = rough_cylinder(Model::Quarter, 0.025);
   s.wall = WallCondition::FreeSlip;
   s.wall_friction = 0.0;
@@ -451,6 +469,7 @@ std::array<double, 2> frictionless_cylinder(SiloBuild build, long packing_iterat
   s.silo.height = 0.65;
   s.silo.fill_height = 0.6;
   s.silo.outlet_width = 0.1;
+  s.force_correction = force_correction;
   using Sim = Simulation<ThreeD, WendlandC2<3>>;
   Sim sim(s, build_silo<3>(s, 0), MPI_COMM_SELF);
   const RelaxationResult r = relax(sim, s, MPI_COMM_SELF);
@@ -482,6 +501,13 @@ TEST(Relaxation, FrictionlessColumnQuarterCylinder) {
   const auto [v, k] = frictionless_cylinder(SiloBuild::Lattice);
   EXPECT_LT(v, 0.05) << "vertical stress vs rho g depth";
   EXPECT_LT(k, 0.05) << "horizontal/vertical ratio vs nu/(1-nu)";
+}
+
+// The same cylinder with -kernel_force_correction: 0.99% and 0.53% (3.25% and 0.53% without).
+TEST(Relaxation, FrictionlessColumnQuarterCylinderForceCorrected) {
+  const auto [v, k] = frictionless_cylinder(SiloBuild::Lattice, 0, true);
+  EXPECT_LT(v, 0.03) << "vertical stress vs rho g depth";
+  EXPECT_LT(k, 0.03) << "horizontal/vertical ratio vs nu/(1-nu)";
 }
 
 // Known issue (labelled, ctest test_relaxation_known_fitted_frictionless_cylinder): on fitted

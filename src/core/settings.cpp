@@ -164,6 +164,11 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
   r.real("-kernel_h_ratio", "Smoothing length over spacing h/dx (-)", s.h_ratio);
   r.flag("-kernel_gradient_correction", "Correct the velocity gradient so linear fields are exact",
          s.gradient_correction);
+  r.flag("-kernel_force_correction",
+         "Correct the kernel gradients of the momentum equation too, each particle's stress term by its own "
+         "correction (the adjoint of the corrected velocity gradient): a bed at rest then carries its weight "
+         "exactly instead of 2-4% high on a lattice",
+         s.force_correction);
   r.real("-neighbour_skin", "Neighbour-list skin as a fraction of the kernel support (-)", s.neighbour_skin);
   r.real("-neighbour_pair_skin",
          "Skin of the pair lists the pair passes read, compacted from the neighbour lists whenever a particle has "
@@ -551,6 +556,13 @@ void validate(const Settings& s) {
   if (s.time_multirate && s.viscosity_hourglass > 0.0)
     bad("-time_multirate", "cannot be combined with -viscosity_hourglass (it reads every particle's strain rate of "
                            "the same step)");
+  if (s.force_correction && !s.gradient_correction)
+    bad("-kernel_force_correction", "needs -kernel_gradient_correction (the correction is the velocity gradient's)");
+  if (s.force_correction && s.time_multirate)
+    bad("-kernel_force_correction", "cannot be combined with -time_multirate (it reads every particle's correction "
+                                    "of the same step)");
+  if (s.force_correction && s.viscosity_hourglass > 0.0)
+    bad("-kernel_force_correction", "cannot be combined with -viscosity_hourglass yet");
   if (s.viscosity_hourglass_elastic && s.viscosity_hourglass == 0.0)
     bad("-viscosity_hourglass_elastic", "needs -viscosity_hourglass > 0 (hourglass control is off)");
   if (s.artificial_stress_exponent < 1 || s.artificial_stress_exponent > 8)

@@ -98,12 +98,16 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   for (auto& c : ps_.s) wall_fields_.push_back(&c), stress_fields_.push_back(&c);
   wall_fields_.push_back(&ps_.rho);
   stress_fields_.push_back(&ps_.rho);
+  stress_halo_fields_ = stress_image_fields_ = stress_fields_;
   if (stress_update_.keeps_strain_rate()) {
-    stress_and_hourglass_fields_ = stress_fields_;
-    for (auto& c : stress_update_.strain_rate()) stress_and_hourglass_fields_.push_back(&c);
-    stress_and_hourglass_fields_.push_back(&stress_update_.hourglass_weight());
-    stress_and_weight_fields_ = stress_fields_;
-    stress_and_weight_fields_.push_back(&stress_update_.hourglass_weight());
+    for (auto& c : stress_update_.strain_rate()) stress_halo_fields_.push_back(&c);
+    stress_halo_fields_.push_back(&stress_update_.hourglass_weight());
+    stress_image_fields_.push_back(&stress_update_.hourglass_weight());
+    stress_image_tensors_.push_back(&stress_update_.strain_rate());
+  }
+  if (stress_update_.keeps_correction()) {
+    for (auto& c : stress_update_.correction()) stress_halo_fields_.push_back(&c);
+    stress_image_tensors_.push_back(&stress_update_.correction());
   }
   scene_.lo = scene.lo;
   scene_.hi = scene.hi;
@@ -209,7 +213,7 @@ double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
     pair_forces_.run(ps_, pairs, kernel_, geo_, walls_.pair_params(),
                      stress_update_.keeps_strain_rate() ? &stress_update_.strain_rate() : nullptr,
                      stress_update_.hourglass_weight().data(), scales(), steps.bin != nullptr ? &steps : nullptr,
-                     part);
+                     part, stress_update_.keeps_correction() ? &stress_update_.correction() : nullptr);
   };
   // The filter averages every particle's stress: only where all are in step (a cycle's start),
   // and with every ghost's stress in.

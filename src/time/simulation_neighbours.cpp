@@ -220,22 +220,19 @@ void Simulation<Geo, Kernel>::refresh_stress_ghosts() {
 
 template <class Geo, class Kernel>
 const std::vector<std::vector<double>*>& Simulation<Geo, Kernel>::halo_fields(Refresh r) const {
-  if (r == Refresh::walls) return wall_fields_;
-  return stress_update_.keeps_strain_rate() ? stress_and_hourglass_fields_ : stress_fields_;
+  return r == Refresh::walls ? wall_fields_ : stress_halo_fields_;
 }
 
 template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::refresh_images(Refresh r, std::size_t from) {
-  if (r == Refresh::walls || !stress_update_.keeps_strain_rate()) {
-    const auto& fields = r == Refresh::walls ? wall_fields_ : stress_fields_;
-    mirrors_.refresh(ps_, fields, from);
-    periodic_.refresh(ps_, fields, from);
-    return;
-  }
-  mirrors_.refresh(ps_, stress_and_weight_fields_, from);
-  mirrors_.refresh_symmetric_tensor(stress_update_.strain_rate(), from);
-  periodic_.refresh(ps_, stress_and_weight_fields_, from);
-  periodic_.refresh_tensor(stress_update_.strain_rate(), from);
+  const bool walls = r == Refresh::walls;
+  const auto& fields = walls ? wall_fields_ : stress_image_fields_;
+  mirrors_.refresh(ps_, fields, from);
+  if (!walls)
+    for (auto* t : stress_image_tensors_) mirrors_.refresh_symmetric_tensor(*t, from);
+  periodic_.refresh(ps_, fields, from);
+  if (!walls)
+    for (auto* t : stress_image_tensors_) periodic_.refresh_tensor(*t, from);
 }
 
 template <class Geo, class Kernel>

@@ -165,6 +165,7 @@ struct Settings {
   KernelType kernel = KernelType::WendlandC2;
   double h_ratio = 1.3;                   // smoothing length h = h_ratio * dx
   bool gradient_correction = true;        // corrected velocity gradient (exact for linear fields)
+  bool force_correction = false;          // the same correction in the momentum equation (rates.hpp)
   double neighbour_skin = 0.15;           // Verlet-list skin as a fraction of the kernel support
   double neighbour_pair_skin = 0.0;       // skin of the pair lists compacted from them (pair_skin())
   DensityMethod density = DensityMethod::Continuity;

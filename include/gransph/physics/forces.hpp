@@ -78,12 +78,21 @@ struct Forces {
 
 // The optional terms are template switches, so the default pair loop carries no test for them.
 // kRefined: per-particle smoothing lengths h s_j (`scale`, owned and ghosts), a pair's h the mean.
-template <bool kArtificialStress, bool kShearFreeWalls, bool kHourglass, bool kRefined, class Geo, class Kernel,
-          int D = Geo::dim>
+// kCorrected (-kernel_force_correction): each particle's stress term with its own corrected
+// kernel gradient, C_i grad W (C = M^-1 of the rates pass, `correction`, owned and ghosts):
+//   a_i = sum_j m_j (sigma_i/rho_i^2 C_i + sigma_j/rho_j^2 C_j) grad_i W_ij,
+// which is still equal and opposite pair by pair, and is the adjoint of the corrected velocity
+// gradient, so the pair forces do the work the stress rates account for. The uncorrected form
+// reproduces a linear stress field only up to M: on a lattice M_zz = 0.974 (Wendland C2,
+// h = 1.3 dx, plane strain; 0.979 in 3D), so a bed at rest stands 1/M_zz - 1 = 2.7% (2.1%)
+// above its weight. A wall neighbour's term takes the particle's own C_i: the wall's
+// extrapolated stress continues the particle's field.
+template <bool kArtificialStress, bool kShearFreeWalls, bool kHourglass, bool kRefined, bool kCorrected, class Geo,
+          class Kernel, int D = Geo::dim>
 void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                          const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
-                         const HourglassFields<D>& hourglass, const double* scale, Forces<D>& out,
-                         const ActiveSet* active, const PassPart& part) {
+                         const HourglassFields<D>& hourglass, const SymmetricField<D>* correction,
+                         const double* scale, Forces<D>& out, const ActiveSet* active, const PassPart& part) {
   const std::size_t n = ps.n_owned;
   const bool wall_sums = walls.friction, coulomb_pairs = walls.friction && walls.coulomb_pairs;
   if (part.first) {
@@ -128,6 +137,8 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   const double *X[D], *V[D], *N[D], *S[nc], *R[nc], *G[nc];  // S: the in-plane stress components
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data(), N[d] = ps.n[d].data();
   for (int k = 0; k < nc; ++k) G[k] = kHourglass ? (*hourglass.strain_rate)[k].data() : nullptr;
+  const double* C[nc];
+  for (int k = 0; k < nc; ++k) C[k] = kCorrected ? (*correction)[k].data() : nullptr;
   const double* hg_weight = hourglass.weight;
   for (int k = 0; k < nc; ++k) S[k] = ps.s[comp[k]].data(), R[k] = kArtificialStress ? out.r_art[k].data() : nullptr;
   const double *mass = ps.mass.data(), *rho = ps.rho.data();
@@ -156,6 +167,9 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
       hg_i = hourglass_c * hg_weight[i];
     }
     for (int k = 0; k < nc; ++k) si[k] = S[k][i] * inv_rho2(ps.rho[i], ps.x[0][i]);
+    double ci[nc] = {};
+    if constexpr (kCorrected)
+      for (int k = 0; k < nc; ++k) ci[k] = C[k][i];
     if constexpr (kArtificialStress)
       for (int k = 0; k < nc; ++k) ri[k] = R[k][i];
     const double rho_i = ps.rho[i], r_i = ps.x[0][i];
@@ -248,12 +262,35 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
             for (int e = 0; e < 8; ++e) fn *= use_factor[e] * f + (1.0 - use_factor[e]);
           }
           double t[D];
-          for (int a = 0; a < D; ++a) {
-            t[a] = -pi_ij * xij[a];
-            for (int b = 0; b < D; ++b) {
-              const int k = tidx(a, b);
-              t[a] += (s_own[k] + S[k][j] * inv_rho2_j) * xij[b];
-              if constexpr (kArtificialStress) t[a] += fn * (ri[k] + R[k][j]) * xij[b];
+          if constexpr (kCorrected) {
+            // The two corrected gradients' directions, C_i x_ij and C_j x_ij (the wall's: C_i).
+            double yi[D], yj[D];
+            for (int a = 0; a < D; ++a) {
+              yi[a] = 0.0;
+              yj[a] = 0.0;
+              for (int b = 0; b < D; ++b) {
+                yi[a] += ci[tidx(a, b)] * xij[b];
+                if constexpr (!wall) yj[a] += C[tidx(a, b)][j] * xij[b];
+              }
+            }
+            if constexpr (wall)
+              for (int a = 0; a < D; ++a) yj[a] = yi[a];
+            for (int a = 0; a < D; ++a) {
+              t[a] = -pi_ij * xij[a];
+              for (int b = 0; b < D; ++b) {
+                const int k = tidx(a, b);
+                t[a] += s_own[k] * yi[b] + S[k][j] * inv_rho2_j * yj[b];
+                if constexpr (kArtificialStress) t[a] += fn * (ri[k] + R[k][j]) * xij[b];
+              }
+            }
+          } else {
+            for (int a = 0; a < D; ++a) {
+              t[a] = -pi_ij * xij[a];
+              for (int b = 0; b < D; ++b) {
+                const int k = tidx(a, b);
+                t[a] += (s_own[k] + S[k][j] * inv_rho2_j) * xij[b];
+                if constexpr (kArtificialStress) t[a] += fn * (ri[k] + R[k][j]) * xij[b];
+              }
             }
           }
           if constexpr (coulomb) {
@@ -310,15 +347,25 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
 /// particle's smoothing-length scale in a refined run, else null. `active` (multi-rate steps,
 /// else null): the accelerations of its active particles only (the others' are left 0). `part`:
 /// the particles visited and prepared (pass_part.hpp); the accelerations are zeroed with its first.
+/// `correction` (-kernel_force_correction, else null): every particle's gradient correction
+/// (StressUpdate::correction); not combined with hourglass control (settings refuse it).
 template <class Geo, class Kernel, int D = Geo::dim>
 void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                     const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
                     const HourglassFields<D>& hourglass, Forces<D>& out, const double* scale = nullptr,
-                    const ActiveSet* active = nullptr, const PassPart& part = {}) {
+                    const ActiveSet* active = nullptr, const PassPart& part = {},
+                    const SymmetricField<D>* correction = nullptr) {
   auto with_scale = [&](auto art_on, auto shear_free, auto hourglass_on, auto refined) {
-    compute_forces_with<decltype(art_on)::value, decltype(shear_free)::value, decltype(hourglass_on)::value,
-                        decltype(refined)::value>(ps, nl, kernel, geo, visc, art, walls, hourglass, scale, out,
-                                                                       active, part);
+    constexpr bool hg = decltype(hourglass_on)::value;
+    auto run = [&](auto corrected) {
+      compute_forces_with<decltype(art_on)::value, decltype(shear_free)::value, hg, decltype(refined)::value,
+                          decltype(corrected)::value>(ps, nl, kernel, geo, visc, art, walls, hourglass, correction,
+                                                      scale, out, active, part);
+    };
+    if constexpr (hg)
+      run(std::false_type{});
+    else
+      correction != nullptr ? run(std::true_type{}) : run(std::false_type{});
   };
   auto with = [&](auto art_on, auto shear_free, auto hourglass_on) {
     scale ? with_scale(art_on, shear_free, hourglass_on, std::true_type{})

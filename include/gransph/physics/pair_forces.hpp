@@ -21,14 +21,16 @@ class PairForces {
   /// of every particle (owned and ghosts) where it is on, else null. `scale`: the particles'
   /// smoothing-length scales in a refined run, else null. `active`: multi-rate steps' active
   /// particles (the others get no acceleration), else null. `part`: one part of the pass
-  /// (pass_part.hpp), by default the whole.
+  /// (pass_part.hpp), by default the whole. `correction`: every particle's gradient correction
+  /// with -kernel_force_correction, else null (forces.hpp).
   template <class Geo, class Kernel>
   void run(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
            const WallPairParams& walls, const StrainRateField<D>* strain_rate = nullptr,
            const double* hourglass_weight = nullptr, const double* scale = nullptr,
-           const ActiveSet* active = nullptr, const PassPart& part = {}) {
+           const ActiveSet* active = nullptr, const PassPart& part = {},
+           const SymmetricField<D>* correction = nullptr) {
     compute_forces(ps, nl, kernel, geo, viscosity_, artificial_stress_, walls, {strain_rate, hourglass_weight},
-                   forces_, scale, active, part);
+                   forces_, scale, active, part, correction);
   }
 
   void set_viscosity_alpha(double alpha) { viscosity_.alpha = alpha; }

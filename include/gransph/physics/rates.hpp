@@ -25,12 +25,18 @@ struct ParticleRates {
   std::array<double, D * D> grad_v;  // L[a*D+b] = dv_a/dx_b
   double rho_sum;                    // summation density (if requested)
   double hoop;                       // axisymmetric hoop factor (see Rates::hoop)
+  // The gradient correction C = M^-1 that grad_v was multiplied by (the identity where the
+  // raw gradient was kept), upper triangle in SymmetricField's order: M is symmetric.
+  std::array<double, D * (D + 1) / 2> correction;
 };
 
-/// A strain-rate field (the symmetric part of the velocity gradient), one array per component
-/// of the upper triangle a <= b in row order: xx xy yy in 2D, xx xy xz yy yz zz in 3D.
+/// A symmetric tensor per particle, one array per component of the upper triangle a <= b in
+/// row order: xx xy yy in 2D, xx xy xz yy yz zz in 3D.
 template <int D>
-using StrainRateField = std::array<std::vector<double>, D * (D + 1) / 2>;
+using SymmetricField = std::array<std::vector<double>, D * (D + 1) / 2>;
+/// A strain-rate field (the symmetric part of the velocity gradient).
+template <int D>
+using StrainRateField = SymmetricField<D>;
 
 template <int D>
 struct Rates {
@@ -162,14 +168,17 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
     const double unity = rho_self / ps.rho[i] + sum_lanes(unity_l);
     const double hoop = sum_lanes(hoop_l);
     std::array<double, D * D> minv;
-    if (correct && invert<D>(m, minv, 0.5)) {
+    const bool corrected = correct && invert<D>(m, minv, 0.5);
+    if (corrected) {
       std::array<double, D * D> c{};
       for (int a = 0; a < D; ++a)
         for (int b = 0; b < D; ++b)
           for (int k = 0; k < D; ++k) c[a * D + b] += g[a * D + k] * minv[k * D + b];
       g = c;
     }
-    ParticleRates<D> rates{g, summation ? (normalise ? rho_sum / unity : rho_sum) : 0.0, 0.0};
+    ParticleRates<D> rates{g, summation ? (normalise ? rho_sum / unity : rho_sum) : 0.0, 0.0, {}};
+    for (int a = 0, k = 0; a < D; ++a)
+      for (int b = a; b < D; ++b, ++k) rates.correction[k] = corrected ? minv[a * D + b] : a == b ? 1.0 : 0.0;
     if constexpr (Geo::axisymmetric) {
       // A particle with an incomplete neighbourhood (free surface, a falling stream) gets a
       // poor discrete factor; keep it within a band around 1/(rho r).

@@ -25,6 +25,7 @@ class StressUpdate {
         material_(make_material(s.material)),
         gradient_correction_(s.gradient_correction),
         keep_strain_rate_(s.viscosity_hourglass > 0.0),
+        keep_correction_(s.force_correction),
         elastic_only_(s.viscosity_hourglass_elastic) {}
 
   /// Advance density and stress of the owned material particles over dt (ghosts current).
@@ -48,6 +49,9 @@ class StressUpdate {
       for (auto& c : strain_rate_) c.assign(ps.size(), 0.0);  // walls keep 0; ghosts filled by the caller
       hourglass_weight_.assign(ps.size(), elastic_only_ ? 0.0 : 1.0);
     }
+    if (keep_correction_ && part.first)  // walls keep the identity; ghosts filled by the caller
+      for (int a = 0, k = 0; a < D; ++a)
+        for (int b = a; b < D; ++b, ++k) correction_[k].assign(ps.size(), a == b ? 1.0 : 0.0);
     std::size_t visited = 0;
     const Material& law = *material_;
     visit_rates(ps, nl, kernel, geo, gradient_correction_, density_.summation(), density_.normalised(),
@@ -57,6 +61,8 @@ class StressUpdate {
       if (keep_strain_rate_)
         for (int a = 0, k = 0; a < D; ++a)
           for (int b = a; b < D; ++b, ++k) strain_rate_[k][i] = 0.5 * (g[a * D + b] + g[b * D + a]);
+      if (keep_correction_)
+        for (int k = 0; k < D * (D + 1) / 2; ++k) correction_[k][i] = r.correction[k];
       double L[3][3] = {};
       double div = 0.0;
       for (int a = 0; a < D; ++a) {
@@ -97,6 +103,13 @@ class StressUpdate {
   StrainRateField<D>& strain_rate() { return strain_rate_; }
   const StrainRateField<D>& strain_rate() const { return strain_rate_; }
   bool keeps_strain_rate() const { return keep_strain_rate_; }
+  /// With -kernel_force_correction: each particle's gradient correction of the last run
+  /// (ParticleRates::correction; the identity for walls), sized for owned particles and ghosts
+  /// (the caller refreshes the ghosts' part, with the mirror planes' sign rules for a tensor).
+  /// Empty otherwise.
+  SymmetricField<D>& correction() { return correction_; }
+  const SymmetricField<D>& correction() const { return correction_; }
+  bool keeps_correction() const { return keep_correction_; }
   /// With hourglass control on: each particle's weight in it (1, or with
   /// -viscosity_hourglass_elastic 0 where the last update was plastic or the material loose).
   std::vector<double>& hourglass_weight() { return hourglass_weight_; }
@@ -111,6 +124,7 @@ class StressUpdate {
     auto b = [](const auto& v) { return static_cast<double>(v.capacity() * sizeof(v[0])); };
     double g = 0.0;
     for (const auto& c : strain_rate_) g += b(c);
+    for (const auto& c : correction_) g += b(c);
     return b(rates_.grad_v) + b(rates_.rho_sum) + b(rates_.hoop) + b(rates_.weight) + b(next_rho_) + g +
            b(hourglass_weight_);
   }
@@ -120,8 +134,10 @@ class StressUpdate {
   std::unique_ptr<Material> material_;
   bool gradient_correction_;
   bool keep_strain_rate_;         // hourglass control reads every particle's in the force pass
+  bool keep_correction_;          // -kernel_force_correction: the force pass reads every particle's
   bool elastic_only_;             // -viscosity_hourglass_elastic
   StrainRateField<D> strain_rate_;
+  SymmetricField<D> correction_;
   std::vector<double> hourglass_weight_;
   Rates<D> rates_;                // scratch of the rates pass (the hoop factor kept for the forces)
   std::vector<double> next_rho_;  // densities of this step, where the pass still reads the old ones

@@ -381,9 +381,12 @@ class Simulation {
   // Ghost refreshes: positions and velocities between rebuilds; wall state after the walls'
   // extrapolation; stress and density after the stress update.
   std::vector<std::vector<double>*> moving_fields_, wall_fields_, stress_fields_;
-  // Hourglass control on: what the halo carries after the stress update, and the scalar part
-  // of it the mirrors refresh (the strain rate is a tensor, MirrorGhosts::refresh_symmetric_tensor).
-  std::vector<std::vector<double>*> stress_and_hourglass_fields_, stress_and_weight_fields_;
+  // After the stress update: what the halo carries (the stress fields, and with hourglass
+  // control or -kernel_force_correction the fields the force pass reads besides), the scalar
+  // part of it the images refresh, and its symmetric tensors, whose images follow a tensor's
+  // sign rules (MirrorGhosts::refresh_symmetric_tensor).
+  std::vector<std::vector<double>*> stress_halo_fields_, stress_image_fields_;
+  std::vector<SymmetricField<D>*> stress_image_tensors_;
   bool lists_valid_ = false, keep_reference_ = false;
   long rebuilds_ = 0;
   long bins_at_rebuild_ = -1;  // the rebuild (and levels) the time bins were assigned for (assign_time_bins)

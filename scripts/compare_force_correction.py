@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""The force correction (-kernel_force_correction) off and on, each case against an independent
+reference or a property that must hold:
+  frictionless  the frictionless columns relaxed at rest (the ctests Relaxation.FrictionlessColumn*,
+                plane strain, 3D box and the quarter cylinder on lattice walls), sigma_v against
+                rho g depth and sigma_h/sigma_v against K0 = nu/(1 - nu);
+  rest          the closed thesis silo in 3D (quarter, 30 cm), lattice and fitted walls, relaxed and
+                then 10,000 steps undamped at alpha = 0.1 (doc/stability.md case 7);
+  silo          the thesis silo (inputs/thesis-silo-3d.opts), axisymmetric at 7.5 cm, flat and a
+                30-degree hopper, W over the steady discharge against Beverloo;
+  column        the Bui et al. (2008) column collapse (plane strain, 5 mm) against Lube et al.'s
+                (2005) run-out scaling;
+  janssen       the plane-strain slot relaxed to rest against Janssen's curve.
+Runs on 2 ranks (the ctests on one), prints the tables and writes them into doc/validation.md
+between <!-- compare_force_correction:begin --> and <!-- compare_force_correction:end --> (all
+cases only).
+
+  python3 scripts/compare_force_correction.py [--cases frictionless rest silo column janssen]
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.dirname(__file__))
+import compare_laws  # noqa: E402
+import compare_walls  # noqa: E402
+from compare_laws import ROOT, compare_arguments, write_tables  # noqa: E402
+
+OFF, ON = ("off", []), ("on", ["-kernel_force_correction"])
+REST = [("lattice, off", ["-silo_build", "lattice"]), ("lattice, on", ["-silo_build", "lattice"] + ON[1]),
+        ("fitted, off", ["-silo_build", "fitted"]), ("fitted, on", ["-silo_build", "fitted"] + ON[1])]
+SILO_SCENES = [("flat", "flat", [], (2.0, 8.0)), ("hopper", "30° hopper", compare_walls.HOPPER, (2.0, 8.0))]
+# The flat silo's W moves by a few per cent with any small change (its flow pulses): two runs
+# with alpha 0.1 +- 0.1% show how much, next to the two variants.
+NOISE = [("off, α = %s" % alpha, ["-viscosity_alpha", alpha]) for alpha in ("0.0999", "0.1001")]
+# ctest name: (geometry, the line its check prints)
+FRICTIONLESS = [("FrictionlessColumnPlaneStrain", "plane strain, 1 cm", r"relaxed column \(plane strain\)"),
+                ("FrictionlessColumnThreeD", "3D box, 2.5 cm", r"relaxed column \(3D\)"),
+                ("FrictionlessColumnQuarterCylinder", "3D cylinder (quarter, lattice walls), 2.5 cm",
+                 r"frictionless quarter cylinder, lattice")]
+
+
+def frictionless_rows(a):
+    """The frictionless ctests, each without and with the correction: worst interior particle."""
+    binary = os.path.join(os.path.dirname(a.binary), "tests", "test_relaxation")
+    rows = ["| column | force correction | relaxation iterations | worst \\|σ_v/(ρ g depth) − 1\\| | "
+            "worst \\|(σ_h/σ_v)/K0 − 1\\| |", "|---|---|---|---|---|"]
+    for test, name, line in FRICTIONLESS:
+        for variant, suffix in (("off", ""), ("on", "ForceCorrected")):
+            out = subprocess.run([binary, "--gtest_filter=Relaxation.%s%s" % (test, suffix)], capture_output=True,
+                                 text=True)
+            m = re.search(line + r".*?: (\d+) iterations.*= ([0-9.]+), worst \|\(sigma_h/sigma_v\)/K0 - 1\| = "
+                          r"([0-9.]+)", out.stdout)
+            if out.returncode != 0 or m is None:
+                sys.exit("ctest %s%s failed:\n%s" % (test, suffix, out.stdout[-2000:]))
+            rows.append("| %s | %s | %s | %.2f%% | %.2f%% |" % (name, variant, m.group(1), 100 * float(m.group(2)),
+                                                              100 * float(m.group(3))))
+            print(rows[-1], flush=True)
+    return rows
+
+
+def main():
+    cases = ["frictionless", "rest", "silo", "column", "janssen"]
+    a, env, py = compare_arguments(__doc__, cases, "compare-force-correction")
+    label = "force correction"
+    tables = []
+    if "frictionless" in a.cases:
+        tables.append("**Frictionless columns at rest** (ctest `Relaxation.FrictionlessColumn*`; worst over the "
+                      "particles more than two supports from floor and surface and one from the walls; the walls "
+                      "issue asks 3%):\n\n" + "\n".join(frictionless_rows(a)) + "\n")
+    if "rest" in a.cases:
+        tables.append("**Closed 3D silo at rest** (quarter, 30 cm, α = 0.1 undamped after relaxation; it must "
+                      "stay at rest):\n\n" + "\n".join(compare_walls.rest_rows(a, env, REST, "walls, " + label)) +
+                      "\n")
+    if "silo" in a.cases:
+        rows = compare_walls.silo_rows(a, env, [OFF, ON] + NOISE, SILO_SCENES, label)
+        tables.append("**Thesis silo** (axisymmetric at 7.5 cm; reference: Beverloo et al. 1961):\n\n" +
+                      "\n".join(rows) + "\n")
+    if "column" in a.cases:
+        a2 = argparse.Namespace(**vars(a))
+        a2.spacings = [0.005]
+        law = compare_laws.LAWS[0]
+        rows = compare_laws.column_rows(a2, env, [(law[0], "%s, correction %s" % (law[1], v), law[2] + o)
+                                                  for v, o in (OFF, ON)])
+        tables.append("**Bui column** (plane strain, 5 mm; reference: Lube et al. 2005, (L − L0)/L0 = 1.2 a "
+                      "for a = 0.5 in plane strain, i.e. 0.6):\n\n" + "\n".join(rows) + "\n")
+    if "janssen" in a.cases:
+        tables.append("**Slot at rest** (relaxed with wall slip, dx 2 cm; reference: Janssen's curve with the "
+                      "measured K):\n\n" + "\n".join(compare_walls.janssen_rows(a, env, py, [OFF, ON], label)) +
+                      "\n")
+    if set(a.cases) == set(cases):
+        write_tables(a.doc, "compare_force_correction", "\n".join(tables))
+
+
+if __name__ == "__main__":
+    main()
