@@ -4,8 +4,9 @@ reference or a property that must hold:
   frictionless  the frictionless columns relaxed at rest (the ctests Relaxation.FrictionlessColumn*,
                 plane strain, 3D box and the quarter cylinder on lattice walls), sigma_v against
                 rho g depth and sigma_h/sigma_v against K0 = nu/(1 - nu);
-  rest          the closed thesis silo in 3D (quarter, 30 cm), lattice and fitted walls, relaxed and
-                then 10,000 steps undamped at alpha = 0.1 (doc/stability.md case 7);
+  rest          the closed thesis silo in 3D (quarter, 30 cm), lattice and fitted walls (and fitted
+                walls with hourglass control), relaxed and then 10,000 steps undamped at
+                alpha = 0.1 (doc/stability.md case 7);
   silo          the thesis silo (inputs/thesis-silo-3d.opts), axisymmetric at 7.5 cm, flat and a
                 30-degree hopper, W over the steady discharge against Beverloo;
   column        the Bui et al. (2008) column collapse (plane strain, 5 mm) against Lube et al.'s
@@ -29,8 +30,11 @@ import compare_walls  # noqa: E402
 from compare_laws import ROOT, compare_arguments, write_tables  # noqa: E402
 
 OFF, ON = ("off", []), ("on", ["-kernel_force_correction"])
+HOURGLASS = ["-silo_build", "fitted", "-viscosity_hourglass", "0.2", "-viscosity_hourglass_elastic"]
 REST = [("lattice, off", ["-silo_build", "lattice"]), ("lattice, on", ["-silo_build", "lattice"] + ON[1]),
-        ("fitted, off", ["-silo_build", "fitted"]), ("fitted, on", ["-silo_build", "fitted"] + ON[1])]
+        ("fitted, off", ["-silo_build", "fitted"]), ("fitted, on", ["-silo_build", "fitted"] + ON[1]),
+        # hourglass control (doc/stability.md case 7) holds this bed; with the correction too?
+        ("fitted, α_hg = 0.2 elastic only, off", HOURGLASS), ("fitted, α_hg = 0.2 elastic only, on", HOURGLASS + ON[1])]
 SILO_SCENES = [("flat", "flat", [], (2.0, 8.0)), ("hopper", "30° hopper", compare_walls.HOPPER, (2.0, 8.0))]
 # The flat silo's W moves by a few per cent with any small change (its flow pulses): two runs
 # with alpha 0.1 +- 0.1% show how much, next to the two variants.

@@ -8,10 +8,11 @@ iterations, where a slow mode keeps 1.2e-11), whose bed stays elastic, so that i
 lateral ratio is K = nu / (1 - nu) = 0.667 before any run. Relaxes it axisymmetric at 10 cm (the
 reference model) and as a quarter 3D model at 10, 6.7 and 5 cm (alpha = 1 during relaxation, as
 the 3D rough cylinders of the tests), on the lattice build and on fitted walls with the material
-packed against them (-silo_build fitted -silo_packing_iterations 100), on 2 ranks, and compares each layer's mean vertical stress
+packed against them (-silo_build fitted -silo_packing_iterations 100), each without and with the
+force correction (-kernel_force_correction), on 2 ranks, and compares each layer's mean vertical stress
 below one diameter of depth with Janssen's, K fixed in advance and K measured (the layers and
 measures of scripts/plot_janssen.py). Prints the table and writes it into doc/validation.md between
-<!-- janssen_3d:begin --> and <!-- janssen_3d:end -->. About 15 minutes on 2 cores.
+<!-- janssen_3d:begin --> and <!-- janssen_3d:end -->. About 30 minutes on 2 cores.
 
   python3 scripts/janssen_3d.py [--binary build/gransph] [--cases axi-10,quarter-10,...]
 """
@@ -41,6 +42,11 @@ CASES = [("axi-10", "axisymmetric, 10 cm", "axisymmetric", 0.1, []),
 PACKED = ["-relax_viscosity_alpha", "1", "-silo_build", "fitted", "-silo_packing_iterations", "100"]
 CASES += [("packed-%s" % cm, "quarter 3D, %s cm, α = 1 while relaxing, fitted walls, packed 100" % cm, "quarter", dx, PACKED)
           for cm, dx in (("10", 0.1), ("6.7", 0.2 / 3), ("5", 0.05))]
+# Each of them again with the force correction (doc/engine.md), which takes the lattice's 2-3%
+# excess of the weight out of a bed at rest (doc/validation.md, frictionless columns).
+CORRECTED = ["-kernel_force_correction"]
+CASES += [(name + "-corrected", label + ", force correction", model, dx, extra + CORRECTED)
+          for name, label, model, dx, extra in list(CASES)]
 
 
 def main():

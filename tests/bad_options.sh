@@ -34,7 +34,6 @@ check -relax_wall_slip -relax -relax_wall_slip 3
 check -viscosity_hourglass -viscosity_hourglass -0.1
 check -viscosity_hourglass_elastic -viscosity_hourglass_elastic
 check -kernel_force_correction -kernel_force_correction -kernel_gradient_correction false
-check -kernel_force_correction -kernel_force_correction -viscosity_hourglass 0.2
 check -kernel_force_correction -refine_radii 0.05 -refine_centre 0.1,0.05 -time_multirate -kernel_force_correction
 # Refinement zones: radii that do not nest, malformed lists, a centre where none is known.
 check -refine_radii -refine_radii 0.05,0.1 -refine_centre 0.1,0.05

@@ -561,8 +561,6 @@ void validate(const Settings& s) {
   if (s.force_correction && s.time_multirate)
     bad("-kernel_force_correction", "cannot be combined with -time_multirate (it reads every particle's correction "
                                     "of the same step)");
-  if (s.force_correction && s.viscosity_hourglass > 0.0)
-    bad("-kernel_force_correction", "cannot be combined with -viscosity_hourglass yet");
   if (s.viscosity_hourglass_elastic && s.viscosity_hourglass == 0.0)
     bad("-viscosity_hourglass_elastic", "needs -viscosity_hourglass > 0 (hourglass control is off)");
   if (s.artificial_stress_exponent < 1 || s.artificial_stress_exponent > 8)

@@ -348,7 +348,7 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
 /// else null): the accelerations of its active particles only (the others' are left 0). `part`:
 /// the particles visited and prepared (pass_part.hpp); the accelerations are zeroed with its first.
 /// `correction` (-kernel_force_correction, else null): every particle's gradient correction
-/// (StressUpdate::correction); not combined with hourglass control (settings refuse it).
+/// (StressUpdate::correction).
 template <class Geo, class Kernel, int D = Geo::dim>
 void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                     const ViscosityParams& visc, const ArtificialStressParams& art, const WallPairParams& walls,
@@ -356,16 +356,12 @@ void compute_forces(const ParticleSet<D>& ps, const NeighbourList& nl, const Ker
                     const ActiveSet* active = nullptr, const PassPart& part = {},
                     const SymmetricField<D>* correction = nullptr) {
   auto with_scale = [&](auto art_on, auto shear_free, auto hourglass_on, auto refined) {
-    constexpr bool hg = decltype(hourglass_on)::value;
     auto run = [&](auto corrected) {
-      compute_forces_with<decltype(art_on)::value, decltype(shear_free)::value, hg, decltype(refined)::value,
-                          decltype(corrected)::value>(ps, nl, kernel, geo, visc, art, walls, hourglass, correction,
-                                                      scale, out, active, part);
+      compute_forces_with<decltype(art_on)::value, decltype(shear_free)::value, decltype(hourglass_on)::value,
+                          decltype(refined)::value, decltype(corrected)::value>(
+          ps, nl, kernel, geo, visc, art, walls, hourglass, correction, scale, out, active, part);
     };
-    if constexpr (hg)
-      run(std::false_type{});
-    else
-      correction != nullptr ? run(std::true_type{}) : run(std::false_type{});
+    correction != nullptr ? run(std::true_type{}) : run(std::false_type{});
   };
   auto with = [&](auto art_on, auto shear_free, auto hourglass_on) {
     scale ? with_scale(art_on, shear_free, hourglass_on, std::true_type{})
