@@ -27,6 +27,7 @@ TABLES = {
     "walls": (["compare_walls.py"], ["compare_walls"], "validation.md", 40),
     "hourglass": (["compare_hourglass.py"], ["compare_hourglass"], "validation.md", 30),
     "force-correction": (["compare_force_correction.py"], ["compare_force_correction"], "validation.md", 5),
+    "silo-at-rest": (["silo_at_rest.py"], ["silo_at_rest"], "stability.md", 12),
     "janssen-3d": (["janssen_3d.py"], ["janssen_3d"], "validation.md", 15),
     "cylinder-column": (["validate_cylinder_column.py"], ["cylinder_column"], "validation.md", 15),
     "column-sheet": (["column_sheet.py"], ["column_sheet", "column_sheet_state"], "validation.md", 4),
