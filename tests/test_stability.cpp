@@ -14,11 +14,15 @@
 //  - a closed 3D cylindrical silo at rest, undamped: with the default artificial viscosity
 //    (alpha = 0.1) a mode along the curved walls grows from the relaxed state, with alpha = 1 it
 //    decays (an open problem of the wall model, doc/stability.md case 7).
+//    With hourglass control and the bed relaxed to |F|/|mg| < 2e-5 it stays at rest on fitted
+//    walls, and no stress moves by more than 1% of sigma_v.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <type_traits>
 #include <vector>
 
@@ -295,8 +299,12 @@ namespace {
 
 /// Kinetic energy of the material of the closed thesis silo (quarter 3D, 30 cm) after `steps`
 /// undamped steps from its relaxed state, over the kinetic energy at the end of relaxation.
+/// `stress_change` (if given): the largest change of a stress component over the particle's
+/// relaxed |sigma_v|, over the particles whose relaxed sigma_v is at least a tenth of the bed's
+/// largest (as scripts/run_output.py's stress_change). `force_rtol` > 0: the relaxation's.
 double closed_cylinder_energy_growth(double alpha, long steps, SiloBuild build = SiloBuild::Lattice,
-                                     double hourglass = 0.0) {
+                                     double hourglass = 0.0, bool hourglass_elastic = false,
+                                     double force_rtol = 0.0, double* stress_change = nullptr) {
   Settings s = test::closed_cylinder(3.8, 8.6, 8.2, 0.3);
   s.silo.build = build;
   s.model = Model::Quarter;
@@ -309,6 +317,8 @@ double closed_cylinder_energy_growth(double alpha, long steps, SiloBuild build =
   s.relax.monitor_every = 0;
   s.viscosity_alpha = alpha;
   s.viscosity_hourglass = hourglass;
+  s.viscosity_hourglass_elastic = hourglass_elastic;
+  if (force_rtol > 0.0) s.relax.force_rtol = force_rtol;
   Simulation<ThreeD, WendlandC2<3>> sim(s, build_silo<3>(s, 0), MPI_COMM_SELF);
   auto kinetic = [&] {
     const auto& ps = sim.particles();
@@ -320,8 +330,27 @@ double closed_cylinder_energy_growth(double alpha, long steps, SiloBuild build =
   };
   relax(sim, s, MPI_COMM_SELF);
   const double ke0 = kinetic();
+  std::map<std::int64_t, std::array<double, 6>> relaxed;
+  double sv_max = 0.0;
+  for (std::size_t i = 0; i < sim.particles().n_owned; ++i) {
+    const auto& ps = sim.particles();
+    if (ps.kind[i] != Kind::Material) continue;
+    for (int c = 0; c < 6; ++c) relaxed[ps.gid[i]][c] = ps.s[c][i];
+    sv_max = std::max(sv_max, std::abs(ps.s[2][i]));
+  }
   for (long k = 0; k < steps; ++k) sim.step();
   const double growth = kinetic() / ke0;
+  if (stress_change != nullptr) {
+    *stress_change = 0.0;
+    const auto& ps = sim.particles();
+    for (std::size_t i = 0; i < ps.n_owned; ++i) {
+      if (ps.kind[i] != Kind::Material) continue;
+      const auto& r = relaxed.at(ps.gid[i]);
+      if (std::abs(r[2]) < 0.1 * sv_max) continue;
+      for (int c = 0; c < 6; ++c) *stress_change = std::max(*stress_change, std::abs(ps.s[c][i] - r[c]) / std::abs(r[2]));
+    }
+    std::printf("  largest stress change over 10%%-of-max sigma_v particles: %.3g of their sigma_v\n", *stress_change);
+  }
   std::printf("closed 3D cylinder (%s), alpha %.1f, hourglass %.2f: kinetic energy x %.3g after %ld undamped "
               "steps (%.2f s)\n", build == SiloBuild::Fitted ? "fitted" : "lattice", alpha, hourglass, growth, steps,
               sim.time());
@@ -351,4 +380,15 @@ TEST(CurvedWallMode, FittedWallsSlowTheGrowthButDoNotStopIt) {
 TEST(HourglassControl, HoldsTheClosedCylinderOnFittedWallsAtRest) {
   EXPECT_LT(closed_cylinder_energy_growth(0.1, 10000, SiloBuild::Fitted, 0.2), 1e-2)
       << "hourglass control no longer holds the closed 3D silo at rest";
+}
+
+// The walls issue's criterion: at rest, no stress moves by more than 1% of sigma_v over 10^4
+// undamped steps. With the default relaxation tolerance (|F|/|mg| < 1e-3) the bed settles the
+// rest of the way in the run (3.1% at most, scripts/silo_at_rest.py); relaxed to 2e-5 it holds:
+// 0.25% at most (the script, 2 ranks), x 3.5e-5 in kinetic energy.
+TEST(HourglassControl, ClosedCylinderRelaxedTightlyKeepsItsStresses) {
+  double change = 1.0;
+  EXPECT_LT(closed_cylinder_energy_growth(0.1, 10000, SiloBuild::Fitted, 0.2, true, 2e-5, &change), 1e-2)
+      << "the closed 3D silo no longer stays at rest";
+  EXPECT_LT(change, 0.01) << "a stress moved by more than 1% of sigma_v at rest";
 }
