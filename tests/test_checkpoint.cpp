@@ -226,14 +226,12 @@ TEST(Checkpoint, ChuteRestartContinuesBitIdentically) {
   }
 }
 
-// Hourglass control keeps no state between steps (the strain rates and weights are recomputed
-// before the forces), so a restart and another rank count leave the run bit-identical too.
-TEST(Checkpoint, RestartWithHourglassControlMatchesOneRankRun) {
+namespace {
+
+/// `n` steps of the 3D small column with `s`'s options, a checkpoint, `n` more after a restart on
+/// the world, against 2n straight steps on one rank: for options that keep no state between steps.
+void check_stateless_restart(const Settings& s, int n = 15) {
   TempDir dir;
-  Settings s = test::small_column(3);
-  s.viscosity_hourglass = 0.5;
-  s.viscosity_hourglass_elastic = true;
-  const int n = 15;
   std::vector<double> reference;
   if (rank_of(MPI_COMM_WORLD) == 0) reference = straight_run<Sim3>(s, MPI_COMM_SELF, 2 * n);
   const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
@@ -243,20 +241,23 @@ TEST(Checkpoint, RestartWithHourglassControlMatchesOneRankRun) {
   }
 }
 
+}  // namespace
+
+// Hourglass control keeps no state between steps (the strain rates and weights are recomputed
+// before the forces), so a restart and another rank count leave the run bit-identical too.
+TEST(Checkpoint, RestartWithHourglassControlMatchesOneRankRun) {
+  Settings s = test::small_column(3);
+  s.viscosity_hourglass = 0.5;
+  s.viscosity_hourglass_elastic = true;
+  check_stateless_restart(s);
+}
+
 // The force correction is recomputed by every step's rates pass before the forces: no state
-// between steps, so a restart on another rank count is bit-identical too.
+// between steps either.
 TEST(Checkpoint, RestartWithForceCorrectionMatchesOneRankRun) {
-  TempDir dir;
   Settings s = test::small_column(3);
   s.force_correction = true;
-  const int n = 15;
-  std::vector<double> reference;
-  if (rank_of(MPI_COMM_WORLD) == 0) reference = straight_run<Sim3>(s, MPI_COMM_SELF, 2 * n);
-  const std::string path = run_and_checkpoint<Sim3>(s, MPI_COMM_WORLD, n, dir.path());
-  const auto state = restart_and_run<Sim3>(s, MPI_COMM_WORLD, path, n);
-  if (rank_of(MPI_COMM_WORLD) == 0) {
-    EXPECT_TRUE(test::bitwise_equal(state, reference)) << "on " << size_of(MPI_COMM_WORLD) << " rank(s)";
-  }
+  check_stateless_restart(s);
 }
 
 namespace {
