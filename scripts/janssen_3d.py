@@ -12,7 +12,7 @@ packed against them (-silo_build fitted -silo_packing_iterations 100), each with
 force correction (-kernel_force_correction), on 2 ranks, and compares each layer's mean vertical stress
 below one diameter of depth with Janssen's, K fixed in advance and K measured (the layers and
 measures of scripts/plot_janssen.py). Prints the table and writes it into doc/validation.md between
-<!-- janssen_3d:begin --> and <!-- janssen_3d:end -->. About 30 minutes on 2 cores.
+<!-- janssen_3d:begin --> and <!-- janssen_3d:end -->. About 15 minutes on 2 cores.
 
   python3 scripts/janssen_3d.py [--binary build/gransph] [--cases axi-10,quarter-10,...]
 """

@@ -20,6 +20,10 @@ void instantiate_pair_passes(const ParticleSet<Geo::dim>& ps, const NeighbourLis
                  HourglassFields<Geo::dim>{}, forces, scale, active);
   visit_rates(ps, nl, kernel, geo, true, summation, false, weights,
               [](std::size_t, const ParticleRates<Geo::dim>& r) { lanes_sink += r.grad_v[0]; }, scale, active);
+  // The corrected hoop factor (axisymmetric with the force correction; the same pass elsewhere).
+  visit_rates(ps, nl, kernel, geo, true, summation, false, weights,
+              [](std::size_t, const ParticleRates<Geo::dim>& r) { lanes_sink += r.hoop; }, scale, active, PassPart{},
+              true);
   NeighbourList in_range;
   compact_in_range(ps, nl, 1.0, scale, in_range);
 }

@@ -414,6 +414,9 @@ TEST(Parallel, HaloOverlapChangesNothing) {
   quarter.wall = WallCondition::Coulomb;
   quarter.wall_friction = 0.4;
   check_overlap_changes_nothing<ThreeD, WendlandC2<3>>(quarter, 40);
+  // The force correction's ghosts and mirror images come with the stress refresh, overlapped too.
+  quarter.force_correction = true;
+  check_overlap_changes_nothing<ThreeD, WendlandC2<3>>(quarter, 40);
 }
 
 namespace {

@@ -83,7 +83,13 @@ bool invert(const std::array<double, D * D>& m, std::array<double, D * D>& inv, 
 /// ghosts); a pair's kernel is then the one at h (s_i + s_j) / 2 (kernels.hpp). `active`
 /// (multi-rate steps, else null): only its active particles are visited. `part`: the particles
 /// visited and those whose volumes are prepared (pass_part.hpp), by default all.
-template <bool summation, bool refined, class Geo, class Kernel, class Visit, int D = Geo::dim>
+///
+/// `corrected_hoop` (axisymmetric, with -kernel_force_correction): the hoop factor takes the
+/// particle's own correction too, B_i = sum_j m_j (...) (C_i x_ij)_r F(r_ij), so that the hoop
+/// force still balances the corrected pair forces of a uniform stress (forces.hpp) and the hoop
+/// strain rate stays its adjoint; with a neighbour's own C_j in its term, as the pair force has
+/// it, the factor would need this pass's C of every neighbour.
+template <bool summation, bool refined, bool corrected_hoop, class Geo, class Kernel, class Visit, int D = Geo::dim>
 void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo,
                              bool correct, bool normalise, const double* scale, std::vector<double>& weights,
                              Visit&& visit, const ActiveSet* active = nullptr, const PassPart& part = {}) {
@@ -111,7 +117,7 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
     for (int d = 0; d < D; ++d) xi[d] = ps.x[d][i], vi[d] = ps.v[d][i];
     // One partial sum per lane (core/lanes.hpp); lanes past the list's end contribute nothing.
     double gl[D * D][kLanes] = {}, ml[D * D][kLanes] = {};
-    double rho_l[kLanes] = {}, unity_l[kLanes] = {}, hoop_l[kLanes] = {};
+    double rho_l[kLanes] = {}, unity_l[kLanes] = {}, hoop_l[kLanes] = {}, hoop_z_l[kLanes] = {};
     const std::uint32_t* list = nl.decoded(i);
     const int count = nl.count(i);
     for (int k0 = 0; k0 < count; k0 += kLanes) {
@@ -146,8 +152,12 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
         }
         const double vf = weight[j] * scale_i * F;
         if constexpr (Geo::axisymmetric) {
-          const double hoop_pair = m_j * (hoop_i + 1.0 / (geom.ring(r_j) * rho_j * rho_j)) * xij[0] * F;  // V_j F(r): grad_i W = xij F
+          const double hoop_m = m_j * (hoop_i + 1.0 / (geom.ring(r_j) * rho_j * rho_j));
+          const double hoop_pair = hoop_m * xij[0] * F;  // V_j F(r): grad_i W = xij F
           hoop_l[l] += in ? hoop_pair : 0.0;
+          // F is 0 where the lane is out and hoop_m finite (the ring's radius is at least the axis
+          // radius): no select, which would keep this lane loop scalar.
+          if constexpr (corrected_hoop) hoop_z_l[l] += hoop_m * xij[D - 1] * F;
         }
         for (int a = 0; a < D; ++a) {
           const double dva = V[a][j] - vi[a];
@@ -166,9 +176,11 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
     const double rho_self = summation || Geo::axisymmetric ? geom.pair_mass(ps.mass[i], ps.x[0][i]) * w_self : 0.0;
     const double rho_sum = rho_self + sum_lanes(rho_l);
     const double unity = rho_self / ps.rho[i] + sum_lanes(unity_l);
-    const double hoop = sum_lanes(hoop_l);
     std::array<double, D * D> minv;
     const bool corrected = correct && invert<D>(m, minv, 0.5);
+    double hoop = sum_lanes(hoop_l);
+    if constexpr (corrected_hoop)
+      if (corrected) hoop = minv[0] * hoop + minv[D - 1] * sum_lanes(hoop_z_l);
     if (corrected) {
       std::array<double, D * D> c{};
       for (int a = 0; a < D; ++a)
@@ -198,10 +210,17 @@ void for_each_particle_rates(const ParticleSet<D>& ps, const NeighbourList& nl, 
 template <class Geo, class Kernel, class Visit, int D = Geo::dim>
 void visit_rates(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel, const Geo& geo, bool correct,
                  bool summation, bool normalise, std::vector<double>& weights, Visit&& visit,
-                 const double* scale = nullptr, const ActiveSet* active = nullptr, const PassPart& part = {}) {
+                 const double* scale = nullptr, const ActiveSet* active = nullptr, const PassPart& part = {},
+                 bool corrected_hoop = false) {
   auto with = [&](auto sum, auto refined) {
-    for_each_particle_rates<decltype(sum)::value, decltype(refined)::value>(ps, nl, kernel, geo, correct, normalise,
-                                                                            scale, weights, visit, active, part);
+    auto run = [&](auto hoop) {
+      for_each_particle_rates<decltype(sum)::value, decltype(refined)::value, decltype(hoop)::value>(
+          ps, nl, kernel, geo, correct, normalise, scale, weights, visit, active, part);
+    };
+    if constexpr (Geo::axisymmetric)
+      corrected_hoop ? run(std::true_type{}) : run(std::false_type{});
+    else
+      run(std::false_type{});
   };
   auto with_scale = [&](auto sum) { scale ? with(sum, std::true_type{}) : with(sum, std::false_type{}); };
   summation ? with_scale(std::true_type{}) : with_scale(std::false_type{});

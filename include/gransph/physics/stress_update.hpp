@@ -87,7 +87,7 @@ class StressUpdate {
       ps.plastic_strain[i] += plastic;
       if (keep_strain_rate_ && elastic_only_) hourglass_weight_[i] = plastic > 0.0 ? 0.0 : 1.0;
       for (int c = 0; c < 6; ++c) ps.s[c][i] = s[c];
-    }, scale, steps.bin != nullptr ? &steps : nullptr, part);
+    }, scale, steps.bin != nullptr ? &steps : nullptr, part, keep_correction_);
     if (defer_density && part.last)
       for (std::size_t i = 0; i < ps.n_owned; ++i)
         if (ps.kind[i] == Kind::Material && steps.active(i)) ps.rho[i] = next_rho_[i];
