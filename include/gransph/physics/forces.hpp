@@ -284,6 +284,8 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
               }
             }
           } else {
+            // Kept apart from the corrected sum above, not written as it with C = I: its sum
+            // (s_i + s_j) x rounds differently from s_i x + s_j x, and the default keeps its bits.
             for (int a = 0; a < D; ++a) {
               t[a] = -pi_ij * xij[a];
               for (int b = 0; b < D; ++b) {
