@@ -76,6 +76,10 @@ add_test(NAME test_silo_box_walls
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/silo_box_walls.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
 set_tests_properties(test_bad_options test_inputs_run test_silo_restart test_blowup_detected test_pressure_noise
                      test_silo_stop test_silo_box_walls PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}")
+# Refined walls beyond every reach are dropped, and the discharge is the same byte for byte.
+add_test(NAME test_deep_walls
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deep_walls.sh $<TARGET_FILE:gransph> ${CMAKE_SOURCE_DIR})
+set_tests_properties(test_deep_walls PROPERTIES ENVIRONMENT "${MPIEXEC_ROOT_ENV}" PROCESSORS 2)
 
 # Checkpoint/restart: 1 rank, 2 ranks, and 3 ranks oversubscribed (written on 2, read on 1 and 3).
 gransph_test(test_checkpoint)

@@ -130,6 +130,44 @@ TEST(Refinement, ZonesNestAndASlotIsRefinedAlongItsLength) {
   EXPECT_EQ(z.target_level({0.0, 0.0, 0.41}), 0);
 }
 
+// The bound that trims refined walls (drop_unreachable_walls): no particle that can pair with
+// one of scale s at p, |q - p| < support (s_q + s)/2, has a scale above
+// largest_scale_reaching(p, s). Random pairs about the Edinburgh valve input's four nested
+// zones, with the easing band, each particle's scale the zones' at its own position.
+TEST(Refinement, NoParticleThatCanPairIsCoarserThanTheReachBound) {
+  Settings s;
+  s.dim = 3;
+  s.spacing = 0.144;
+  s.refine.radii = {1.4, 0.8, 0.45, 0.25};
+  s.refine.centre = {0.185, 0.0, 0.0};
+  const RefinementZones<3> z(s);
+  const double support = kernel_support_factor(s.kernel) * s.smoothing_length();
+  auto no_skin = [](double) { return 0.0; };
+  int pairs = 0, tight = 0;
+  std::uint64_t seed = 12345;
+  auto uniform = [&seed] {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(seed >> 11) * 0x1.0p-53;
+  };
+  for (int k = 0; k < 200000; ++k) {
+    std::array<double, 3> p, q;
+    for (int d = 0; d < 3; ++d) p[d] = (d == 0 ? 0.185 : 0.0) + 3.0 * (uniform() - 0.5);
+    const double sp = z.scale_at(p);
+    for (int d = 0; d < 3; ++d) q[d] = p[d] + support * (uniform() - 0.5) * 2.0;
+    const double sq = z.scale_at(q);
+    double r2 = 0.0;
+    for (int d = 0; d < 3; ++d) r2 += (q[d] - p[d]) * (q[d] - p[d]);
+    if (r2 >= support * 0.5 * (sp + sq) * support * 0.5 * (sp + sq)) continue;
+    ++pairs;
+    const double bound = z.largest_scale_reaching(p, sp, support, no_skin);
+    ASSERT_LE(sq, bound * (1.0 + 1e-12)) << "a particle of scale " << sq << " pairs with one of scale " << sp;
+    tight += sq > 0.8 * bound;
+  }
+  std::printf("%d pairs within reach; %d of them within 20%% of the bound\n", pairs, tight);
+  EXPECT_GT(pairs, 10000);
+  EXPECT_GT(tight, pairs / 10) << "the bound is not loose everywhere";
+}
+
 namespace {
 
 /// A free plane-strain block at rest, no gravity, walls far away, with a refined zone in its

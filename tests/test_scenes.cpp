@@ -265,6 +265,49 @@ Settings pyramid_silo(double spacing) {
 // is closed at the top edge of the hopper and at the outlet's rim, and no flat floor is left
 // beside the outlet (a point just above the outlet level, one spacing outside the rim, is
 // outside the container). Slopes: h = (A - a)/(2 tan 30) = 1.3856 m, tan a_y = (B - b)/(2h).
+// SiloGeometry::reach_depth, by which refined walls are trimmed, must be a lower bound of the
+// distance from a wall point to the material that can be there with it: in the container, and
+// once the outlet is open (its gate walls gone) in the column below the open part. The valve
+// case: a 480 mm outlet open 110 mm. Random pairs within 0.3 m of each other.
+TEST(SiloGeometry, ReachDepthIsALowerBoundOfTheDistanceToTheMaterial) {
+  SiloSettings o;
+  o.shape = SiloShape::Cylinder;
+  o.diameter = 4.2;
+  o.outlet = OutletShape::Circle;
+  o.outlet_width = 0.48;
+  o.valve_opening = 0.11;
+  const SiloGeometry<3> geo(o, 0.144, 0.432);
+  std::uint64_t seed = 99;
+  auto uniform = [&seed] {
+    seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(seed >> 11) * 0x1.0p-53;
+  };
+  int in_container = 0, in_column = 0, tight = 0;
+  for (int k = 0; k < 400000; ++k) {
+    std::array<double, 3> w, q;
+    for (int d = 0; d < 2; ++d) w[d] = 1.2 * (uniform() - 0.5);
+    w[2] = 0.8 * uniform() - 0.6;
+    if (geo.distance(w) <= 0.0) continue;  // a wall point
+    for (int d = 0; d < 3; ++d) q[d] = w[d] + 0.6 * (uniform() - 0.5);
+    const bool container = geo.distance(q) <= 0.0, column = !container && geo.in_opening(q);
+    if (!container && !(column && !geo.is_gate(w))) continue;  // the column opens when the gate goes
+    in_container += container, in_column += column;
+    double r2 = 0.0;
+    for (int d = 0; d < 3; ++d) r2 += (w[d] - q[d]) * (w[d] - q[d]);
+    const double depth = geo.reach_depth(w);
+    ASSERT_LE(depth, std::sqrt(r2) * (1.0 + 1e-12)) << "wall at (" << w[0] << ", " << w[1] << ", " << w[2] << ")";
+    tight += depth > 0.0 && depth > 0.9 * std::sqrt(r2);
+  }
+  // Below the floor beside the opening: as deep as its distance to the opening's edge.
+  EXPECT_NEAR(geo.reach_depth({0.0, 0.0, -0.3}), 0.24 - 0.11, 1e-12);
+  EXPECT_NEAR(geo.reach_depth({-0.5, 0.0, -0.3}), 0.3, 1e-12);
+  EXPECT_NEAR(geo.reach_depth({0.2, 0.0, -0.3}), 0.3, 1e-12) << "a gate wall measures to the container";
+  std::printf("pairs: %d with material in the container, %d in the open column; %d within 10%% of the bound\n",
+              in_container, in_column, tight);
+  EXPECT_GT(in_column, 1000);
+  EXPECT_GT(tight, 100);
+}
+
 TEST(PyramidHopper, FourWallsMeetTheRectangularOutletAllRound) {
   const Settings s = pyramid_silo(0.05);
   const SiloGeometry<3> geo(s.silo, s.spacing, 0.2);

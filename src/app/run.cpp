@@ -182,8 +182,11 @@ class RunDriver {
       material += (l ? " / " : "") + std::to_string(counts[l]);
       walls += (l ? " / " : "") + std::to_string(counts[levels + 1 + l]);
     }
-    PetscPrintf(comm_, "  refinement: %d level(s), dx = %g m down to %g m; material particles per level %s, walls %s\n",
+    PetscPrintf(comm_, "  refinement: %d level(s), dx = %g m down to %g m; material particles per level %s, walls %s",
                 levels, s_.spacing, std::ldexp(s_.spacing, -levels), material.c_str(), walls.c_str());
+    if (sim_.dropped_wall_count() > 0)
+      PetscPrintf(comm_, " (%lld refined walls beyond every reach dropped)", static_cast<long long>(sim_.dropped_wall_count()));
+    PetscPrintf(comm_, "\n");
   }
 
   /// Dynamic relaxation to the state at rest (outlet closed) replaces the damped settling; the

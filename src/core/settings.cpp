@@ -315,6 +315,10 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
           "support; the bulk keeps -neighbour_skin. A wider skin for the fast fine particles at an outlet "
           "rebuilds the lists less often (-)",
           z.neighbour_skin, 4);
+  r.flag("-refine_drop_deep_walls",
+         "Refinement: drop the split walls that lie deeper below every surface material can reach than any material "
+         "particle's kernel reaches (a silo's; they cannot pair, so results are the same); 0 keeps them",
+         z.drop_deep_walls);
   r.text("-restart", "Continue from a checkpoint file, or 'latest' in -output_dir", s.restart);
   r.integer("-checkpoint_every_steps", "Steps between checkpoints, 0 = off", s.checkpoint_every_steps);
   r.real("-checkpoint_every_time", "Simulated time between checkpoints, 0 = off (s)", s.checkpoint_every_time);

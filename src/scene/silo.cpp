@@ -77,6 +77,24 @@ bool SiloGeometry<D>::in_outlet(const std::array<double, D>& p) const {
 }
 
 template <int D>
+double SiloGeometry<D>::reach_depth(const std::array<double, D>& p) const {
+  const double d = distance(p);
+  if (is_gate(p)) return d;
+  // The open column below the outlet, an intersection of convex sets: the largest of the
+  // distances to each is a lower bound of the distance to it.
+  const double x = p[0] - s_.outlet_offset;
+  double e = std::max(p[D - 1], std::abs(x) - outlet_half_);
+  if constexpr (D == 3) {
+    if (s_.outlet == OutletShape::Circle)
+      e = std::max(e, std::hypot(x, p[1]) - outlet_half_);
+    else
+      e = std::max(e, std::abs(p[1]) - (s_.outlet == OutletShape::Rectangle ? 0.5 * s_.outlet_length : half_depth_));
+  }
+  if (s_.valve_opening > 0.0) e = std::max(e, outlet_half_ - s_.valve_opening - x);
+  return std::min(d, e);
+}
+
+template <int D>
 bool SiloGeometry<D>::in_opening(const std::array<double, D>& p) const {
   if (!in_outlet(p)) return false;
   if (s_.valve_opening <= 0.0) return true;
@@ -250,6 +268,7 @@ Scene<D> build_silo(const Settings& s, const SceneShare& share) {
   scene.lo[up] = geo.removal_level() - 2.0 * depth;
   scene.hi[up] = o.height + 2.0 * depth;
   scene.fill_height = o.fill_height;
+  scene.wall_depth = [geo](const std::array<double, D>& p) { return geo.reach_depth(p); };
   return scene;
 }
 

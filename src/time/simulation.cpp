@@ -118,10 +118,12 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   scene_.n_material = counts[0];
   scene_.n_wall = counts[1];
   scene_.fill_height = scene.fill_height;
+  scene_.wall_depth = scene.wall_depth;
   ps_.n_owned = ps_.size();
   // The scene's walls and material inside the refinement zones split here, before the
   // partition, so the ranks share the refined particles.
   refine_particles();
+  drop_unreachable_walls();
   if (settings_.pair_skin() <= 0.0) ps_.drop_pair_positions();
   ps_.shrink_to_fit();
   trim_heap();

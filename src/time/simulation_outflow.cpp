@@ -160,6 +160,28 @@ void Simulation<Geo, Kernel>::refine_particles() {
   }
 }
 
+template <class Geo, class Kernel>
+std::int64_t Simulation<Geo, Kernel>::drop_unreachable_walls() {
+  if (!zones_.active() || !scene_.wall_depth || !settings_.refine.drop_deep_walls) return 0;
+  const double support = Kernel::support * kernel_.h;
+  auto skin_of = [&](double c) { return settings_.skin_at_scale(c); };
+  auto unreachable = [&](const ParticleSet<D>& ps, std::size_t i) {
+    if (ps.kind[i] != Kind::Wall || ps.level[i] == 0) return false;
+    std::array<double, D> p;
+    for (int d = 0; d < D; ++d) p[d] = ps.x_ref[d][i];
+    const double s = list_scale(i), largest = zones_.largest_scale_reaching(p, s, support, skin_of);
+    // A pair interacts within the mean of the two supports; a material particle may stand up
+    // to one of its own spacings past the surface.
+    return scene_.wall_depth(p) > support * 0.5 * (largest + s) + settings_.spacing * largest;
+  };
+  ParticleSet<D> dropped;
+  extract_particles(unreachable, dropped);
+  std::int64_t n = static_cast<std::int64_t>(dropped.size());
+  MPI_Allreduce(MPI_IN_PLACE, &n, 1, MPI_INT64_T, MPI_SUM, comm_);
+  dropped_walls_ += n;
+  return n;
+}
+
 GRANSPH_INSTANTIATE_SIMULATION
 
 }  // namespace gransph

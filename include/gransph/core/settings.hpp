@@ -153,6 +153,7 @@ struct RefinementSettings {
   std::vector<double> centre;        // m; empty: a silo's outlet centre (x offset, on the outlet plane)
   double band = 2.0;                 // h eases to a zone's over this many supports of the coarser level
   std::vector<double> neighbour_skin;  // each zone's list skin, outermost first (-refine_neighbour_skin)
+  bool drop_deep_walls = true;       // drop refined walls beyond every reach (-refine_drop_deep_walls)
   int levels() const { return static_cast<int>(std::max(radii.size(), radii_outlet.size())); }
 };
 

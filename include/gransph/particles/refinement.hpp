@@ -60,10 +60,32 @@ class RefinementZones {
 
   /// The smoothing-length scale h / h0 at p: 2^-k well inside zone k, easing linearly from
   /// 2^-(k-1) at the zone's edge to 2^-k a band's width inside it.
-  double scale_at(const std::array<double, D>& p) const {
+  double scale_at(const std::array<double, D>& p) const { return scale_at_radius2(radius2(p)); }
+
+  /// The largest smoothing-length scale of any particle that can pair with one of scale `s` at
+  /// p. A particle of scale at most c = 2^-k reaches `support` (c + s)/2 (the pair's mean),
+  /// having moved at most its skin, skin_of(c) support c, since its scale was set at its
+  /// reference position; scales only grow outward, so that position's scale is at most the
+  /// one a reach farther out from the centre. `support`: the bulk's kernel support.
+  template <class SkinOf>
+  double largest_scale_reaching(const std::array<double, D>& p, double s, double support, SkinOf&& skin_of) const {
+    const double r = std::sqrt(radius2(p));
+    double largest = 0.0;
+    for (int k = 0; k <= levels(); ++k) {
+      const double c = std::ldexp(1.0, -k), reach = support * (0.5 * (c + s) + skin_of(c) * c);
+      largest = std::max(largest, std::min(c, scale_at_radius2((r + reach) * (r + reach))));
+    }
+    return largest;
+  }
+
+ private:
+  double radius2(const std::array<double, D>& p) const {
     double r2 = 0.0;
     for (int d = 0; d < D; ++d)
       if (counted_[d]) r2 += (p[d] - centre_[d]) * (p[d] - centre_[d]);
+    return r2;
+  }
+  double scale_at_radius2(double r2) const {
     double s = 1.0;
     for (int k = 0; k < levels() && r2 < radius2_[k]; ++k) {
       const double depth = std::sqrt(radius2_[k]) - std::sqrt(r2);
@@ -73,7 +95,6 @@ class RefinementZones {
     return s;
   }
 
- private:
   std::vector<double> radius2_;  // squared radius of each zone, outermost first
   std::vector<double> band_;     // width of each zone's band of easing smoothing length (m)
   std::array<double, D> centre_{};

@@ -3,6 +3,7 @@
 // on rank 0) and the fixed domain box; particles that leave the box end the run with an error.
 #include <array>
 #include <cstdint>
+#include <functional>
 
 #include "gransph/particles/particle_set.hpp"
 
@@ -14,6 +15,10 @@ struct Scene {
   std::array<double, D> lo{}, hi{};
   std::int64_t n_material = 0, n_wall = 0;
   double fill_height = 0.0;  // initial height of the material's free surface (m)
+  /// How deep a wall point lies below any surface material can reach (m; at most the true
+  /// distance, SiloGeometry::reach_depth): refined walls deeper than every reach are dropped
+  /// when the scene is refined. Unset: every wall is kept.
+  std::function<double(const std::array<double, D>&)> wall_depth;
 };
 
 /// The share of a lattice scene a rank lays. Every rank walks the whole lattice, so the

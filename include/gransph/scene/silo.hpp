@@ -30,6 +30,12 @@ class SiloGeometry {
   bool in_outlet(const std::array<double, D>& p) const;
   /// Over the part of the outlet the slide valve leaves open.
   bool in_opening(const std::array<double, D>& p) const;
+  /// A lower bound of the distance from p to wherever material can be: the container or,
+  /// once the outlet is open, the column below its open part (for a gate wall the container
+  /// alone: the gate goes when the outlet opens). It changes by no more than p moves, so a wall
+  /// particle this deep lies at least this far, less a material particle's own overshoot past
+  /// the surface, from every material particle (refined walls are trimmed by it).
+  double reach_depth(const std::array<double, D>& p) const;
   /// A wall particle here is part of the gate that closes the outlet until it opens.
   bool is_gate(const std::array<double, D>& p) const { return p[D - 1] < 0.0 && in_opening(p); }
   /// Material below this height has left the silo and is removed.

@@ -214,6 +214,8 @@ class Simulation {
   std::int64_t rebalance_count() const { return rebalances_; }
   /// Particles created by splits so far (rings split in two, refinement's daughters; all ranks).
   std::int64_t split_count() const { return split_count_; }
+  /// Refined walls this run dropped at construction as beyond every material particle's reach.
+  std::int64_t dropped_wall_count() const { return dropped_walls_; }
   /// The refinement zones (inactive in a uniform run).
   const RefinementZones<D>& refinement() const { return zones_; }
   /// Hold the particle count fixed (no refinement splits) while frozen: dynamic relaxation keys
@@ -305,6 +307,10 @@ class Simulation {
   /// Refinement: split every owned particle coarser than its zone asks into 2^D daughters
   /// (particles/refinement.hpp), until none is. Mass and momentum are kept exactly.
   void refine_particles();
+  /// Drop the refined walls (the scene's, split at construction) that no material particle can
+  /// reach, by Scene::wall_depth: a wall split into a zone's spacing fills the coarse wall's
+  /// whole depth, several times what the zone's kernel reaches. Returns the number dropped.
+  std::int64_t drop_unreachable_walls();
   /// The global order of the split parents' ids: new ids follow it, on any number of ranks.
   std::vector<std::int64_t> all_parent_ids(const std::vector<std::int64_t>& mine) const;
   /// Refined runs: particle j's smoothing-length scale, from its reference position as every list
@@ -430,6 +436,7 @@ class Simulation {
   double removed_mass_ = 0.0;
   std::int64_t removed_count_ = 0;
   std::int64_t split_count_ = 0;
+  std::int64_t dropped_walls_ = 0;  // refined walls beyond every reach (drop_unreachable_walls)
   double material_steps_ = 0.0;
 };
 
