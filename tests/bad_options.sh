@@ -34,7 +34,6 @@ check -relax_wall_slip -relax -relax_wall_slip 3
 check -viscosity_hourglass -viscosity_hourglass -0.1
 check -viscosity_hourglass_elastic -viscosity_hourglass_elastic
 check -kernel_force_correction -kernel_force_correction -kernel_gradient_correction false
-check -kernel_force_correction -refine_radii 0.05 -refine_centre 0.1,0.05 -time_multirate -kernel_force_correction
 # Refinement zones: radii that do not nest, malformed lists, a centre where none is known.
 check -refine_radii -refine_radii 0.05,0.1 -refine_centre 0.1,0.05
 check -refine_radii -refine_radii 0.1,abc -refine_centre 0.1,0.05
@@ -53,7 +52,7 @@ check -relax -scene_type chute -relax
 check -model -scene_type chute -scene_dim 3 -model quarter -particle_spacing 0.005
 check -refine_radii_outlet -refine_radii_outlet 1
 check -refine_band -refine_radii 0.05 -refine_centre 0.1,0.05 -refine_band -1
-check -time_multirate -refine_radii 0.05 -refine_centre 0.1,0.05 -time_multirate -viscosity_hourglass 0.2
+check -refine_drop_deep_walls -refine_radii 0.05 -refine_centre 0.1,0.05 -refine_drop_deep_walls maybe
 check -refine_radii -refine_radii 0.05,0.04,0.03,0.02,0.01 -refine_centre 0.1,0.05
 check -relax_wall_slip -relax -relax_wall_slip 0.25 -wall_condition free_slip
 # An options file naming another that cannot be read: one line naming both, not PETSc's trace.

@@ -265,10 +265,16 @@ namespace {
 /// The small column collapsing into refinement zones: `n` steps, a checkpoint, `n` more after a
 /// restart on the world, against 2n straight steps on one rank; particles split before the
 /// checkpoint (and go on splitting after it).
-void check_refined_restart(bool multirate, int n, double pair_skin = 0.0) {
+void check_refined_restart(bool multirate, int n, double pair_skin = 0.0, bool kept_fields = false) {
   TempDir dir;
   Settings s = test::small_column(2);
   s.neighbour_pair_skin = pair_skin;
+  if (kept_fields) {
+    s.force_correction = true;
+    s.viscosity_hourglass = 0.2;
+    s.gravity = 500.0;  // a fast collapse with a thin skin: rebuilds within the cycles
+    s.neighbour_skin = 0.02;
+  }
   s.refine.radii = {0.06, 0.03};
   s.refine.centre = {0.12, 0.0};
   s.time_multirate = multirate;
@@ -295,6 +301,12 @@ TEST(Checkpoint, RestartWithRefinementMatchesOneRankRun) { check_refined_restart
 // the splits due at the next cycle's start as the uninterrupted run does.
 TEST(Checkpoint, RestartWithMultirateMatchesOneRankRun) { check_refined_restart(true, 25); }
 TEST(Checkpoint, RestartWithMultirateAndPairListsMatchesOneRankRun) { check_refined_restart(true, 25, 0.002); }
+// With the force correction and hourglass control the inactive particles' corrections and strain
+// rates travel with them through a cycle; a checkpoint, between cycles, need not hold them (the
+// next cycle's first sub-step sets them all).
+TEST(Checkpoint, RestartWithMultirateForceCorrectionAndHourglassMatchesOneRankRun) {
+  check_refined_restart(true, 25, 0.0, true);
+}
 
 TEST(Checkpoint, WrittenOnTwoRanksRestartsOnOtherRankCounts) {
   if (size_of(MPI_COMM_WORLD) < 2) GTEST_SKIP() << "needs 2 or more ranks";

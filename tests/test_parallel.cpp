@@ -188,6 +188,23 @@ TEST(Parallel, ForceCorrectionBitIdenticalAcrossRankCounts3D) {
   check_rank_invariance<ThreeD, WendlandC2<3>>(chute, 60);
 }
 
+// Multi-rate cycles with the force correction and hourglass control: the force pass reads the
+// corrections and strain rates of the particles not active at a sub-step, which travel with them
+// (ParticleSet::carried) through the cycle's rebuilds and migrations, on any number of ranks.
+TEST(Parallel, MultirateWithForceCorrectionAndHourglassBitIdenticalAcrossRankCounts2D) {
+  Settings refined = test::small_column(2);
+  refined.refine.radii = {0.06, 0.03};
+  refined.refine.centre = {0.12, 0.0};
+  refined.time_multirate = true;
+  refined.force_correction = true;
+  refined.viscosity_hourglass = 0.2;
+  // A fast collapse (50 g) with a thin skin: rebuilds within the cycles, particles changing
+  // cells and ranks at them.
+  refined.gravity = 500.0;
+  refined.neighbour_skin = 0.02;
+  check_rank_invariance<PlaneStrain, WendlandC2<2>>(refined, 100);
+}
+
 TEST(Parallel, ChuteFlowBitIdenticalAcrossRankCounts3D) {
   Settings s = test::bagnold_chute(3, 0.005);
   s.chute.length = 0.08;

@@ -232,10 +232,12 @@ struct RestStats {
 /// The frictionless column at rest of test_column_rest.cpp with a refined zone (half the
 /// spacing) in its middle, damped to equilibrium.
 template <class Geo, class Kernel>
-RestStats refined_column_at_rest(double spacing, double t_end, double zone_radius, bool multirate = false) {
+RestStats refined_column_at_rest(double spacing, double t_end, double zone_radius, bool multirate = false,
+                                 bool force_correction = false) {
   constexpr int D = Geo::dim;
   Settings s = test::confined_column(D, spacing);
   s.time_multirate = multirate;
+  s.force_correction = force_correction;
   s.damping = 250.0;
   s.refine.radii = {zone_radius};
   s.refine.centre = D == 2 ? std::vector<double>{0.1, 0.25} : std::vector<double>{0.1, 0.1, 0.25};
@@ -273,9 +275,9 @@ RestStats refined_column_at_rest(double spacing, double t_end, double zone_radiu
   out.max_speed = sim.diagnostics().max_speed;
   out.limit_speed = 1e-3 * std::sqrt(g * H);
   out.bed = rho0 * s.column.length * H * (D == 3 ? s.column.width : 1.0);
-  std::printf("refined column at rest (%s%s): %d coarse and %d fine interior particles; |sigma_v/(rho g depth) - 1|: "
+  std::printf("refined column at rest (%s%s%s): %d coarse and %d fine interior particles; |sigma_v/(rho g depth) - 1|: "
               "median %.4f, 90%% %.4f, worst %.4f, worst layer mean %.4f; max speed %.3g m/s (limit %.3g)\n",
-              Geo::name, multirate ? ", multi-rate" : "", out.coarse, out.fine, out.median, out.p90, out.worst, out.worst_layer, out.max_speed,
+              Geo::name, multirate ? ", multi-rate" : "", force_correction ? ", force correction" : "", out.coarse, out.fine, out.median, out.p90, out.worst, out.worst_layer, out.max_speed,
               out.limit_speed);
   return out;
 }
@@ -357,6 +359,18 @@ TEST(Multirate, ColumnAtRestAcrossZoneInterfacesPlaneStrain) {
   check_no_flow_and_mass(multi);
   EXPECT_LT(multi.median, 0.05) << "the bulk of the column carries its weight";
   // The interface's error is the refinement's (known issue above), not made worse by the rates.
+  EXPECT_LT(multi.p90, single.p90 + 0.02);
+  EXPECT_LT(multi.worst, single.worst + 0.05);
+}
+
+// The force correction with multi-rate steps: a particle not active at a sub-step lends its
+// neighbours the correction of its last update (carried with it through the cycle), and the
+// column carries its weight as at one rate.
+TEST(Multirate, ColumnAtRestWithForceCorrectionAsAtOneRate) {
+  const RestStats single = refined_column_at_rest<PlaneStrain, WendlandC2<2>>(0.01, 0.3, 0.07, false, true);
+  const RestStats multi = refined_column_at_rest<PlaneStrain, WendlandC2<2>>(0.01, 0.3, 0.07, true, true);
+  check_no_flow_and_mass(multi);
+  EXPECT_LT(multi.median, single.median + 0.005);
   EXPECT_LT(multi.p90, single.p90 + 0.02);
   EXPECT_LT(multi.worst, single.worst + 0.05);
 }

@@ -557,14 +557,8 @@ void validate(const Settings& s) {
   if (!(s.viscosity_beta >= 0.0)) bad("-viscosity_beta", fmt(s.viscosity_beta) + " must be >= 0");
   if (!(s.viscosity_hourglass >= 0.0 && s.viscosity_hourglass <= 10.0))
     bad("-viscosity_hourglass", fmt(s.viscosity_hourglass) + " is outside [0, 10]");
-  if (s.time_multirate && s.viscosity_hourglass > 0.0)
-    bad("-time_multirate", "cannot be combined with -viscosity_hourglass (it reads every particle's strain rate of "
-                           "the same step)");
   if (s.force_correction && !s.gradient_correction)
     bad("-kernel_force_correction", "needs -kernel_gradient_correction (the correction is the velocity gradient's)");
-  if (s.force_correction && s.time_multirate)
-    bad("-kernel_force_correction", "cannot be combined with -time_multirate (it reads every particle's correction "
-                                    "of the same step)");
   if (s.viscosity_hourglass_elastic && s.viscosity_hourglass == 0.0)
     bad("-viscosity_hourglass_elastic", "needs -viscosity_hourglass > 0 (hourglass control is off)");
   if (s.artificial_stress_exponent < 1 || s.artificial_stress_exponent > 8)

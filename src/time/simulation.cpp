@@ -124,6 +124,10 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   // partition, so the ranks share the refined particles.
   refine_particles();
   drop_unreachable_walls();
+  // Multi-rate cycles: the arrays the force pass reads of every particle travel with the
+  // particles between sub-steps (swap_kept_fields), so a rebuild within a cycle keeps them.
+  if (settings_.time_multirate && zones_.active())
+    ps_.carried.assign(stress_update_.kept_fields().size(), std::vector<double>(ps_.size(), 0.0));
   if (settings_.pair_skin() <= 0.0) ps_.drop_pair_positions();
   ps_.shrink_to_fit();
   trim_heap();
@@ -201,7 +205,27 @@ void Simulation<Geo, Kernel>::step() {
 }
 
 template <class Geo, class Kernel>
+void Simulation<Geo, Kernel>::swap_kept_fields() {
+  const auto kept = stress_update_.kept_fields();
+  for (std::size_t k = 0; k < kept.size() && k < ps_.carried.size(); ++k) {
+    kept[k]->swap(ps_.carried[k]);
+    kept[k]->resize(ps_.size());  // a fresh set's (none yet) sized to the particles
+  }
+}
+
+template <class Geo, class Kernel>
 double Simulation<Geo, Kernel>::sub_step(const ActiveSet& steps, bool first) {
+  // A multi-rate sub-step takes the kept arrays from the particles and gives them back after.
+  struct KeptFields {
+    Simulation& sim;
+    bool on;
+    KeptFields(Simulation& s, bool multirate) : sim(s), on(multirate && !s.ps_.carried.empty()) {
+      if (on) sim.swap_kept_fields();
+    }
+    ~KeptFields() {
+      if (on) sim.swap_kept_fields();
+    }
+  } kept(*this, steps.bin != nullptr);
   const auto& ev = log_events();
   const NeighbourList& pairs = pair_lists();
   {

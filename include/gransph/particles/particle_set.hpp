@@ -33,6 +33,12 @@ struct ParticleSet {
   std::vector<std::uint8_t> level;       // refinement level: spacing dx 2^-level, smoothing length h 2^-level
   std::vector<std::uint8_t> time_bin;    // multi-rate steps: the particle's time bin (time_bins.hpp), else 0
 
+  /// Per-particle arrays a stage keeps across the sub-steps of a multi-rate cycle (the stress
+  /// update's strain rates and corrections, for the particles not active at a sub-step): carried
+  /// through every reordering, migration and ghost exchange with the other fields, but not
+  /// checkpointed (a cycle's first sub-step sets them all afresh). Empty in other runs.
+  std::vector<std::vector<double>> carried;
+
   /// Whether x_pair is kept: only runs with pair lists read it (Settings::pair_skin()), so the
   /// others drop it (drop_pair_positions) and every visitor below passes it by. A checkpoint
   /// stores x in its place (for_each_stored_field), so every checkpoint has the one layout.
@@ -42,18 +48,20 @@ struct ParticleSet {
   std::size_t n_ghost() const { return size() - n_owned; }
   bool is_wall(std::size_t i) const { return kind[i] == Kind::Wall; }
 
-  /// Visit every per-particle array (the complete state: what migration, ghost exchange,
-  /// reordering and checkpoints must carry).
+  /// Visit every per-particle array (the complete state: what migration, ghost exchange and
+  /// reordering must carry; checkpoints store all but the carried arrays).
   template <class F>
   void for_each_field(F&& f) {
     for_each_member([&](auto member) {
       if (!pair_positions && is_pair_positions(member)) return;
       visit_arrays(this->*member, f);
     });
+    for (auto& c : carried) f(c);
   }
 
   /// Every array of the full layout, in for_each_field's order with x_pair included; x stands
-  /// for x_pair where it was dropped (what a compaction would take it to be).
+  /// for x_pair where it was dropped (what a compaction would take it to be). Not the carried
+  /// arrays.
   template <class F>
   void for_each_stored_field(F&& f) const {
     for_each_member([&](auto member) {
@@ -87,6 +95,9 @@ struct ParticleSet {
         for (std::size_t c = 0; c < mine.size(); ++c) mine[c].push_back(theirs[c][j]);
       }
     });
+    // A set without them (one held apart, a checkpoint's) gives zeros: a cycle's start sets them.
+    for (std::size_t c = 0; c < carried.size(); ++c)
+      carried[c].push_back(c < other.carried.size() ? other.carried[c][j] : 0.0);
   }
 
  private:

@@ -45,11 +45,15 @@ class StressUpdate {
     const bool defer_density = density_.summation() || Geo::axisymmetric;
     if (defer_density) next_rho_.resize(ps.n_owned);
     if constexpr (Geo::axisymmetric) rates_.hoop.resize(ps.n_owned);
-    if (keep_strain_rate_ && part.first) {
+    // Set afresh at every step, and in a multi-rate cycle at its first sub-step, where every
+    // particle is active; later sub-steps keep the inactive particles' values of their last
+    // update (the caller carries them across the cycle: kept_fields).
+    const bool afresh = part.first && (steps.bin == nullptr || steps.lowest == 0);
+    if (keep_strain_rate_ && afresh) {
       for (auto& c : strain_rate_) c.assign(ps.size(), 0.0);  // walls keep 0; ghosts filled by the caller
       hourglass_weight_.assign(ps.size(), elastic_only_ ? 0.0 : 1.0);
     }
-    if (keep_correction_ && part.first)  // walls keep the identity; ghosts filled by the caller
+    if (keep_correction_ && afresh)  // walls keep the identity; ghosts filled by the caller
       for (int a = 0, k = 0; a < D; ++a)
         for (int b = a; b < D; ++b, ++k) correction_[k].assign(ps.size(), a == b ? 1.0 : 0.0);
     std::size_t visited = 0;
@@ -79,6 +83,7 @@ class StressUpdate {
       (defer_density ? next_rho_[i] : ps.rho[i]) = rho;
       if (density_.loose(rho)) {
         for (int c = 0; c < 6; ++c) ps.s[c][i] = 0.0;
+        if (keep_strain_rate_ && elastic_only_) hourglass_weight_[i] = 0.0;
         return;
       }
       double s[6];
@@ -114,6 +119,20 @@ class StressUpdate {
   /// -viscosity_hourglass_elastic 0 where the last update was plastic or the material loose).
   std::vector<double>& hourglass_weight() { return hourglass_weight_; }
   const std::vector<double>& hourglass_weight() const { return hourglass_weight_; }
+
+  /// The per-particle arrays the force pass reads of every particle (strain rates, hourglass
+  /// weights, corrections; empty without hourglass control or the force correction): in a
+  /// multi-rate cycle the caller keeps them with the particles between sub-steps.
+  std::vector<std::vector<double>*> kept_fields() {
+    std::vector<std::vector<double>*> out;
+    if (keep_strain_rate_) {
+      for (auto& c : strain_rate_) out.push_back(&c);
+      out.push_back(&hourglass_weight_);
+    }
+    if (keep_correction_)
+      for (auto& c : correction_) out.push_back(&c);
+    return out;
+  }
 
   /// Axisymmetric: the discrete hoop factor of each owned particle from the last run (see
   /// Rates::hoop); the momentum equation's hoop force uses it.

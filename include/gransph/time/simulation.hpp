@@ -311,6 +311,9 @@ class Simulation {
   /// reach, by Scene::wall_depth: a wall split into a zone's spacing fills the coarse wall's
   /// whole depth, several times what the zone's kernel reaches. Returns the number dropped.
   std::int64_t drop_unreachable_walls();
+  /// Exchange the stress update's kept arrays (StressUpdate::kept_fields) with the particles'
+  /// carried ones: into the stage for a multi-rate sub-step, back to the particles after it.
+  void swap_kept_fields();
   /// The global order of the split parents' ids: new ids follow it, on any number of ranks.
   std::vector<std::int64_t> all_parent_ids(const std::vector<std::int64_t>& mine) const;
   /// Refined runs: particle j's smoothing-length scale, from its reference position as every list
