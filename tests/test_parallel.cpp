@@ -82,33 +82,39 @@ TEST(Parallel, ColumnCollapseBitIdenticalAcrossRankCounts3D) {
   check_rank_invariance<ThreeD, WendlandC2<3>>(s, 60);
 }
 
-// Refinement: the collapsing column's toe runs into a refined zone, so particles split while
-// they flow (the split's new ids and the per-pair smoothing lengths, on any number of ranks).
-TEST(Parallel, RefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
+namespace {
+
+/// The small plane-strain column collapsing into two refinement zones about its toe, at one
+/// rate or with multi-rate steps.
+Settings refined_collapse(bool multirate) {
   Settings s = test::small_column(2);
   s.refine.radii = {0.06, 0.03};
   s.refine.centre = {0.12, 0.0};
+  s.time_multirate = multirate;
+  return s;
+}
+
+}  // namespace
+
+// Refinement: the collapsing column's toe runs into a refined zone, so particles split while
+// they flow (the split's new ids and the per-pair smoothing lengths, on any number of ranks).
+TEST(Parallel, RefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
+  Settings s = refined_collapse(false);
   check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 200);
 }
 
 // Multi-rate steps: the same collapse with each level at its own step (time bins from the
 // lists, splits at the cycles' starts, rebuilds within cycles).
 TEST(Parallel, MultirateRefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
-  Settings s = test::small_column(2);
-  s.refine.radii = {0.06, 0.03};
-  s.refine.centre = {0.12, 0.0};
-  s.time_multirate = true;
+  Settings s = refined_collapse(true);
   check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 50);
 }
 
 // The zones with list skins of their own (-refine_neighbour_skin): the reaches and each
 // particle's own rebuild threshold come from global data only.
 TEST(Parallel, ZoneSkinsRefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
-  Settings s = test::small_column(2);
-  s.refine.radii = {0.06, 0.03};
-  s.refine.centre = {0.12, 0.0};
+  Settings s = refined_collapse(true);
   s.refine.neighbour_skin = {0.3, 1.0};
-  s.time_multirate = true;
   check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 50);
 }
 
@@ -149,10 +155,7 @@ TEST(Parallel, PairListsBitIdenticalAcrossRankCounts) {
   column.wall_friction = 0.4;
   column.neighbour_pair_skin = 0.002;
   check_rank_invariance<ThreeD, WendlandC2<3>>(column, 60);
-  Settings refined = test::small_column(2);
-  refined.refine.radii = {0.06, 0.03};
-  refined.refine.centre = {0.12, 0.0};
-  refined.time_multirate = true;
+  Settings refined = refined_collapse(true);
   refined.neighbour_pair_skin = 0.002;
   check_rank_invariance<PlaneStrain, WendlandC2<2>>(refined, 50);
   Settings chute = test::bagnold_chute(3, 0.005);
@@ -192,10 +195,7 @@ TEST(Parallel, ForceCorrectionBitIdenticalAcrossRankCounts3D) {
 // corrections and strain rates of the particles not active at a sub-step, which travel with them
 // (ParticleSet::carried) through the cycle's rebuilds and migrations, on any number of ranks.
 TEST(Parallel, MultirateWithForceCorrectionAndHourglassBitIdenticalAcrossRankCounts2D) {
-  Settings refined = test::small_column(2);
-  refined.refine.radii = {0.06, 0.03};
-  refined.refine.centre = {0.12, 0.0};
-  refined.time_multirate = true;
+  Settings refined = refined_collapse(true);
   refined.force_correction = true;
   refined.viscosity_hourglass = 0.2;
   // A fast collapse (50 g) with a thin skin: rebuilds within the cycles, particles changing
@@ -329,10 +329,7 @@ TEST(Parallel, HaloOfPartitionSubCellsHoldsEveryParticleThatCanPairExactlyOnce) 
 // The partition does not enter the results: with sub-cells the refined, multi-rate collapse
 // is the same bits on any number of ranks.
 TEST(Parallel, PartitionSubCellsRefinedColumnCollapseBitIdenticalAcrossRankCounts2D) {
-  Settings s = test::small_column(2);
-  s.refine.radii = {0.06, 0.03};
-  s.refine.centre = {0.12, 0.0};
-  s.time_multirate = true;
+  Settings s = refined_collapse(true);
   s.decomp_subcells = true;
   check_rank_invariance<PlaneStrain, WendlandC2<2>>(s, 50);
 }
