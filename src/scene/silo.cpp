@@ -65,15 +65,20 @@ double SiloGeometry<D>::distance(const std::array<double, D>& p) const {
 }
 
 template <int D>
-bool SiloGeometry<D>::in_outlet(const std::array<double, D>& p) const {
-  if (p[D - 1] >= 0.0) return false;
+double SiloGeometry<D>::outlet_footprint_distance(const std::array<double, D>& p) const {
   const double x = p[0] - s_.outlet_offset;
+  const double ex = std::abs(x) - outlet_half_;
   if constexpr (D == 3) {
-    if (s_.outlet == OutletShape::Circle) return std::hypot(x, p[1]) < outlet_half_;
-    if (s_.outlet == OutletShape::Rectangle) return std::abs(x) < outlet_half_ && std::abs(p[1]) < 0.5 * s_.outlet_length;
-    return std::abs(x) < outlet_half_ && std::abs(p[1]) < half_depth_;
+    if (s_.outlet == OutletShape::Circle) return std::hypot(x, p[1]) - outlet_half_;
+    const double half_y = s_.outlet == OutletShape::Rectangle ? 0.5 * s_.outlet_length : half_depth_;
+    return std::max(ex, std::abs(p[1]) - half_y);
   }
-  return std::abs(x) < outlet_half_;
+  return ex;
+}
+
+template <int D>
+bool SiloGeometry<D>::in_outlet(const std::array<double, D>& p) const {
+  return p[D - 1] < 0.0 && outlet_footprint_distance(p) < 0.0;
 }
 
 template <int D>
@@ -83,13 +88,7 @@ double SiloGeometry<D>::reach_depth(const std::array<double, D>& p) const {
   // The open column below the outlet, an intersection of convex sets: the largest of the
   // distances to each is a lower bound of the distance to it.
   const double x = p[0] - s_.outlet_offset;
-  double e = std::max(p[D - 1], std::abs(x) - outlet_half_);
-  if constexpr (D == 3) {
-    if (s_.outlet == OutletShape::Circle)
-      e = std::max(e, std::hypot(x, p[1]) - outlet_half_);
-    else
-      e = std::max(e, std::abs(p[1]) - (s_.outlet == OutletShape::Rectangle ? 0.5 * s_.outlet_length : half_depth_));
-  }
+  double e = std::max(p[D - 1], outlet_footprint_distance(p));
   if (s_.valve_opening > 0.0) e = std::max(e, outlet_half_ - s_.valve_opening - x);
   return std::min(d, e);
 }

@@ -126,8 +126,10 @@ Simulation<Geo, Kernel>::Simulation(const Settings& settings, Scene<D> scene, MP
   drop_unreachable_walls();
   // Multi-rate cycles: the arrays the force pass reads of every particle travel with the
   // particles between sub-steps (swap_kept_fields), so a rebuild within a cycle keeps them.
-  if (settings_.time_multirate && zones_.active())
-    ps_.carried.assign(stress_update_.kept_fields().size(), std::vector<double>(ps_.size(), 0.0));
+  if (settings_.time_multirate && zones_.active()) {
+    kept_fields_ = stress_update_.kept_fields();
+    ps_.carried.assign(kept_fields_.size(), std::vector<double>(ps_.size(), 0.0));
+  }
   if (settings_.pair_skin() <= 0.0) ps_.drop_pair_positions();
   ps_.shrink_to_fit();
   trim_heap();
@@ -206,11 +208,9 @@ void Simulation<Geo, Kernel>::step() {
 
 template <class Geo, class Kernel>
 void Simulation<Geo, Kernel>::swap_kept_fields() {
-  const auto kept = stress_update_.kept_fields();
-  for (std::size_t k = 0; k < kept.size() && k < ps_.carried.size(); ++k) {
-    kept[k]->swap(ps_.carried[k]);
-    kept[k]->resize(ps_.size());  // a fresh set's (none yet) sized to the particles
-  }
+  // The carried arrays follow every reordering, migration and ghost exchange, so both sides
+  // of the swap are sized to the particles held.
+  for (std::size_t k = 0; k < kept_fields_.size(); ++k) kept_fields_[k]->swap(ps_.carried[k]);
 }
 
 template <class Geo, class Kernel>

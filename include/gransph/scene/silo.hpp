@@ -26,6 +26,9 @@ class SiloGeometry {
   /// Farther outside the container than its wall shell is thick: where material can only
   /// have come through the outlet.
   bool beyond_walls(const std::array<double, D>& p) const { return distance(p) > wall_depth_; }
+  /// Horizontal signed distance to the outlet's footprint (< 0 over it; a lower bound of the
+  /// distance where the footprint is a rectangle, exact for a circle).
+  double outlet_footprint_distance(const std::array<double, D>& p) const;
   /// Below the outlet level and over the outlet footprint.
   bool in_outlet(const std::array<double, D>& p) const;
   /// Over the part of the outlet the slide valve leaves open.

@@ -396,6 +396,9 @@ class Simulation {
   // sign rules (MirrorGhosts::refresh_symmetric_tensor).
   std::vector<std::vector<double>*> stress_halo_fields_, stress_image_fields_;
   std::vector<SymmetricField<D>*> stress_image_tensors_;
+  // Multi-rate runs with hourglass control or the force correction: the stress update's arrays
+  // the particles carry between sub-steps (StressUpdate::kept_fields, set once).
+  std::vector<std::vector<double>*> kept_fields_;
   bool lists_valid_ = false, keep_reference_ = false;
   long rebuilds_ = 0;
   long bins_at_rebuild_ = -1;  // the rebuild (and levels) the time bins were assigned for (assign_time_bins)
