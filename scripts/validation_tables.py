@@ -51,6 +51,8 @@ TABLES = {
     "edinburgh-3d-cost": (["edinburgh_3d_cost.py"], ["edinburgh_3d_cost"], "silo.md", 15),
     "edinburgh-3d-flow": (["edinburgh_3d_flow.py"], ["edinburgh_3d_flow", "edinburgh_packing"], "silo.md", 200),
     "zones-by-model": (["zones_by_model.py"], ["zones_by_model"], "silo.md", 70),
+    "refine-band": (["refine_band_study.py"], ["refine_band_study"], "adaptive.md", 55),
+    "edinburgh-valve-flow": (["edinburgh_valve_flow.py"], ["edinburgh_valve_flow"], "silo.md", 35),
     # Against a baseline binary: build the commit to compare with into build-baseline/ first.
     "bench-now": (["bench.py", "--doc", "doc/performance.md", "--marker", "bench_now"], ["bench_now"],
                   "performance.md", 1),

@@ -233,9 +233,10 @@ struct RestStats {
 /// spacing) in its middle, damped to equilibrium.
 template <class Geo, class Kernel>
 RestStats refined_column_at_rest(double spacing, double t_end, double zone_radius, bool multirate = false,
-                                 bool force_correction = false) {
+                                 bool force_correction = false, double band = -1.0) {
   constexpr int D = Geo::dim;
   Settings s = test::confined_column(D, spacing);
+  if (band >= 0.0) s.refine.band = band;
   s.time_multirate = multirate;
   s.force_correction = force_correction;
   s.damping = 250.0;
@@ -275,9 +276,9 @@ RestStats refined_column_at_rest(double spacing, double t_end, double zone_radiu
   out.max_speed = sim.diagnostics().max_speed;
   out.limit_speed = 1e-3 * std::sqrt(g * H);
   out.bed = rho0 * s.column.length * H * (D == 3 ? s.column.width : 1.0);
-  std::printf("refined column at rest (%s%s%s): %d coarse and %d fine interior particles; |sigma_v/(rho g depth) - 1|: "
+  std::printf("refined column at rest (%s%s%s, band %g): %d coarse and %d fine interior particles; |sigma_v/(rho g depth) - 1|: "
               "median %.4f, 90%% %.4f, worst %.4f, worst layer mean %.4f; max speed %.3g m/s (limit %.3g)\n",
-              Geo::name, multirate ? ", multi-rate" : "", force_correction ? ", force correction" : "", out.coarse, out.fine, out.median, out.p90, out.worst, out.worst_layer, out.max_speed,
+              Geo::name, multirate ? ", multi-rate" : "", force_correction ? ", force correction" : "", s.refine.band, out.coarse, out.fine, out.median, out.p90, out.worst, out.worst_layer, out.max_speed,
               out.limit_speed);
   return out;
 }
@@ -307,6 +308,29 @@ TEST(RefinementKnownIssue, StressAtRestDepartsFromTheWeightNextToAZoneEdge) {
   EXPECT_LT(r.worst, 0.35);
   EXPECT_LT(r.p90, 0.15);
   EXPECT_LT(r.worst_layer, 0.3);
+}
+
+// The easing band (-refine_band, in supports of the coarser level) against the error at rest
+// next to a zone's edge: the wider the band, the smaller the largest error, from the step in h
+// (band 0) up to the default 2. A narrower band makes fewer neighbours (doc/adaptive.md, "How
+// wide a band"); this pins what it costs at rest.
+template <class Geo, class Kernel>
+void check_band_eases_the_edge_stress(double spacing, double t_end, double zone_radius, std::vector<double> bands) {
+  double wider_is_below = 1e9;
+  for (double band : bands) {
+    const RestStats r = refined_column_at_rest<Geo, Kernel>(spacing, t_end, zone_radius, false, false, band);
+    check_no_flow_and_mass(r);
+    EXPECT_LT(r.worst, wider_is_below) << "band " << band << ": not better than the narrower band before it";
+    wider_is_below = r.worst;
+  }
+}
+
+TEST(Refinement, AWiderBandEasesTheEdgeStressAtRestPlaneStrain) {
+  check_band_eases_the_edge_stress<PlaneStrain, WendlandC2<2>>(0.01, 0.3, 0.07, {0.0, 0.5, 1.0, 2.0});
+}
+// The same in 3D (46 s): run by scripts/refine_band_study.py, not by ctest.
+TEST(Refinement, DISABLED_AWiderBandEasesTheEdgeStressAtRest3D) {
+  check_band_eases_the_edge_stress<ThreeD, WendlandC2<3>>(0.025, 0.25, 0.08, {0.0, 0.5, 1.0, 2.0});
 }
 
 // The same defect in 3D, where the small column (2.5 cm, a zone of 8 cm radius) is nearly all
