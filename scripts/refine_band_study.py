@@ -50,8 +50,13 @@ REST_LINE = re.compile(r"refined column at rest \((plane strain|3D), band ([0-9.
                        r"median ([0-9.]+), 90% ([0-9.]+), worst ([0-9.]+), worst layer mean ([0-9.]+); max speed ([0-9.e+-]+)")
 
 
-def input_args(name, out, extra):
-    return ["-options_file", os.path.join(ROOT, "inputs", name + ".opts"), "-output_dir", out] + QUIET + extra
+def band_run(a, env, name, tag, band, extra, time_end):
+    """Runs inputs/NAME.opts with -refine_band `band` and `extra` into --work/TAG (or reuses it):
+    (its folder, its summary)."""
+    out = os.path.join(a.work, tag)
+    args = ["-options_file", os.path.join(ROOT, "inputs", name + ".opts"), "-output_dir", out] + QUIET + extra
+    run_unless_reused(a, env, out, args + ["-refine_band", repr(band)], time_end)
+    return out, run_output.summary(out)
 
 
 def rest_rows(a):
@@ -75,10 +80,7 @@ def cost_rows(a, env):
     for label, name, cycles in COST_RUNS:
         base = None
         for band in BANDS:
-            out = os.path.join(a.work, "cost-%s-band%g" % (name, band))
-            args = input_args(name, out, ["-time_max_steps", str(cycles), "-refine_band", repr(band)])
-            run_unless_reused(a, env, out, args, 0.0)
-            s = run_output.summary(out)
+            _, s = band_run(a, env, name, "cost-%s-band%g" % (name, band), band, ["-time_max_steps", str(cycles)], 0.0)
             wall = float(s["wall_seconds"])
             base = base or wall
             rows.append("| %s | %g | %.1f s | %.2f | %.0f |" % (label, band, wall, wall / base, float(s["mean_neighbours"])))
@@ -93,11 +95,8 @@ def axi_rows(a, env):
     for band in BANDS:
         ws, walls, neigh = [], [], []
         for dx in AXI_SPACINGS:
-            out = os.path.join(a.work, "axi-band%g-%g" % (band, dx))
-            args = input_args("edinburgh-axi", out, ["-particle_spacing", repr(dx), "-time_end", repr(AXI_END),
-                                                     "-refine_band", repr(band)])
-            run_unless_reused(a, env, out, args, AXI_END)
-            s = run_output.summary(out)
+            out, s = band_run(a, env, "edinburgh-axi", "axi-band%g-%g" % (band, dx), band,
+                              ["-particle_spacing", repr(dx), "-time_end", repr(AXI_END)], AXI_END)
             ws.append(run_output.discharge_rate(out, *AXI_WINDOW))
             walls.append(float(s["wall_seconds"]))
             neigh.append(float(s["mean_neighbours"]))
@@ -116,10 +115,8 @@ def quarter_rows(a, env):
             "wall per simulated second | mean neighbours |" % QUARTER_WINDOW, "|---|---|---|---|---|---|---|---|"]
     base = None
     for band in QUARTER_BANDS:
-        out = os.path.join(a.work, "quarter-band%g" % band)
-        args = input_args("edinburgh-3d", out, ["-time_end", repr(QUARTER_END), "-refine_band", repr(band)])
-        run_unless_reused(a, env, out, args, QUARTER_END)
-        s = run_output.summary(out)
+        out, s = band_run(a, env, "edinburgh-3d", "quarter-band%g" % band, band, ["-time_end", repr(QUARTER_END)],
+                          QUARTER_END)
         w = run_output.discharge_rate(out, *QUARTER_WINDOW)
         wall = float(s["wall_seconds"])
         base = base or w
