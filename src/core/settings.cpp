@@ -308,7 +308,8 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
           "outlet's centre (m)", z.centre, 3);
   r.real("-refine_band",
          "Refinement: the smoothing length eases from one level's to the next over this many kernel supports of "
-         "the coarser level inside each zone's edge, 0 = a step (-)",
+         "the coarser level inside each zone's edge, 0 = a step; narrower is cheaper and W depends on it "
+         "(doc/adaptive.md, 'How wide a band') (-)",
          z.band);
   r.reals("-refine_neighbour_skin",
           "Refinement: the neighbour-list skin of each zone's particles, outermost first, as a fraction of their "
