@@ -62,10 +62,13 @@ def main():
         per_second, " | ".join("%.1f kg/s (%.2f × Beverloo)" % (w, w / bev) for w in rates),
         float(s["discharged_mass_kg"]), 2 * per_second * REAL_TEST_S / 3600))
     extra = (" With `%s`." % a.options) if a.options else ""
+    test_mean = float(s["initial_mass_kg"]) / REAL_TEST_S
     table = ("Beverloo on the open segment's hydraulic diameter: %.1f kg/s (the whole silo's, as the half "
-             "model reports its discharge). From the input as it is%s, on 2 ranks, to t = %.2f s (the valve opens at "
-             "0.3 s); the wall per simulated second is over the whole run, settling included.\n\n"
-             % (bev, extra, simulated)) + "\n".join(rows) + "\n"
+             "model reports its discharge); the test itself emptied the bed's %.0f t in about 1.5 h "
+             "(as the thesis reports the experiment), %.1f kg/s on average over the whole discharge, its slower end "
+             "included. From the input as it is%s, on 2 ranks, to t = %.2f s (the valve opens at 0.3 s); the "
+             "wall per simulated second is over the whole run, settling included.\n\n"
+             % (bev, float(s["initial_mass_kg"]) / 1000, test_mean, extra, simulated)) + "\n".join(rows) + "\n"
     print(table)
     write_tables(a.doc, "edinburgh_valve_flow", table)
 
