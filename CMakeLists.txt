@@ -42,12 +42,14 @@ endif()
 find_path(METIS_INCLUDE_DIR metis.h REQUIRED)
 find_library(METIS_LIBRARY metis REQUIRED)
 
-execute_process(COMMAND git describe --always --dirty
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GRANSPH_GIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GRANSPH_GIT)
-  set(GRANSPH_GIT "unknown")
-endif()
+# The commit a binary names (its log, -version, checkpoints) is read at every build, not at
+# configure time (cmake/git_describe.cmake).
+set(GRANSPH_GIT_SOURCE ${CMAKE_BINARY_DIR}/generated/git_describe.cpp)
+add_custom_target(gransph_git_describe ALL
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT=${GRANSPH_GIT_SOURCE}
+                          -P ${CMAKE_SOURCE_DIR}/cmake/git_describe.cmake
+                  BYPRODUCTS ${GRANSPH_GIT_SOURCE}
+                  VERBATIM)
 
 add_library(gransph_lib
   src/core/options.cpp
@@ -86,10 +88,12 @@ add_library(gransph_lib
   src/time/simulation_diagnostics.cpp
   src/app/run.cpp
   src/time/relaxation.cpp
+  ${GRANSPH_GIT_SOURCE}
 )
+add_dependencies(gransph_lib gransph_git_describe)
 target_include_directories(gransph_lib PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
                            $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> ${METIS_INCLUDE_DIR} ${HDF5_INCLUDE_DIRS})
-target_compile_definitions(gransph_lib PUBLIC GRANSPH_VERSION="${PROJECT_VERSION}" GRANSPH_GIT="${GRANSPH_GIT}")
+target_compile_definitions(gransph_lib PUBLIC GRANSPH_VERSION="${PROJECT_VERSION}")
 target_link_libraries(gransph_lib PUBLIC MPI::MPI_CXX Threads::Threads PkgConfig::PETSC ${METIS_LIBRARY} ${HDF5_C_LIBRARIES})
 set_target_properties(gransph_lib PROPERTIES OUTPUT_NAME gransph)
 

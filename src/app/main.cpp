@@ -6,6 +6,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/core/settings.hpp"
+#include "gransph/core/version.hpp"
 #include "gransph/physics/material.hpp"
 #include "gransph/physics/wall_conditions.hpp"
 #include "gransph/scene/model.hpp"
@@ -20,7 +21,7 @@ int main(int argc, char** argv) {
   // -version: this build, before PETSc (whose own -version prints PETSc's).
   for (int i = 1; i < argc; ++i)
     if (std::string(argv[i]) == "-version") {
-      std::printf("gransph %s (%s)\n", GRANSPH_VERSION, GRANSPH_GIT);
+      std::printf("gransph %s (%s)\n", GRANSPH_VERSION, gransph::git_describe());
       return 0;
     }
   if (!gransph::check_command_line(argc, argv)) return 2;

@@ -17,6 +17,7 @@
 
 #include "gransph/core/error.hpp"
 #include "gransph/core/log_events.hpp"
+#include "gransph/core/version.hpp"
 #include "gransph/io/output_dir.hpp"
 #include "gransph/io/checkpoint.hpp"
 #include "gransph/io/particle_output.hpp"
@@ -157,7 +158,7 @@ class RunDriver {
     PetscPrintf(comm_,
                 "gransph %s (%s): %s %s scene, %lld material + %lld wall particles, dx = %g m, "
                 "kernel %s with h = %g dx, %d rank(s)\n",
-                GRANSPH_VERSION, GRANSPH_GIT, Geo::name, s.scene.c_str(),
+                GRANSPH_VERSION, git_describe(), Geo::name, s.scene.c_str(),
                 static_cast<long long>(scene.n_material), static_cast<long long>(scene.n_wall),
                 s.spacing, to_string(s.kernel), s.h_ratio, size_);
     PetscPrintf(comm_, "  material: rho0 = %g kg/m^3, G = %g Pa, nu = %g, K = %g Pa, wave speed %g m/s; %s\n",

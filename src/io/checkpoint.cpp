@@ -20,6 +20,7 @@
 
 #include "checkpoint_h5.hpp"
 #include "gransph/core/error.hpp"
+#include "gransph/core/version.hpp"
 #include "gransph/io/output_dir.hpp"
 
 namespace gransph {
@@ -133,7 +134,7 @@ void write_checkpoint(const std::string& path, const Settings& s, const Scene<D>
     attr("format", std::string(checkpoint_format_tag));
     attr("format_version", checkpoint_format_version);
     attr("code_version", std::string(GRANSPH_VERSION));
-    attr("code_git", std::string(GRANSPH_GIT));
+    attr("code_git", std::string(git_describe()));
     attr("options", options);
     std::string shaping;
     for (const auto& [name, value] : scene_shaping_options(s)) shaping += name + " " + value + "\n";
