@@ -438,6 +438,48 @@ TEST(Multirate, CoarseParticlesStepLessOftenThanTheFine) {
 
 namespace {
 
+struct CycleRebuilds {
+  long total, within;
+};
+
+/// A column collapsing into two refined zones, in multi-rate cycles (4 sub-steps each).
+CycleRebuilds multirate_collapse_rebuilds(bool look_ahead, int cycles, double skin) {
+  Settings s = test::small_column(2);
+  s.refine.radii = {0.08, 0.05};
+  s.refine.centre = {0.1, 0.0};
+  s.refine.band = 0.5;
+  s.neighbour_skin = skin;
+  s.time_multirate = true;
+  s.multirate_look_ahead = look_ahead;
+  Simulation<PlaneStrain, WendlandC2<2>> sim(s, build_column<2>(s, 0), MPI_COMM_SELF);
+  for (int k = 0; k < cycles; ++k) sim.step();
+  return {sim.rebuild_count(), sim.rebuilds_within_cycles()};
+}
+
+}  // namespace
+
+// A rebuild within a multi-rate cycle leaves the splits of the particles that entered a finer
+// zone to the next cycle's start, which rebuilds again: the look-ahead (-time_multirate_look_ahead)
+// renews the lists at the cycle's start where a particle would leave its skin within the cycle,
+// so most rebuilds fall at cycle starts and the run rebuilds less often.
+TEST(Multirate, LookAheadRebuildsAtCycleStartsAndLessOften) {
+  const CycleRebuilds off = multirate_collapse_rebuilds(false, 600, 0.15), on = multirate_collapse_rebuilds(true, 600, 0.15);
+  std::printf("skin 0.15, 600 cycles: %ld rebuilds (%ld within cycles) without the look-ahead, %ld (%ld) with it\n",
+              off.total, off.within, on.total, on.within);
+  ASSERT_GT(off.within, 10) << "the collapse sets off rebuilds within cycles";
+  EXPECT_LT(on.within, off.within / 4);
+  EXPECT_LT(on.total, 0.95 * off.total);
+  // Lists that last only a cycle or two (a skin of 0.05): the look-ahead stands aside for the
+  // particles that set them off, and the run rebuilds as often as without it.
+  const CycleRebuilds off_short = multirate_collapse_rebuilds(false, 600, 0.05);
+  const CycleRebuilds on_short = multirate_collapse_rebuilds(true, 600, 0.05);
+  std::printf("skin 0.05, 600 cycles: %ld (%ld) without, %ld (%ld) with it\n", off_short.total, off_short.within,
+              on_short.total, on_short.within);
+  EXPECT_LE(on_short.total, 1.02 * off_short.total);
+}
+
+namespace {
+
 /// A collapsing column whose toe runs into two refined zones, stepped at one rate: after every
 /// step, either every pair within its support (at the positions of now) is in the neighbour
 /// lists, or some particle has moved beyond its own half skin, and then the next step rebuilds.

@@ -471,7 +471,8 @@ class RunDriver {
                    "mean_neighbours: %.4g\npeak_memory_bytes_per_particle: %.4g\n"
                    "marginal_memory_bytes_per_particle: %.4g\nmemory_bytes_per_particle_state: %.4g\n"
                    "memory_bytes_per_particle_neighbour_lists: %.4g\nmemory_bytes_per_particle_cells: %.4g\n"
-                   "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\npair_list_compactions: %ld\n"
+                   "memory_bytes_per_particle_pair_passes: %.4g\nneighbour_rebuilds: %ld\nneighbour_rebuilds_within_cycles: %ld\n"
+                   "pair_list_compactions: %ld\n"
                    "particles_split: %lld\nghosts_per_rebuild: %.4g\npair_lists_redone_share: %.4g\n"
                    "neighbour_lists_wide_share: %.4g\n",
                    Geo::name, s_.scene.c_str(), size_, sim_.step_count(), sim_.time(), out.stop_reason.c_str(),
@@ -480,7 +481,8 @@ class RunDriver {
                    static_cast<long long>(out.rebalances), out.mean_neighbours,
                    out.peak_memory_per_particle, out.marginal_memory_per_particle, out.memory_per_particle.particles,
                    out.memory_per_particle.neighbour_lists, out.memory_per_particle.cells,
-                   out.memory_per_particle.pair_passes, sim_.rebuild_count(), sim_.compaction_count(),
+                   out.memory_per_particle.pair_passes, sim_.rebuild_count(), sim_.rebuilds_within_cycles(),
+                   sim_.compaction_count(),
                    static_cast<long long>(sim_.split_count()), out.ghosts_per_rebuild, out.pair_lists_redone_share,
                    out.wide_list_share);
       if (sim_.refinement().active())

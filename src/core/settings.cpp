@@ -205,6 +205,11 @@ PetscErrorCode read_all(Settings& s, std::vector<std::string>& known, const std:
          "Refinement zones: each level advances at its own step, 2^k times the finest (a power-of-two hierarchy "
          "synchronised at the coarsest step); off: every particle at the finest step",
          s.time_multirate);
+  r.flag("-time_multirate_look_ahead",
+         "Multi-rate: renew the neighbour lists at a cycle's start already where a particle moving on at its "
+         "velocity would leave its skin within the cycle (a rebuild within a cycle cannot split the particles that "
+         "entered a finer zone, so the next cycle rebuilds again); off: only once one has",
+         s.multirate_look_ahead);
   r.integer("-time_max_steps", "Maximum number of steps", s.max_steps);
   r.real("-max_particles", "Refuse a scene estimated to hold more particles than this, 0 = limit by memory only",
          s.max_particles);

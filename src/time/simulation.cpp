@@ -181,11 +181,14 @@ void Simulation<Geo, Kernel>::step() {
     time_ += dt_;
   } else {
     // A cycle: 2^L sub-steps of the finest step. Particles split only at its start, so every
-    // particle keeps one time bin through it; a rebuild within it leaves the splits to the next.
+    // particle keeps one time bin through it; a rebuild within it leaves the splits to the next,
+    // which then rebuilds again. So the lists are renewed here already where a particle, moving
+    // on at its velocity for a cycle as long as the last, would leave its skin within the cycle:
+    // in a flowing silo that halves the rebuilds (the fall through the outlet sets them off).
     if (refinement_due())
       rebuild_neighbours(true);
     else
-      update_neighbours();
+      update_neighbours(settings_.multirate_look_ahead ? dt_ : 0.0);
     assign_time_bins(levels);
     const double dt = stable_dt(levels);
     double amax = 0.0;

@@ -12,8 +12,8 @@
 namespace gransph {
 
 template <class Geo, class Kernel>
-void Simulation<Geo, Kernel>::update_neighbours() {
-  const Moved moved = moved_beyond_skins();
+void Simulation<Geo, Kernel>::update_neighbours(double look_ahead) {
+  const Moved moved = moved_beyond_skins(look_ahead);
   if (!lists_valid_ || moved.lists) {
     // A forced rebuild (after a restart, a removal or a repartition) keeps the reference
     // positions unless they are stale anyway: the lists come out as an uninterrupted run's.
@@ -34,17 +34,20 @@ void Simulation<Geo, Kernel>::update_neighbours() {
 }
 
 template <class Geo, class Kernel>
-typename Simulation<Geo, Kernel>::Moved Simulation<Geo, Kernel>::moved_beyond_skins() const {
+typename Simulation<Geo, Kernel>::Moved Simulation<Geo, Kernel>::moved_beyond_skins(double look_ahead) const {
   const double support = Kernel::support * kernel_.h;
   const double half_pair_skin = 0.5 * settings_.pair_skin() * support;
   const bool pairs = half_pair_skin > 0.0;
   int moved[2] = {0, 0};  // beyond half the skin, beyond half the pair skin
   for (std::size_t i = 0; i < ps_.n_owned && !moved[0]; ++i) {
     if (ps_.kind[i] != Kind::Material) continue;
-    double r2 = 0.0, p2 = 0.0;
+    double r2 = 0.0, p2 = 0.0, ahead2 = 0.0, v2 = 0.0;
     for (int d = 0; d < D; ++d) {
-      const double dx = ps_.x[d][i] - ps_.x_ref[d][i], dp = pairs ? ps_.x[d][i] - ps_.x_pair[d][i] : 0.0;
+      const double dx = ps_.x[d][i] - ps_.x_ref[d][i], ahead = dx + look_ahead * ps_.v[d][i];
+      const double dp = pairs ? ps_.x[d][i] - ps_.x_pair[d][i] : 0.0;
       r2 += dx * dx;
+      ahead2 += ahead * ahead;
+      v2 += ps_.v[d][i] * ps_.v[d][i];
       p2 += dp * dp;
     }
     // Refined: each particle's own half skin, so a pair's two together stay within the skin
@@ -54,7 +57,11 @@ typename Simulation<Geo, Kernel>::Moved Simulation<Geo, Kernel>::moved_beyond_sk
     const bool cached = lists_valid_ && zones_.active() && half_skin_.size() == ps_.n_owned;
     const double scale = cached ? h_scale_[i] : zones_.active() ? list_scale(i) : 1.0;
     const double own = cached ? half_skin_[i] : own_half_skin(scale);
-    moved[0] = r2 > own * own;
+    // Looking ahead only for a particle that crosses at most a quarter of its half skin in that
+    // time: its lists last four such times or more, so renewing them one early costs fewer
+    // rebuilds than it saves (with lists that last a cycle or two it would rebuild more often).
+    const bool ahead = look_ahead > 0.0 && 16.0 * v2 * look_ahead * look_ahead <= own * own && ahead2 > own * own;
+    moved[0] = r2 > own * own || ahead;
     moved[1] |= pairs && p2 > half_pair_skin * scale * half_pair_skin * scale;
   }
   MPI_Allreduce(MPI_IN_PLACE, moved, 2, MPI_INT, MPI_MAX, comm_);
@@ -182,6 +189,7 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   lists_valid_ = true;
   keep_reference_ = false;
   ++rebuilds_;
+  rebuilds_within_cycles_ += in_cycle_;
   ghosts_held_ += static_cast<double>(ps_.n_ghost());
 }
 

@@ -221,6 +221,8 @@ struct Settings {
   double time_end = 1.0;                  // s
   double cfl = 0.3;
   bool time_multirate = false;            // refined runs: each level at its own step (doc/adaptive.md)
+  bool multirate_look_ahead = true;       // multi-rate: renew the lists at a cycle's start if a particle would
+                                          // leave its skin within the cycle (simulation.cpp, step)
   long max_steps = 1000000000L;
   double max_particles = 0.0;             // refuse a scene estimated above this many particles (0: memory only)
   double damping = 0.0;                   // 1/s, viscous damping a -= damping * v

@@ -139,6 +139,9 @@ class Simulation {
   MemoryUse memory_use() const;
   /// Number of neighbour-list rebuilds so far.
   long rebuild_count() const { return rebuilds_; }
+  /// Of them, those within a multi-rate cycle (after its first sub-step's; they leave the splits
+  /// to the next cycle's start, which then rebuilds again).
+  long rebuilds_within_cycles() const { return rebuilds_within_cycles_; }
   /// Number of pair-list compactions so far (each rebuild's included; 0 without a pair skin).
   long compaction_count() const { return compactions_; }
   /// Of the pair lists at the compactions between rebuilds (recompact_moved_pairs), the share
@@ -288,12 +291,13 @@ class Simulation {
   /// Kinetic energy minus the gravitational energy released since the particles' initial
   /// heights (markers), and the elastic energy stored in the stress (collective).
   void energy_terms(double& ke_minus_released, double& elastic) const;
-  /// Has any material particle moved more than half the skin since the last rebuild, and more
-  /// than half the pair skin since the last compaction? (collective, one reduction)
+  /// Has any material particle moved more than half the skin since the last rebuild (or will it,
+  /// moving on at its velocity for `look_ahead` seconds), and more than half the pair skin since
+  /// the last compaction? (collective, one reduction)
   struct Moved {
     bool lists = false, pairs = false;
   };
-  Moved moved_beyond_skins() const;
+  Moved moved_beyond_skins(double look_ahead = 0.0) const;
   /// Half the neighbour-list skin of a particle of smoothing-length scale `scale` (m): how far it
   /// may move before the lists are rebuilt.
   double own_half_skin(double scale) const;
@@ -330,8 +334,9 @@ class Simulation {
   const double* reach_scales() const { return per_level_skin_ ? reach_scale_.data() : h_scale_.data(); }
   /// Refined runs: h_scale_ (and reach_scale_) of particles [from, size) from their reference positions.
   void fill_scales(std::size_t from);
-  /// Stage: neighbour lists rebuilt if stale, else ghosts moved with their owners.
-  void update_neighbours();
+  /// Stage: neighbour lists rebuilt if stale (or, with `look_ahead` > 0, if a particle moving on
+  /// at its velocity would leave its skin within that time), else ghosts moved with their owners.
+  void update_neighbours(double look_ahead = 0.0);
   /// The lists the pair passes read: with a pair skin (-neighbour_pair_skin) the neighbour
   /// lists' pairs within the support and that skin (neighbour_list.hpp), else the lists themselves.
   const NeighbourList& pair_lists() const { return settings_.pair_skin() > 0.0 ? in_range_ : neighbours_; }
@@ -400,7 +405,7 @@ class Simulation {
   // the particles carry between sub-steps (StressUpdate::kept_fields, set once).
   std::vector<std::vector<double>*> kept_fields_;
   bool lists_valid_ = false, keep_reference_ = false;
-  long rebuilds_ = 0;
+  long rebuilds_ = 0, rebuilds_within_cycles_ = 0;
   long bins_at_rebuild_ = -1;  // the rebuild (and levels) the time bins were assigned for (assign_time_bins)
   int bins_levels_ = -1;
   long compactions_ = 0;
