@@ -390,6 +390,48 @@ TEST(Checkpoint, KeepsOnlyTheNewestAndIgnoresPartialFiles) {
   EXPECT_EQ(h.clock.step, 2000);
 }
 
+// The arrays held in single precision (reference positions, wall normals, marker) are stored
+// as doubles, so the file's layout does not depend on the precision a build holds them in:
+// each dataset is 8-byte floating point, every value in it is a single-precision value (the
+// write widened it exactly), and a restart reads back the same values.
+TEST(Checkpoint, SinglePrecisionArraysAreStoredAsDoubles) {
+  TempDir dir;
+  const Settings s = test::small_column(2);
+  const std::string path = run_and_checkpoint<Sim2>(s, MPI_COMM_WORLD, 3, dir.path());
+  CheckpointHeader h;
+  const auto scene = read_checkpoint<2>(path, s, MPI_COMM_WORLD, h);
+  const auto& ps = scene.particles;
+  const std::size_t total = static_cast<std::size_t>(h.n_particles);
+  const std::size_t first = total * rank_of(MPI_COMM_WORLD) / size_of(MPI_COMM_WORLD);
+  ASSERT_EQ(first + ps.size(), total * (rank_of(MPI_COMM_WORLD) + 1) / size_of(MPI_COMM_WORLD));
+  const std::pair<const char*, const std::vector<float>*> arrays[] = {
+      {"xref_x", &ps.x_ref[0]}, {"xref_y", &ps.x_ref[1]}, {"n_x", &ps.n[0]}, {"n_y", &ps.n[1]}, {"marker", &ps.marker}};
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  for (const auto& [name, held] : arrays) {
+    hid_t ds = H5Dopen2(f, name, H5P_DEFAULT);
+    ASSERT_GE(ds, 0) << name;
+    hid_t type = H5Dget_type(ds);
+    EXPECT_EQ(H5Tget_class(type), H5T_FLOAT) << name;
+    EXPECT_EQ(H5Tget_size(type), 8u) << name;
+    H5Tclose(type);
+    std::vector<double> stored(total);
+    ASSERT_GE(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, stored.data()), 0) << name;
+    H5Dclose(ds);
+    std::size_t not_single = 0, differ = 0, fractional = 0;
+    for (std::size_t k = 0; k < total; ++k) {
+      not_single += static_cast<double>(static_cast<float>(stored[k])) != stored[k];
+      fractional += stored[k] != std::round(stored[k]);
+    }
+    for (std::size_t k = 0; k < ps.size(); ++k) differ += static_cast<double>((*held)[k]) != stored[first + k];
+    EXPECT_EQ(not_single, 0u) << name;
+    EXPECT_EQ(differ, 0u) << name << ": the restart read other values";
+    // Not vacuous: positions and heights are not integers (the box's normals, 0 and 1, are).
+    if (name[0] != 'n') EXPECT_GT(fractional, total / 4) << name << " holds integers only";
+  }
+  H5Fclose(f);
+}
+
 TEST(Checkpoint, BadFilesGiveOneLineErrorsNamingTheFile) {
   TempDir dir;
   Settings s = test::small_column(2);

@@ -74,7 +74,9 @@ std::array<double, 2> level_layer_spread(int steps) {
     double sig[6];
     for (int c = 0; c < 6; ++c) sig[c] = ps.s[c][i];
     const double p = pressure(sig);
-    auto [it, fresh] = layer.try_emplace(std::lround(ps.marker[i] / s.spacing), p, p);
+    // Rows lie at (k + 1/2) spacings: floor, not the nearest integer, which a single-precision
+    // marker could round either way.
+    auto [it, fresh] = layer.try_emplace(static_cast<long>(std::floor(ps.marker[i] / s.spacing)), p, p);
     if (!fresh) it->second = {std::min(it->second.first, p), std::max(it->second.second, p)};
     pmax = std::max(pmax, p);
     double v2 = 0.0;

@@ -62,7 +62,8 @@ void check_cartesian_split() {
     EXPECT_EQ(ps.plastic_strain[k], 0.01);
     // On the lattice of half the spacing: a quarter spacing from the centre along every axis.
     for (int d = 0; d < D; ++d) EXPECT_NEAR(std::abs(ps.x[d][k] - x[d]), 0.25 * dx, 1e-15);
-    EXPECT_NEAR(ps.marker[k], ps.x[D - 1][k], 1e-15) << "marker: the daughter's initial height";
+    // The marker is held in single precision.
+    EXPECT_NEAR(ps.marker[k], ps.x[D - 1][k], 1e-7 * std::abs(ps.x[D - 1][k])) << "marker: the daughter's initial height";
   }
   EXPECT_EQ(ids.size(), ps.size());
   EXPECT_EQ(mass, m) << "mass kept to the last bit";
@@ -98,9 +99,15 @@ TEST(Refinement, WallDaughtersStayOnTheLayersParallelToTheirWall) {
   // A wall particle of an inclined wall (normal at 30 degrees from vertical): its daughters lie at
   // a quarter spacing on either side of its layer, along the normal, wherever the normal points.
   const double dx = 0.02, a = 30.0 * std::numbers::pi / 180.0;
-  const std::array<double, 3> n{std::sin(a) * std::cos(0.4), std::sin(a) * std::sin(0.4), std::cos(a)};
+  const std::array<double, 3> given{std::sin(a) * std::cos(0.4), std::sin(a) * std::sin(0.4), std::cos(a)};
   auto ps = one_particle<3>(Kind::Wall, {0.1, 0.2, 0.3}, 1.0, 2000.0);
-  for (int d = 0; d < 3; ++d) ps.n[d][0] = n[d];
+  for (int d = 0; d < 3; ++d) ps.n[d][0] = static_cast<float>(given[d]);
+  // The normal as held (single precision), made unit again as the split does.
+  std::array<double, 3> n;
+  const double held = std::sqrt(double{ps.n[0][0]} * ps.n[0][0] + double{ps.n[1][0]} * ps.n[1][0] +
+                                double{ps.n[2][0]} * ps.n[2][0]);
+  for (int d = 0; d < 3; ++d) n[d] = ps.n[d][0] / held;
+  const float n_z = ps.n[2][0];
   split_particle<3, false>(ps, 0, dx, {}, new_ids<3>());
   int above = 0;
   for (std::size_t k = 0; k < ps.size(); ++k) {
@@ -110,7 +117,7 @@ TEST(Refinement, WallDaughtersStayOnTheLayersParallelToTheirWall) {
     EXPECT_NEAR(std::abs(depth), 0.25 * dx, 1e-15);
     EXPECT_NEAR(std::sqrt(off2), 0.25 * dx * std::sqrt(3.0), 1e-15);
     above += depth > 0.0;
-    EXPECT_EQ(ps.n[2][k], n[2]);
+    EXPECT_EQ(ps.n[2][k], n_z);
   }
   EXPECT_EQ(above, 4);
 }

@@ -104,7 +104,7 @@ TEST(FittedWalls, CarryTheShellVolumeAndTheLevelSetNormals) {
     const double x = ps.x[0][i], y = ps.x[1][i], z = ps.x[2][i], r = std::hypot(x, y);
     if (z > 0.0) {  // the vertical wall: the normal points to the axis
       normal_error = std::max({normal_error, std::abs(ps.n[0][i] + x / r), std::abs(ps.n[1][i] + y / r),
-                               std::abs(ps.n[2][i])});
+                               std::abs(double{ps.n[2][i]})});
       r_min = std::min(r_min, r);
       r_max = std::max(r_max, r);
     }

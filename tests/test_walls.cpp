@@ -301,25 +301,26 @@ std::array<double, 2> hopper_pair(const WallGroups& groups, std::array<double, 3
 // (bound 0.1 f_n, or none and its velocity mirrored across its normal only); with the top at
 // z = 0.2 m the same particle is the walls' (0.5 f_n); a floor particle stays the floor's.
 TEST(WallConditions, HopperWallsKeepTheirOwnConditionAndFriction) {
+  const double kNormal = 1e-7;  // the wall normal is held in single precision
   const std::array<double, 3> inclined{-0.5, 0.0, std::sqrt(0.75)}, up{0.0, 0.0, 1.0};
   WallGroups g = WallGroups::uniform(WallCondition::Coulomb, 0.5);
   g.condition[WallGroups::kHopper] = WallCondition::Coulomb;
   g.friction[WallGroups::kHopper] = 0.1;
   g.hopper = g.differ = true;
   g.hopper_top = 1.0;
-  EXPECT_NEAR(hopper_pair(g, inclined)[0], 0.1, 1e-12);
-  EXPECT_NEAR(hopper_pair(g, up)[0], 0.5, 1e-12);  // the floor: the walls' friction here
+  EXPECT_NEAR(hopper_pair(g, inclined)[0], 0.1, kNormal);
+  EXPECT_NEAR(hopper_pair(g, up)[0], 0.5, kNormal);  // the floor: the walls' friction here
   g.hopper_top = 0.2;                               // the particle now lies above the hopper
-  EXPECT_NEAR(hopper_pair(g, inclined)[0], 0.5, 1e-12);
+  EXPECT_NEAR(hopper_pair(g, inclined)[0], 0.5, kNormal);
   g.hopper_top = 1.0;
   g.condition[WallGroups::kHopper] = WallCondition::FreeSlip;
   g.friction[WallGroups::kHopper] = 0.0;
   const auto free_hopper = hopper_pair(g, inclined);
   EXPECT_EQ(free_hopper[0], 0.0);
   // Mirrored across the inclined normal: v - 2 (v.n) n, v = (1, 0.5, 0), v.n = -0.5, n_x = -0.5.
-  EXPECT_NEAR(free_hopper[1], 1.0 - 2.0 * (-0.5) * (-0.5), 1e-12);
+  EXPECT_NEAR(free_hopper[1], 1.0 - 2.0 * (-0.5) * (-0.5), kNormal);
   g.condition[WallGroups::kHopper] = WallCondition::NoSlip;
-  EXPECT_NEAR(hopper_pair(g, inclined)[1], -1.0, 1e-12);  // no-slip: the whole velocity mirrored
+  EXPECT_NEAR(hopper_pair(g, inclined)[1], -1.0, kNormal);  // no-slip: the whole velocity mirrored
   g.hopper = false;                                        // not a group of its own: the walls'
-  EXPECT_NEAR(hopper_pair(g, inclined)[0], 0.5, 1e-12);
+  EXPECT_NEAR(hopper_pair(g, inclined)[0], 0.5, kNormal);
 }

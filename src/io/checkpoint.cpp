@@ -122,7 +122,9 @@ void write_checkpoint(const std::string& path, const Settings& s, const Scene<D>
   const std::string options = all_options(comm);
   const bool kill = kill_hook_armed();
   double per_particle = 0.0;
-  ParticleSet<D>{}.for_each_field([&](auto& field) { per_particle += sizeof(typename std::decay_t<decltype(field)>::value_type); });
+  ParticleSet<D>{}.for_each_field([&](auto& field) {
+    per_particle += sizeof(h5::stored_type<typename std::decay_t<decltype(field)>::value_type>);
+  });
   h5::require_space(tmp, static_cast<double>(total) * per_particle + static_cast<double>(options.size()), comm);
 
   int ok = 1;
@@ -165,10 +167,15 @@ void write_checkpoint(const std::string& path, const Settings& s, const Scene<D>
 
     std::size_t k = 0;
     ps.for_each_stored_field([&](const auto& field) {
-      using T = typename std::decay_t<decltype(field)>::value_type;
-      ok &= h5::write_block(f, names[k], h5::native_type<T>(), field.data(), n, offset, total);
-      const std::uint64_t sum = h5::field_checksum(ps.gid, field, n, comm);
-      ok &= h5::write_dataset_attr(f, names[k], "checksum", sum);
+      auto write = [&](const auto& stored) {
+        using T = typename std::decay_t<decltype(stored)>::value_type;
+        ok &= h5::write_block(f, names[k], h5::native_type<T>(), stored.data(), n, offset, total);
+        ok &= h5::write_dataset_attr(f, names[k], "checksum", h5::field_checksum(ps.gid, stored, n, comm));
+      };
+      if constexpr (std::is_same_v<typename std::decay_t<decltype(field)>::value_type, float>)
+        write(std::vector<double>(field.begin(), field.begin() + static_cast<std::ptrdiff_t>(n)));
+      else
+        write(field);
       ++k;
       if (kill && rank == 0 && k == names.size() / 2) std::raise(SIGKILL);
     });
@@ -311,10 +318,18 @@ Scene<D> read_checkpoint(const std::string& path, const Settings& s, MPI_Comm co
   std::size_t k = 0;
   int ok = 1;
   std::string why;
+  // Single-precision arrays are read as the doubles they are stored as, checked, then narrowed.
+  std::vector<std::vector<double>> wide(names.size());
   ps.for_each_field([&](auto& field) {
     using T = typename std::decay_t<decltype(field)>::value_type;
     std::string w;
-    const bool read = h5::read_block(f, names[k], h5::native_type<T>(), field.data(), count, first, total, w);
+    bool read;
+    if constexpr (std::is_same_v<T, float>) {
+      wide[k].resize(count);
+      read = h5::read_block(f, names[k], h5::native_type<double>(), wide[k].data(), count, first, total, w);
+    } else {
+      read = h5::read_block(f, names[k], h5::native_type<T>(), field.data(), count, first, total, w);
+    }
     if (!read && why.empty()) why = w;
     ok &= read;
     ++k;
@@ -331,7 +346,15 @@ Scene<D> read_checkpoint(const std::string& path, const Settings& s, MPI_Comm co
   k = 0;
   std::string bad_field;
   ps.for_each_field([&](auto& field) {
-    const std::uint64_t sum = h5::field_checksum(ps.gid, field, count, comm);
+    using T = typename std::decay_t<decltype(field)>::value_type;
+    std::uint64_t sum;
+    if constexpr (std::is_same_v<T, float>) {
+      sum = h5::field_checksum(ps.gid, wide[k], count, comm);
+      for (std::size_t i = 0; i < count; ++i) field[i] = static_cast<float>(wide[k][i]);
+      std::vector<double>().swap(wide[k]);
+    } else {
+      sum = h5::field_checksum(ps.gid, field, count, comm);
+    }
     std::uint64_t stored = 0;
     if (!h5::read_dataset_attr(f, names[k], "checksum", stored) || stored != sum)
       if (bad_field.empty()) bad_field = names[k];

@@ -149,6 +149,11 @@ std::vector<std::string> field_names() {
   return names;
 }
 
+/// The type an array is stored as: the single-precision ones as doubles (exact), so the layout
+/// does not depend on which fields a build holds in single precision.
+template <class T>
+using stored_type = std::conditional_t<std::is_same_v<T, float>, double, T>;
+
 /// The particle arrays as "name:type" in visiting order, e.g. "gid:i8 kind:u1 x_x:f8 ...": a
 /// checkpoint is readable only by a build with the same layout.
 template <int D>
@@ -158,7 +163,7 @@ std::string field_layout() {
   std::string out;
   std::size_t k = 0;
   ps.for_each_field([&](auto& f) {
-    using T = typename std::decay_t<decltype(f)>::value_type;
+    using T = stored_type<typename std::decay_t<decltype(f)>::value_type>;
     const char* kind = std::is_floating_point_v<T> ? "f" : std::is_signed_v<T> ? "i" : "u";
     out += (out.empty() ? "" : " ") + names[k++] + ":" + kind + std::to_string(sizeof(T));
   });

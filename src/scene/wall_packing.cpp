@@ -164,7 +164,7 @@ PackingReport pack_near_walls(Scene<D>& scene, const Settings& s, const SiloLayo
   const double k0 = s.material.poisson_ratio / (1.0 - s.material.poisson_ratio);
   for (const std::uint32_t i : moved) {
     const auto& p = pts[i];
-    for (int d = 0; d < D; ++d) ps.x[d][i] = ps.x_ref[d][i] = p[d];
+    for (int d = 0; d < D; ++d) ps.x[d][i] = p[d], ps.x_ref[d][i] = static_cast<float>(p[d]);
     ps.marker[i] = p[up];
     if (layout.axisymmetric) ps.mass[i] = rho0 * std::pow(dx, D) * 2.0 * std::numbers::pi * p[0];
     if (s.geostatic) set_geostatic_stress(ps, i, rho0, s.gravity, s.silo.fill_height, k0);

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <vector>
 #if defined(__GLIBC__)
-#include <malloc.h>  // malloc_trim
 #endif
 
 #include "gransph/core/error.hpp"
@@ -14,22 +13,13 @@
 #include "gransph/scene/model.hpp"
 
 #include "simulation_instances.hpp"
+#include "trim_heap.hpp"
 
 // Construction, the time step and step(): the list of stages.
 
 namespace gransph {
 
 namespace {
-
-/// Give the heap's free pages back to the system. Called where a large structure was just
-/// freed: the scene's grown arrays after shrink_to_fit, and on rank 0 the half of the scene
-/// that the first migration sent away. The pages would otherwise stay resident for the whole
-/// run, partly reused: 12 bytes per particle in the default case, on 2 ranks more.
-void trim_heap() {
-#if defined(__GLIBC__)
-  malloc_trim(0);
-#endif
-}
 
 std::vector<int> mirror_axes(const Settings& s) {
   return s.dim == 3 ? choose_model(s).mirror_axes : std::vector<int>{};

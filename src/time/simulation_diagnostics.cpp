@@ -188,6 +188,7 @@ std::int64_t Simulation<Geo, Kernel>::rebalance_if_needed(double* measured) {
   // Particles move to their new owners at a rebuild from the same reference positions.
   lists_valid_ = false;
   keep_reference_ = true;
+  trim_after_rebuild_ = true;
   ++rebalances_;
   return moved;
 }

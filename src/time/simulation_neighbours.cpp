@@ -6,6 +6,7 @@
 #include "gransph/physics/kernels.hpp"
 
 #include "simulation_instances.hpp"
+#include "trim_heap.hpp"
 
 // Neighbour lists, ghosts and mirror images: when to rebuild, the rebuild, the refreshes.
 
@@ -130,7 +131,7 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   if (reset_reference) {
     if (periodic_.active())
       for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.wrap(ps_, i);
-    for (int d = 0; d < D; ++d) ps_.x_ref[d] = ps_.x[d];
+    for (int d = 0; d < D; ++d) ps_.x_ref[d].assign(ps_.x[d].begin(), ps_.x[d].end());
     if (periodic_.active())
       for (std::size_t i = 0; i < ps_.n_owned; ++i) periodic_.keep_reference_inside(ps_, i);
     remove_outflow();
@@ -191,6 +192,9 @@ void Simulation<Geo, Kernel>::rebuild_neighbours(bool reset_reference) {
   ++rebuilds_;
   rebuilds_within_cycles_ += in_cycle_;
   ghosts_held_ += static_cast<double>(ps_.n_ghost());
+  // The first rebuild after a start or a repartition frees the migration's and the sort's
+  // buffers (in the default 3D case on 2 ranks 0.9 and 1.6 MB of the two ranks' peaks).
+  if (trim_after_rebuild_) trim_heap(), trim_after_rebuild_ = false;
 }
 
 template <class Geo, class Kernel>

@@ -158,8 +158,8 @@ class CellList {
       cell_min_scale_[w] = std::min(cell_min_scale_[w], scale[i]);
       sub_max_scale_[c] = std::max(sub_max_scale_[c], scale[i]);
       for (int d = 0; d < D; ++d) {
-        sub_lo_[c * D + d] = std::min(sub_lo_[c * D + d], ps.x_ref[d][i]);
-        sub_hi_[c * D + d] = std::max(sub_hi_[c * D + d], ps.x_ref[d][i]);
+        sub_lo_[c * D + d] = std::min(sub_lo_[c * D + d], p[d]);
+        sub_hi_[c * D + d] = std::max(sub_hi_[c * D + d], p[d]);
       }
     }
     // The groups one after another in cell order (a split cell's particles are not one run

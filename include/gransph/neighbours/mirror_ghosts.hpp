@@ -126,9 +126,10 @@ class MirrorGhosts {
     return ra != rb ? -1 : 1;
   }
   static double field_sign(const ParticleSet<D>& ps, const std::vector<double>* f, int mask) {
+    auto is = [f](const auto& field) { return static_cast<const void*>(&field) == static_cast<const void*>(f); };
     for (int a = 0; a < D; ++a) {
       if ((mask >> a) & 1) {
-        if (f == &ps.x[a] || f == &ps.x_ref[a] || f == &ps.x_pair[a] || f == &ps.v[a] || f == &ps.n[a]) return -1.0;
+        if (is(ps.x[a]) || is(ps.x_ref[a]) || is(ps.x_pair[a]) || is(ps.v[a]) || is(ps.n[a])) return -1.0;
       }
     }
     for (int c = 3; c < 6; ++c)

@@ -258,7 +258,7 @@ void for_each_neighbour_in_range(const ParticleSet<D>& ps, const CellList<D>& ce
   std::array<double, D> xi;
   // Raw pointers: through the vectors, every candidate would reload them (the buffer writes
   // might alias them, as far as the compiler knows).
-  const double* X[D];
+  const float* X[D];
   for (int d = 0; d < D; ++d) xi[d] = ps.x_ref[d][i], X[d] = ps.x_ref[d].data();
   const Kind* kind = ps.kind.data();
   const double s_i = scale ? scale[i] : 1.0;

@@ -8,9 +8,10 @@
 //
 // The cell list needs each cell's particles in one contiguous range: the grid has one margin
 // cell beyond each periodic end, cell boundaries at 0 and L_a (the cell edge along a is L_a / n), and
-// reference positions are kept clear of those boundaries by a hair (1e-12 of the period), so a real
-// particle is always in an interior cell and an image always in a margin cell. Reference
-// positions only decide the lists, which carry a skin: the hair never changes a result.
+// reference positions are kept clear of those boundaries by a hair (1e-6 of the period, eight
+// times the rounding of the single-precision reference positions), so a real particle is always
+// in an interior cell and an image always in a margin cell. Reference positions only decide the
+// lists, which carry a skin: the hair changes no guarantee.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -66,8 +67,8 @@ class PeriodicImages {
     for (int a = 0; a < D; ++a) {
       if (!period_.periodic(a)) continue;
       const double L = period_.length[a];
-      double& r = ps.x_ref[a][i];
-      r = std::clamp(r, hair(a), L - hair(a));
+      // Clamped in double, then rounded: float(L - hair) stays below L.
+      ps.x_ref[a][i] = static_cast<float>(std::clamp(static_cast<double>(ps.x_ref[a][i]), hair(a), L - hair(a)));
     }
   }
 
@@ -158,9 +159,10 @@ class PeriodicImages {
   }
 
  private:
-  // The margin a reference position keeps from a periodic end: 1e-12 of the period, far above
-  // the rounding of a cell coordinate (a few ulp times the cells in the period).
-  double hair(int a) const { return 1e-12 * period_.length[a]; }
+  // The margin a reference position keeps from a periodic end: 1e-6 of the period, about eight
+  // times the spacing of single-precision values near L (and far above the rounding of a cell
+  // coordinate), so the rounded reference position still lies on its side of the end.
+  double hair(int a) const { return 1e-6 * period_.length[a]; }
 
   void copy_shifted(ParticleSet<D>& ps, std::size_t from, std::size_t to, const std::array<int, D>& s) const {
     ps.for_each_field([&](auto& field) { field[to] = field[from]; });
@@ -172,7 +174,8 @@ class PeriodicImages {
       ps.x[a][to] += s[a] * L;
       if (ps.pair_positions) ps.x_pair[a][to] += s[a] * L;
       // In a margin cell whatever the rounding: beyond L, or below 0.
-      ps.x_ref[a][to] = s[a] > 0 ? std::max(ps.x_ref[a][to] + L, L + hair(a)) : std::min(ps.x_ref[a][to] - L, -hair(a));
+      const double r = ps.x_ref[a][to];
+      ps.x_ref[a][to] = static_cast<float>(s[a] > 0 ? std::max(r + L, L + hair(a)) : std::min(r - L, -hair(a)));
     }
     // A distinct negative id per (shift, particle), apart from the mirrors' (codes below 16):
     // deterministic order within a cell.

@@ -21,17 +21,23 @@ struct ParticleSet {
   std::vector<std::int64_t> gid;
   std::vector<Kind> kind;
   std::array<std::vector<double>, D> x;  // position (m)
-  std::array<std::vector<double>, D> x_ref;  // position at the last neighbour-list rebuild (m)
+  std::array<std::vector<float>, D> x_ref;  // position at the last neighbour-list rebuild (m), single precision
   std::array<std::vector<double>, D> x_pair;  // position at the last pair-list compaction (m)
   std::array<std::vector<double>, D> v;  // velocity (m/s); for walls: the extrapolated ghost velocity
-  std::array<std::vector<double>, D> n;  // wall normal into the material (walls only)
+  std::array<std::vector<float>, D> n;   // wall normal into the material (walls only), single precision
   std::vector<double> mass;              // kg (per unit depth in plane strain)
   std::vector<double> rho;               // kg/m^3
   std::array<std::vector<double>, 6> s;  // Cauchy stress [xx yy zz xy yz zx], tension positive (Pa)
   std::vector<double> plastic_strain;    // accumulated equivalent plastic shear strain (-)
-  std::vector<double> marker;            // initial height, for level-marker colouring (m)
+  std::vector<float> marker;             // initial height, for level-marker colouring (m), single precision
   std::vector<std::uint8_t> level;       // refinement level: spacing dx 2^-level, smoothing length h 2^-level
   std::vector<std::uint8_t> time_bin;    // multi-rate steps: the particle's time bin (time_bins.hpp), else 0
+
+  // Three fields are single precision (in 3D 28 bytes a particle instead of 56): none is integrated, and their rounding (6e-8 relative) changes no guarantee.
+  // x_ref decides the lists and cells only, and every test of a displacement is made against
+  // the stored (rounded) value, so the skin's bound holds exactly; a wall normal's rounding is
+  // far below the kernel's own error; the marker only colours output. Checkpoints store them
+  // as doubles (exact), so their layout and older checkpoints stay readable.
 
   /// Per-particle arrays a stage keeps across the sub-steps of a multi-rate cycle (the stress
   /// update's strain rates and corrections, for the particles not active at a sub-step): carried
@@ -174,7 +180,7 @@ struct ParticleSet {
     resize(i + 1);
     gid[i] = id;
     kind[i] = k;
-    for (int d = 0; d < D; ++d) x[d][i] = x_ref[d][i] = pos[d];
+    for (int d = 0; d < D; ++d) x[d][i] = pos[d], x_ref[d][i] = static_cast<float>(pos[d]);
     if (pair_positions)
       for (int d = 0; d < D; ++d) x_pair[d][i] = pos[d];
     mass[i] = m;

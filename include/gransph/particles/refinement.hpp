@@ -211,7 +211,7 @@ void split_particle(ParticleSet<D>& ps, std::size_t i, double dx, const std::vec
   }
   for (int k = 0; k < kids; ++k) {
     const std::size_t j = slot[k];
-    for (int d = 0; d < D; ++d) ps.x[d][j] = ps.x_ref[d][j] = pos[k][d];
+    for (int d = 0; d < D; ++d) ps.x[d][j] = pos[k][d], ps.x_ref[d][j] = static_cast<float>(pos[k][d]);
     ps.mass[j] = mass[k];
     ps.marker[j] = wall ? marker : marker + offsets[k][D - 1];
     ps.level[j] = level;

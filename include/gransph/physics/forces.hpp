@@ -134,7 +134,8 @@ void compute_forces_with(const ParticleSet<D>& ps, const NeighbourList& nl, cons
   const double h = kernel.h;
   const double r2max = Kernel::support * h * Kernel::support * h;
   // Raw pointers for the lane loop (the compiler cannot vectorise loads through std::vector).
-  const double *X[D], *V[D], *N[D], *S[nc], *R[nc], *G[nc];  // S: the in-plane stress components
+  const double *X[D], *V[D], *S[nc], *R[nc], *G[nc];  // S: the in-plane stress components
+  const float* N[D];
   for (int d = 0; d < D; ++d) X[d] = ps.x[d].data(), V[d] = ps.v[d].data(), N[d] = ps.n[d].data();
   for (int k = 0; k < nc; ++k) G[k] = kHourglass ? (*hourglass.strain_rate)[k].data() : nullptr;
   const double* C[nc];

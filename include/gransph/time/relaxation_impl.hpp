@@ -146,7 +146,7 @@ RelaxationResult relax(Sim& sim, const Settings& s, MPI_Comm comm, const Relaxat
   double marker_lo = 1e300, marker_hi = -1e300;
   for (std::size_t i = 0; i < ps0.n_owned; ++i)
     if (ps0.kind[i] == Kind::Material)
-      marker_lo = std::min(marker_lo, ps0.marker[i]), marker_hi = std::max(marker_hi, ps0.marker[i]);
+      marker_lo = std::min<double>(marker_lo, ps0.marker[i]), marker_hi = std::max<double>(marker_hi, ps0.marker[i]);
   MPI_Allreduce(MPI_IN_PLACE, &marker_lo, 1, MPI_DOUBLE, MPI_MIN, comm);
   MPI_Allreduce(MPI_IN_PLACE, &marker_hi, 1, MPI_DOUBLE, MPI_MAX, comm);
   auto lift_top = [&](long k) {

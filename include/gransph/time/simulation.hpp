@@ -405,6 +405,7 @@ class Simulation {
   // the particles carry between sub-steps (StressUpdate::kept_fields, set once).
   std::vector<std::vector<double>*> kept_fields_;
   bool lists_valid_ = false, keep_reference_ = false;
+  bool trim_after_rebuild_ = true;  // the next rebuild gives the heap's free pages back (trim_heap.hpp)
   long rebuilds_ = 0, rebuilds_within_cycles_ = 0;
   long bins_at_rebuild_ = -1;  // the rebuild (and levels) the time bins were assigned for (assign_time_bins)
   int bins_levels_ = -1;
