@@ -24,7 +24,7 @@ from compare_laws import ROOT, run_input, write_tables  # noqa: E402
 import run_output  # noqa: E402
 
 OPEN = 0.3                                          # s: the input opens the valve then
-EDGES = (0.3, 0.6, 0.9, 2.0, 5.0, 10.0, 20.0, 30.0)  # s after opening: W's windows run between these
+EDGES = (0.3, 0.6, 0.9, 2.0, 3.0, 4.0, 5.0, 10.0, 20.0, 30.0)  # s after opening: W's windows run between these
 REAL_TEST_S = 5400.0                                # the real test's discharge, 1.5 h
 
 
