@@ -427,7 +427,9 @@ TEST(Checkpoint, SinglePrecisionArraysAreStoredAsDoubles) {
     EXPECT_EQ(not_single, 0u) << name;
     EXPECT_EQ(differ, 0u) << name << ": the restart read other values";
     // Not vacuous: positions and heights are not integers (the box's normals, 0 and 1, are).
-    if (name[0] != 'n') EXPECT_GT(fractional, total / 4) << name << " holds integers only";
+    if (name[0] != 'n') {
+      EXPECT_GT(fractional, total / 4) << name << " holds integers only";
+    }
   }
   H5Fclose(f);
 }

@@ -318,15 +318,20 @@ Scene<D> read_checkpoint(const std::string& path, const Settings& s, MPI_Comm co
   std::size_t k = 0;
   int ok = 1;
   std::string why;
-  // Single-precision arrays are read as the doubles they are stored as, checked, then narrowed.
-  std::vector<std::vector<double>> wide(names.size());
+  // Single-precision arrays are read as the doubles they are stored as, one at a time through
+  // one buffer, their checksums taken there (collective: every rank visits the same fields),
+  // then narrowed.
+  std::vector<double> wide;
+  std::vector<std::uint64_t> narrowed_sum(names.size());
   ps.for_each_field([&](auto& field) {
     using T = typename std::decay_t<decltype(field)>::value_type;
     std::string w;
     bool read;
     if constexpr (std::is_same_v<T, float>) {
-      wide[k].resize(count);
-      read = h5::read_block(f, names[k], h5::native_type<double>(), wide[k].data(), count, first, total, w);
+      wide.resize(count);
+      read = h5::read_block(f, names[k], h5::native_type<double>(), wide.data(), count, first, total, w);
+      narrowed_sum[k] = h5::field_checksum(ps.gid, wide, count, comm);
+      for (std::size_t i = 0; i < count; ++i) field[i] = static_cast<float>(wide[i]);
     } else {
       read = h5::read_block(f, names[k], h5::native_type<T>(), field.data(), count, first, total, w);
     }
@@ -334,6 +339,7 @@ Scene<D> read_checkpoint(const std::string& path, const Settings& s, MPI_Comm co
     ok &= read;
     ++k;
   });
+  std::vector<double>().swap(wide);
   MPI_Allreduce(MPI_IN_PLACE, &ok, 1, MPI_INT, MPI_MIN, comm);
   if (!ok) {
     // Every rank fails, with rank 0's reason (or a generic one if rank 0 read its block).
@@ -348,13 +354,10 @@ Scene<D> read_checkpoint(const std::string& path, const Settings& s, MPI_Comm co
   ps.for_each_field([&](auto& field) {
     using T = typename std::decay_t<decltype(field)>::value_type;
     std::uint64_t sum;
-    if constexpr (std::is_same_v<T, float>) {
-      sum = h5::field_checksum(ps.gid, wide[k], count, comm);
-      for (std::size_t i = 0; i < count; ++i) field[i] = static_cast<float>(wide[k][i]);
-      std::vector<double>().swap(wide[k]);
-    } else {
+    if constexpr (std::is_same_v<T, float>)
+      sum = narrowed_sum[k];
+    else
       sum = h5::field_checksum(ps.gid, field, count, comm);
-    }
     std::uint64_t stored = 0;
     if (!h5::read_dataset_attr(f, names[k], "checksum", stored) || stored != sum)
       if (bad_field.empty()) bad_field = names[k];

@@ -33,7 +33,8 @@ struct ParticleSet {
   std::vector<std::uint8_t> level;       // refinement level: spacing dx 2^-level, smoothing length h 2^-level
   std::vector<std::uint8_t> time_bin;    // multi-rate steps: the particle's time bin (time_bins.hpp), else 0
 
-  // Three fields are single precision (in 3D 28 bytes a particle instead of 56): none is integrated, and their rounding (6e-8 relative) changes no guarantee.
+  // Three fields are single precision (in 3D 28 bytes a particle instead of 56): none is
+  // integrated, and their rounding (6e-8 relative) changes no guarantee.
   // x_ref decides the lists and cells only, and every test of a displacement is made against
   // the stored (rounded) value, so the skin's bound holds exactly; a wall normal's rounding is
   // far below the kernel's own error; the marker only colours output. Checkpoints store them
