@@ -140,6 +140,10 @@ check -wall_side_condition -scene_dim 3 -wall_side_condition glass
 check -wall_pair_shear_free -scene_dim 3 -wall_condition coulomb -wall_side_condition no_slip -wall_pair_shear_free
 check -wall_friction_limit -wall_friction_limit pair                 # the column's walls are no-slip: nothing to bound
 check -wall_friction_limit -wall_friction_limit each_pair
+check -wall_loose_friction -wall_loose_friction -0.3
+check -wall_loose_friction -wall_condition free_slip -wall_loose_friction 0.3   # no no-slip wall to act on
+check -wall_loose_friction -material_cohesion 1000 -wall_loose_friction 0.3  # a cohesive material is never loose
+check -wall_loose_friction -wall_loose_friction 0.3 -wall_floor_condition coulomb -wall_friction_limit pair
 check -wall_hopper_condition -wall_hopper_condition free_slip        # a column has no hopper
 silo -wall_hopper_friction -wall_condition coulomb -wall_hopper_friction 0.1   # a flat bottom has none either
 silo -wall_hopper_friction -silo_bottom hopper -wall_hopper_condition free_slip -wall_hopper_friction 0.1

@@ -5,16 +5,19 @@
 // own friction. A silo's hopper (-wall_hopper_*) is a group of its own: the wall particles below
 // its top, the floor's aside. Known issue: the Coulomb floor brakes the block harder than mu g;
 // bounded pair by pair (-wall_friction_limit pair) and with the contact's swings damped it does not.
+// Loose material on a no-slip floor is braked by its own friction only with -wall_loose_friction.
 #include <gtest/gtest.h>
 
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <string>
 
 #include "gransph/geometry/dimension.hpp"
 #include "gransph/physics/forces.hpp"
 #include "gransph/physics/kernels.hpp"
+#include "gransph/physics/wall_model.hpp"
 #include "gransph/physics/walls.hpp"
 #include "gransph/time/simulation.hpp"
 #include "test_support.hpp"
@@ -59,7 +62,8 @@ std::array<std::array<double, 3>, 2> wall_velocities(WallCondition walls, WallCo
 /// How far the centre of mass of an elastic block (0.1 x 0.06 x 0.05 m, 1 cm) sliding at 1 m/s
 /// along a channel travels before it stops, with the floor's and the side walls' conditions given.
 /// `alpha`, `hourglass`: the run's artificial viscosity and hourglass control (0.1 and off by default).
-double slide(const Settings& s);
+/// `density_ratio`: the material's density at the start over rho0 (below -material_loose_density: loose).
+double slide(const Settings& s, double density_ratio = 1.0);
 
 /// The block's settings: elastic, 1 cm, the walls' and the floor's condition given.
 Settings sliding_block(WallCondition walls, double mu_walls, WallCondition floor, double mu_floor, double dx = 0.01) {
@@ -97,13 +101,14 @@ double slide_distance(WallCondition walls, double mu_walls, WallCondition sides,
   return slide(s);
 }
 
-double slide(const Settings& s) {
+double slide(const Settings& s, double density_ratio) {
   Scene<3> scene = build_column<3>(s, 0);
   auto& ps = scene.particles;
   // Moved off the back wall by 0.1 m (more than a support): a block leaving a wall it touched
   // would be held back by the wall particles' extrapolated tension.
   for (std::size_t i = 0; i < ps.size(); ++i)
-    if (ps.kind[i] == Kind::Material) ps.v[0][i] = 1.0, ps.x[0][i] += 0.1, ps.x_ref[0][i] += 0.1;
+    if (ps.kind[i] == Kind::Material)
+      ps.v[0][i] = 1.0, ps.x[0][i] += 0.1, ps.x_ref[0][i] += 0.1, ps.rho[i] *= density_ratio;
   Simulation<ThreeD, WendlandC2<3>> sim(s, std::move(scene), MPI_COMM_SELF);
   auto centre = [&] {
     const auto& p = sim.particles();
@@ -323,4 +328,71 @@ TEST(WallConditions, HopperWallsKeepTheirOwnConditionAndFriction) {
   EXPECT_NEAR(hopper_pair(g, inclined)[1], -1.0, kNormal);  // no-slip: the whole velocity mirrored
   g.hopper = false;                                        // not a group of its own: the walls'
   EXPECT_NEAR(hopper_pair(g, inclined)[0], 0.5, kNormal);
+}
+
+namespace {
+
+/// One material particle 0.5 dx above a 5 x 5 x 2 patch of no-slip floor particles (normal +z),
+/// moving at 1 m/s along x, its density `density_ratio` rho0 (0.97: loose, stress-free; 1: dense,
+/// under an isotropic 1 kPa), with -wall_loose_friction `loose_mu`: its acceleration along x and
+/// up from the force pass, and along x after the walls' friction (one step of 1e-5 s, no
+/// artificial viscosity, gravity 9.81 m/s^2 for the walls' hydrostatic term).
+std::array<double, 3> loose_particle_on_the_floor(double density_ratio, double loose_mu) {
+  Settings s = test::small_column(3);
+  s.material.model = "drucker_prager";
+  s.wall = WallCondition::NoSlip;
+  s.wall_loose_friction = loose_mu;
+  const double dx = 0.01, rho0 = s.material.density;
+  ParticleSet<3> ps;
+  ps.push_back(0, Kind::Material, {0.0, 0.0, 0.5 * dx}, rho0 * dx * dx * dx, rho0 * density_ratio, 0.0);
+  if (density_ratio >= 1.0)
+    for (int c = 0; c < 3; ++c) ps.s[c][0] = -1e3;
+  ps.v[0][0] = 1.0;
+  std::vector<std::uint32_t> walls;
+  for (int k = 0; k < 2; ++k)
+    for (int a = -2; a <= 2; ++a)
+      for (int b = -2; b <= 2; ++b) {
+        walls.push_back(static_cast<std::uint32_t>(ps.size()));
+        ps.push_back(ps.size(), Kind::Wall, {a * dx, b * dx, -(k + 0.5) * dx}, rho0 * dx * dx * dx, rho0, 0.0);
+        ps.n[2][ps.size() - 1] = 1.0;
+      }
+  ps.n_owned = ps.size();
+  NeighbourList nl;  // the material particle lists every wall particle, each wall particle it
+  const std::uint32_t material = 0;
+  nl.begin(ps.n_owned, 2);
+  nl.add(0, nullptr, 0, walls.data(), static_cast<int>(walls.size()));
+  for (std::uint32_t w : walls) nl.add(w, &material, 1, nullptr, 0);
+  nl.end();
+  const WendlandC2<3> kernel(1.3 * dx);
+  const WallModel model(s);
+  model.extrapolate(ps, nl, kernel);
+  Forces<3> f;
+  compute_forces(ps, nl, kernel, ThreeD{}, ViscosityParams{}, ArtificialStressParams{}, model.pair_params(),
+                 HourglassFields<3>{}, f);
+  const double ax = f.a[0][0], az = f.a[2][0];
+  model.apply_friction(ps, f, ActiveSet::single_rate(1e-5), 0.0);
+  return {ax, az, f.a[0][0]};
+}
+
+}  // namespace
+
+// Loose material (below -material_loose_density, 0.99 rho0) carries no stress, and a no-slip
+// wall grips only through the material's shear stress: on a no-slip floor a loose particle is
+// braked by the artificial viscosity alone. That is how the Bui column's deposit sheds a thin
+// sheet ahead of it (doc/validation.md, scripts/column_sheet.py). With -wall_loose_friction mu
+// the floor brakes it as a Coulomb floor would: by mu times the floor's push on it. A dense
+// (stressed) particle, and any particle without the option, keeps the force pass's acceleration.
+TEST(LooseFriction, NoSlipFloorBrakesLooseMaterialByMuTimesItsPush) {
+  const double mu = 0.36;
+  const auto loose = loose_particle_on_the_floor(0.97, mu);
+  const auto loose_off = loose_particle_on_the_floor(0.97, 0.0);
+  const auto dense = loose_particle_on_the_floor(1.0, mu);
+  std::printf("a loose particle on a no-slip floor: pushed up at %.4f m/s^2, along x %.3g m/s^2 before the "
+              "friction, %.4f after (mu %g), %.3g without the option; a dense one %.3g before, %.3g after\n",
+              loose[1], loose[0], loose[2], mu, loose_off[2], dense[0], dense[2]);
+  EXPECT_GT(loose[1], 1.0) << "the floor's hydrostatic term pushes the particle up";
+  EXPECT_NEAR(loose[0], 0.0, 1e-9) << "a stress-free particle: the no-slip pairs exert no shear";
+  EXPECT_NEAR(loose[2] - loose[0], -mu * loose[1], 1e-9 * loose[1]);
+  EXPECT_EQ(loose_off[2], loose_off[0]);
+  EXPECT_EQ(dense[2], dense[0]) << "the option acts on loose material only";
 }

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "gransph/physics/material.hpp"
+
 namespace gransph {
 
 const std::vector<WallConditionInfo>& wall_conditions() {
@@ -83,6 +85,11 @@ OptionSection wall_options() {
              "wall particle's normal only, and its friction is at most mu_w times that push; no-slip walls keep "
              "their whole pair force, free-slip walls carry no tangential force)",
              {"total", "pair"}, s.wall_friction_limit);
+    r.real("-wall_loose_friction",
+           "Friction coefficient of loose material (below -material_loose_density, which carries no stress) on "
+           "no-slip walls: its tangential velocity braked by mu times the wall's normal force, as on a Coulomb "
+           "wall; 0 = off (-)",
+           s.wall_loose_friction);
     long layers = s.wall_layers;
     r.integer("-wall_layers", "Wall particle layers (0: kernel support depth)", layers);
     s.wall_layers = static_cast<int>(layers);
@@ -122,6 +129,18 @@ OptionSection wall_options() {
         s.hopper_wall_condition() != WallCondition::Coulomb)
       option_error("-wall_friction_limit", "pair acts on Coulomb walls only (-wall_condition coulomb, or a Coulomb "
                                            "floor, front and back or hopper)");
+    if (!(s.wall_loose_friction >= 0.0))
+      option_error("-wall_loose_friction", format_number(s.wall_loose_friction) + " must be >= 0");
+    if (s.wall_loose_friction > 0.0) {
+      if (!s.any_wall_condition(WallCondition::NoSlip))
+        option_error("-wall_loose_friction", "acts on no-slip walls only, and no wall here is no-slip");
+      if (carries_tension(s.material) || !(s.material.loose_density > 0.0))
+        option_error("-wall_loose_friction", "acts on loose material, and this material is never loose (it carries "
+                                             "tension, or -material_loose_density is 0)");
+      if (s.wall_friction_limit == Settings::FrictionLimit::pair)
+        option_error("-wall_loose_friction", "is a bound on the net wall force: it does not combine with "
+                                             "-wall_friction_limit pair");
+    }
     if (s.wall_layers < 0) option_error("-wall_layers", "must be >= 0");
   };
   return section;

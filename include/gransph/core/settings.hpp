@@ -212,11 +212,19 @@ struct Settings {
   double hopper_wall_friction() const { return wall_hopper_friction < 0.0 ? wall_friction : wall_hopper_friction; }
   /// Whether the hopper's condition or friction differs from the other walls'.
   bool hopper_differs() const { return hopper_wall_condition() != wall || hopper_wall_friction() != wall_friction; }
+  /// Whether any wall group has condition c.
+  bool any_wall_condition(WallCondition c) const {
+    return wall == c || floor_wall_condition() == c || side_wall_condition() == c || hopper_wall_condition() == c;
+  }
   bool wall_pair_shear_free = false;      // free-slip/Coulomb wall pairs carry no shear (experimental)
   // What Coulomb friction bounds (physics/walls.hpp): the net wall force's (the wall pairs' own
   // tangential force kept on top), or each wall pair's, whose tangential force is then friction only.
   enum class FrictionLimit { total, pair };
   FrictionLimit wall_friction_limit = FrictionLimit::total;
+  // Loose material (-material_loose_density) carries no stress, so a no-slip wall, which grips
+  // through the material's shear stress, cannot brake it: with mu > 0 it is braked by mu times
+  // the wall's normal force, as on a Coulomb wall (physics/wall_model.hpp). 0: off.
+  double wall_loose_friction = 0.0;
   int wall_layers = 0;                    // 0: as deep as the kernel support
   double time_end = 1.0;                  // s
   double cfl = 0.3;

@@ -36,6 +36,8 @@ class DensityModel {
   /// material is compacted again (the rate law alone would give a loose network the stiffness
   /// of the dense bed, and with it arches of loose material).
   bool loose(double rho) const { return rho < loose_; }
+  /// The density below which material is loose (0 where it never is).
+  double loose_below() const { return loose_; }
 
  private:
   bool summation_, normalised_;

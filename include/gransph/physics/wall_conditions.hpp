@@ -1,7 +1,8 @@
 #pragma once
 // The wall conditions behind -wall_condition, in one registry (as the material laws are,
 // physics/material.hpp), and the walls' own option section: the condition of the walls, of the
-// floor and of a 3D box's front and back walls, the Coulomb friction of each, the shear-free wall pair and the layers of wall particles.
+// floor and of a 3D box's front and back walls, the Coulomb friction of each, the friction of
+// loose material on no-slip walls, the shear-free wall pair and the layers of wall particles.
 // What each condition does to a wall particle is physics/walls.hpp; the stage is wall_model.hpp.
 #include <vector>
 
@@ -23,7 +24,8 @@ const std::vector<WallConditionInfo>& wall_conditions();
 
 /// -wall_condition, -wall_friction, -wall_floor_condition, -wall_floor_friction,
 /// -wall_side_condition, -wall_side_friction, -wall_hopper_condition, -wall_hopper_friction,
-/// -wall_friction_limit, -wall_pair_shear_free and -wall_layers, read and checked (InputError naming the option).
+/// -wall_friction_limit, -wall_loose_friction, -wall_pair_shear_free and -wall_layers, read and checked
+/// (InputError naming the option).
 OptionSection wall_options();
 
 }  // namespace gransph

@@ -206,21 +206,26 @@ void apply_wall_friction(const ParticleSet<D>& ps, Forces<D>& f, double mu_all, 
 /// Where the wall groups' friction differs: each owned material particle's friction
 /// coefficient, the kernel-weighted mean over the wall particles around it of theirs (their
 /// group's, 0 on a group that is not Coulomb), so a particle in a corner meets a blend in the
-/// proportion of the walls it sees.
+/// proportion of the walls it sees. With loose_mu > 0 (-wall_loose_friction) a loose particle
+/// (density below loose_rho) takes loose_mu from the no-slip walls around it: it carries no
+/// stress, so their pairs, which grip through the particle's shear stress, cannot brake it.
 template <int D, class Kernel>
 void wall_friction_of(const ParticleSet<D>& ps, const NeighbourList& nl, const Kernel& kernel,
-                      const WallGroups& groups, const double* scale, std::vector<double>& mu) {
+                      const WallGroups& groups, const double* scale, std::vector<double>& mu,
+                      double loose_mu = 0.0, double loose_rho = 0.0) {
   const double r2max = Kernel::support * kernel.h * Kernel::support * kernel.h;
   mu.assign(ps.n_owned, 0.0);
   for (std::size_t i = 0; i < ps.n_owned; ++i) {
     if (ps.kind[i] != Kind::Material) continue;
+    const double no_slip_mu = ps.rho[i] < loose_rho ? loose_mu : 0.0;
     double sum_w = 0.0, sum_mu = 0.0;
     nl.for_each_wall(i, [&](std::size_t j) {
       const double W = wall_pair_weight(ps, i, j, kernel, scale, r2max);
       sum_w += W;
       double n[D];
       for (int d = 0; d < D; ++d) n[d] = ps.n[d][j];
-      sum_mu += W * groups.friction[groups.group<D>(n, ps.x[D - 1][j])];
+      const int g = groups.group<D>(n, ps.x[D - 1][j]);
+      sum_mu += W * (groups.condition[g] == WallCondition::NoSlip ? no_slip_mu : groups.friction[g]);
     });
     mu[i] = sum_w > 0.0 ? sum_mu / sum_w : 0.0;
   }
