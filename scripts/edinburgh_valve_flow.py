@@ -5,7 +5,8 @@ opening against Beverloo on the open segment's hydraulic diameter, and what it c
 second, projected to the real test's 1.5 h of discharge.
 
 Runs the input on 2 ranks to --until s (the outlet opens at 0.3 s), checkpointing every 10 wall
-minutes into --run; a run cut off, or one to be taken further, continues from its newest
+minutes into --run; W is taken over windows between fixed times after opening (EDGES), and from
+the last of them to the end of a run stopped between two; a run cut off, or one to be taken further, continues from its newest
 checkpoint with --resume (the table then sums the wall time of the parts). Extra options for the
 run follow --options (as one string). Prints the table and writes it into doc/silo.md between
 <!-- edinburgh_valve_flow:begin --> and <!-- edinburgh_valve_flow:end -->. On 2 idle cores the
@@ -51,6 +52,10 @@ def main():
     after = simulated - OPEN
     edges = [e for e in EDGES if e <= after + 1e-9]
     windows = list(zip(edges, edges[1:]))
+    # A run stopped between edges (one taken on in segments) adds the window from the last edge
+    # to its end, where that holds at least half a second of discharge.
+    if edges and after - edges[-1] >= 0.5:
+        windows.append((edges[-1], round(after, 2)))
     rates = [run_output.discharge_rate(a.run, *w) for w in windows]
     per_second = wall / max(simulated, 1e-9)
     rows = ["| particles at the start (material per level; walls) | simulated to | wall time (2 ranks) | "
